@@ -1,0 +1,123 @@
+# libreissner — top-level build.  See README.md.
+#   make            static + shared library and the tools
+#   make check      the Check test suite (prints Check's summary line)
+#   make sanitize   the same suite under AddressSanitizer + UBSan
+#   make valgrind   the suite under valgrind (no fork)
+#   make demo       install missing packages, build, render the default scene
+#   make bench      benchmarks
+#   make install PREFIX=/usr/local
+#   make clean
+
+PREFIX  ?= /usr/local
+BUILD   ?= build
+CC      ?= gcc
+OPT     ?= -O2
+SAN     ?=
+VERSION := 0.1.0
+
+PKGS    := gsl fftw3 sndfile inih
+PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+CHECK_CFLAGS := $(shell pkg-config --cflags check 2>/dev/null)
+CHECK_LIBS   := $(shell pkg-config --libs check 2>/dev/null)
+
+WARN    := -std=c99 -Wall -Wextra -Wpedantic -Werror
+ifeq ($(SAN),1)
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+OPT      := -O1 -g
+endif
+CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CFLAGS) $(SANFLAGS)
+LDLIBS  := $(PKG_LIBS) -lm
+LDFLAGS += $(SANFLAGS)
+
+LIB_SRC := $(wildcard libreissner/src/*.c)
+LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
+LIB_A   := $(BUILD)/lib/libreissner.a
+LIB_SO  := $(BUILD)/lib/libreissner.so
+HEADERS := $(wildcard libreissner/include/reissner/*.h)
+
+TOOL_SRC := $(wildcard tools/reissner-*.c)
+TOOLS    := $(patsubst tools/%.c,$(BUILD)/bin/%,$(TOOL_SRC))
+
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
+TEST_BIN := $(BUILD)/tests/run_tests
+SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
+
+.PHONY: all lib tools check sanitize valgrind demo bench install clean deps
+
+all: lib tools
+
+lib: $(LIB_A) $(LIB_SO)
+tools: $(TOOLS)
+
+deps:
+	bash scripts/install-deps.sh
+
+$(BUILD)/obj/%.o: libreissner/src/%.c $(HEADERS) $(wildcard libreissner/src/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(LIB_A): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	ar rcs $@ $^
+
+$(LIB_SO): $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(CC) -shared $(LDFLAGS) -Wl,-soname,libreissner.so.0 -o $@ $^ $(LDLIBS)
+
+$(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
+
+# --- tests -------------------------------------------------------------------------------------
+$(BUILD)/tests/suites.inc: $(TEST_SRC)
+	@mkdir -p $(dir $@)
+	@printf '%s\n' $(foreach s,$(SUITES),"SUITE($(s))") > $@.tmp
+	@cmp -s $@.tmp $@ || mv $@.tmp $@; rm -f $@.tmp
+
+$(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -c $< -o $@
+
+$(BUILD)/tests/main.o: tests/main.c $(BUILD)/tests/suites.inc tests/testutil.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -I$(BUILD)/tests -c $< -o $@
+
+$(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(LIB_A)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(CHECK_LIBS)
+
+check: $(TEST_BIN) $(TOOLS)
+	REISSNER_BIN=$(BUILD)/bin $(TEST_BIN)
+
+sanitize:
+	$(MAKE) BUILD=build/san SAN=1 check
+
+valgrind: $(TEST_BIN) $(TOOLS)
+	CK_FORK=no REISSNER_BIN=$(BUILD)/bin REISSNER_QUICK=1 valgrind --error-exitcode=1 --leak-check=full \
+	  --errors-for-leak-kinds=definite $(TEST_BIN)
+
+# --- user-facing ------------------------------------------------------------------------------
+demo:
+	bash scripts/install-deps.sh
+	$(MAKE) all
+	@mkdir -p out
+	$(BUILD)/bin/reissner-render --preset steel-e2 -o out/demo.wav
+
+bench: all
+	$(BUILD)/bin/reissner-bench
+
+install: all
+	install -d $(DESTDIR)$(PREFIX)/include/reissner $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
+	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/reissner/
+	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libreissner.so.$(VERSION)
+	ln -sf libreissner.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libreissner.so.0
+	ln -sf libreissner.so.0 $(DESTDIR)$(PREFIX)/lib/libreissner.so
+	install -m 755 $(TOOLS) $(DESTDIR)$(PREFIX)/bin/
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' reissner.pc.in \
+	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/reissner.pc
+
+clean:
+	rm -rf build out

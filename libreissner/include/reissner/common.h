@@ -1,0 +1,50 @@
+/* libreissner — common definitions: status codes, error buffers, shared enums.
+ *
+ * Conventions (DESIGN.md §1): a twist is a 6-vector (ω, v), rotation part first; matrices are
+ * row-major double arrays (3x3 = double[9], 4x4 = double[16], 6x6 = double[36]).
+ *
+ * Errors: functions that can fail return a reissner_status and, when given a non-NULL
+ * `char *err`, write a one-line message of at most REISSNER_ERRLEN bytes (including the NUL) that
+ * names the parameter, its value and the accepted range. */
+#ifndef REISSNER_COMMON_H
+#define REISSNER_COMMON_H
+#include <stddef.h>
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define REISSNER_ERRLEN 512
+
+typedef enum {
+    REISSNER_OK = 0,
+    REISSNER_EINVAL = -1,   /* an argument or parameter out of its accepted range */
+    REISSNER_ENOMEM = -2,   /* allocation failed */
+    REISSNER_EIO = -3,      /* file could not be read or written */
+    REISSNER_EPARSE = -4,   /* syntax error in a scene file */
+    REISSNER_ENUM = -5,     /* a numerical failure (eigen-solver, non-finite state, ...) */
+    REISSNER_EUNSUP = -6    /* a combination of settings that is not supported */
+} reissner_status;
+
+/* How a sampled signal is reconstructed between samples (DESIGN §6). */
+typedef enum {
+    REISSNER_HOLD_ZOH = 0,  /* zero-order hold: constant over [t_n, t_{n+1}) */
+    REISSNER_HOLD_FOH = 1   /* first-order hold: linear between t_n and t_{n+1} */
+} reissner_hold;
+
+/* Twist boundary condition at both ends (DESIGN §2). */
+typedef enum {
+    REISSNER_TWIST_FIXED = 0, /* a1 = 0 at the ends: a1 ∝ sin(qX) */
+    REISSNER_TWIST_FREE = 1   /* ball joint: a1 ∝ cos(qX), k = 0 is the rigid spin */
+} reissner_twist;
+
+/* Library version string, e.g. "0.1.0". */
+const char *reissner_version(void);
+
+/* Human-readable name of a status code (never NULL). */
+const char *reissner_strerror(reissner_status st);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

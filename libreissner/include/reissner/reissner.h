@@ -1,0 +1,11 @@
+/* libreissner — umbrella header: includes the whole public API. */
+#ifndef REISSNER_H
+#define REISSNER_H
+#include "common.h"
+#include "se3.h"
+#include "beam.h"
+#include "scene.h"
+#include "modal.h"
+#include "resonator.h"
+#include "volterra.h"
+#endif

@@ -1,0 +1,133 @@
+/* libreissner — scenes: everything a rendering needs, from presets and INI files (DESIGN §7).
+ *
+ * A scene starts from the default preset (steel-e2), or from `preset = NAME` when a file sets it
+ * (it must come first, outside any section or in [scene]), and every key then overrides one
+ * value.  The same key setter serves scene files, `reissner-render --set section.key=value` and the
+ * Pd `set` message.  Keys and their units, defaults and ranges are listed in README.md. */
+#ifndef REISSNER_SCENE_H
+#define REISSNER_SCENE_H
+#include <stdio.h>
+#include "beam.h"
+#include "common.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define REISSNER_MAX_OUTPUTS 16
+#define REISSNER_NAMELEN 64
+
+typedef enum { REISSNER_EXCITE_STRIKE = 0, REISSNER_EXCITE_SIGNAL = 1 } reissner_excite_kind;
+typedef enum { REISSNER_LOAD_DEAD = 0, REISSNER_LOAD_FOLLOWER = 1 } reissner_load_frame;
+typedef enum { REISSNER_LOAD_FORCE = 0, REISSNER_LOAD_TORQUE = 1 } reissner_load_type;
+
+/* What an output channel reads. */
+typedef enum {
+    REISSNER_OUT_U = 0,       /* component `index` (0..5 = a1 a2 a3 b1 b2 b3) of u at X */
+    REISSNER_OUT_X = 1,       /* world displacement of the centroid, index 0..2 = x1 x2 x3 */
+    REISSNER_OUT_SUPPORT = 2  /* wrench on the support at X = 0, world axes, minus prestress:
+                                 index 0..5 = f1 f2 f3 m1 m2 m3 (f1 axial) */
+} reissner_out_kind;
+
+typedef struct {
+    reissner_out_kind kind;
+    int index;        /* component, see above */
+    int deriv;        /* 0 value, 1 velocity (.vel), 2 acceleration (.acc); 0 for support */
+    double position;  /* fraction of the length in [0, 1] (ignored for support) */
+} reissner_output;
+
+typedef enum { REISSNER_LOSS_SIGMA = 0, REISSNER_LOSS_T60 = 1 } reissner_loss_mode;
+typedef enum { REISSNER_ENGINE_VOLTERRA = 0, REISSNER_ENGINE_REFERENCE = 1 } reissner_engine;
+typedef enum {
+    REISSNER_STRATEGY_AUTO = 0,
+    REISSNER_STRATEGY_QUADRATURE = 1, /* Gauss–Legendre, any twist BC */
+    REISSNER_STRATEGY_FFT = 2,        /* FFTW r2r on a de-aliased grid, twist free only */
+    REISSNER_STRATEGY_TENSOR = 3      /* sparse order-2 coupling tensors, twist free only */
+} reissner_strategy;
+
+typedef struct {
+    char preset[REISSNER_NAMELEN]; /* the preset the scene started from */
+
+    /* [string] */
+    reissner_beam_params beam;     /* length radius density young shear poisson shear_coef
+                                      tension yield twist (+ area inertia polar) */
+    /* [loss] */
+    reissner_loss_mode loss_mode;  /* which pair is authoritative */
+    double t60_low, f_low, t60_high, f_high; /* [s], [Hz] */
+    /* (σ0, σ1 live in beam.sigma0/sigma1; in T60 mode they are derived on validation) */
+
+    /* [excite] */
+    reissner_excite_kind excite_kind;
+    reissner_load_type load_type;  /* force (N) or torque (N·m) */
+    reissner_load_frame load_frame;/* dead (fixed in space) or follower (body frame) */
+    double excite_position;        /* fraction of the length, (0, 1) */
+    double excite_direction[3];    /* normalised on validation; world axes (e1 = string axis) */
+    double excite_amplitude;       /* peak force [N] (strike) or gain (signal) */
+    double excite_duration;        /* raised-cosine pulse length [s] (strike) */
+    double excite_width;           /* spatial raised-cosine window, fraction of length, 0 = point */
+    double excite_time;            /* strike onset [s] */
+    reissner_hold excite_hold;     /* input reconstruction, synth and reference alike */
+    char excite_file[256];         /* audio file for kind = signal (render tool), may be empty */
+
+    /* [listen] */
+    int n_outputs;
+    reissner_output outputs[REISSNER_MAX_OUTPUTS];
+
+    /* [synth] */
+    int order;            /* Volterra order N, 1..3 */
+    double cutoff;        /* [Hz], 0 = default min(20 kHz, 0.45 fs) */
+    int modes;            /* cap on modes per family, 0 = no cap */
+    double sample_rate;   /* [Hz] */
+    double duration;      /* [s] */
+    int oversample;       /* 0 = default (N) */
+    reissner_hold synth_hold;  /* hold of the internal sources of orders >= 2 */
+    reissner_engine engine;
+    reissner_strategy strategy;
+    int all_families;     /* 1: simulate every family even if unreachable (tests) */
+
+    /* [reference] */
+    int ref_order;        /* families reached up to this order set the reference mode set */
+    int ref_cap;          /* cap on reference modes per family, 0 = default */
+    int ref_substeps;     /* internal steps per (internal) sample, 0 = automatic */
+} reissner_scene;
+
+/* Names of the built-in presets, NULL-terminated. */
+const char *const *reissner_preset_names(void);
+
+/* Fill s with the default scene (preset steel-e2). */
+void reissner_scene_default(reissner_scene *s);
+
+/* Fill s with preset `name`.  Unknown name: EINVAL, the message lists the known presets. */
+reissner_status reissner_scene_preset(reissner_scene *s, const char *name, char *err);
+
+/* Set one key, "section.key" (e.g. "string.tension") to a textual value, with full validation of
+ * that value's type and range (cross-field checks happen in reissner_scene_validate).  Unknown
+ * sections/keys, wrong types and out-of-range values give EINVAL with a message naming the key,
+ * the value and what is accepted.  `preset` as a key ("scene.preset" or "preset") resets s to that
+ * preset. */
+reissner_status reissner_scene_set(reissner_scene *s, const char *key, const char *value,
+                                   char *err);
+
+/* Parse an INI scene file on top of s (normally a default scene); errors name the file and line. */
+reissner_status reissner_scene_load_file(reissner_scene *s, const char *path, char *err);
+/* The same from a string held in memory (name is used in messages). */
+reissner_status reissner_scene_load_string(reissner_scene *s, const char *text, const char *name,
+                                           char *err);
+
+/* Cross-field validation, then derivation of σ0/σ1 (T60 mode) and the normalised direction; also
+ * validates the beam (reissner_beam_init).  Call before planning; planning calls it too. */
+reissner_status reissner_scene_validate(reissner_scene *s, char *err);
+
+/* Write the complete scene as an INI file that reissner_scene_load_* reads back to an equal scene
+ * (every key, full precision).  Used for cache keys and `info`. */
+void reissner_scene_write(const reissner_scene *s, FILE *f);
+
+/* Parse a listen quantity name ("b2", "x1.vel", "support.f1", ...) into o (position untouched). */
+reissner_status reissner_output_parse(const char *name, reissner_output *o, char *err);
+/* The canonical name of an output quantity into buf (>= 32 bytes). */
+void reissner_output_name(const reissner_output *o, char *buf, size_t n);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

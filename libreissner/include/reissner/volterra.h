@@ -1,0 +1,79 @@
+/* libreissner — plan and run: the model of a scene and the Volterra synthesiser (DESIGN §5–§7).
+ *
+ *   reissner_model_create(scene)  — plan once: validate, beam, mode set, projections, couplings
+ *   reissner_synth_create(model)  — run state; reissner_synth_process(in, out, n) per block
+ *
+ * Order 1 is a bank of exact modal resonators (D8):  η̈_j + 2σ_j η̇_j + ω_j² η_j = p_j F(t),
+ * p_j = ∫ φ_j·W dX the projected unit load and F the input force in newtons (or torque in N·m).
+ * Output sample y[n] is the output at t_n = n/fs after the input samples F[0..n]. */
+#ifndef REISSNER_VOLTERRA_H
+#define REISSNER_VOLTERRA_H
+#include <stdio.h>
+#include "common.h"
+#include "modal.h"
+#include "scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct reissner_model reissner_model;
+typedef struct reissner_synth reissner_synth;
+
+/* Plan a model from a scene (validated first).  The scene is copied. */
+reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
+                                      char *err);
+void reissner_model_free(reissner_model *m);
+
+/* The scene the model was planned from (validated copy) and its modal basis. */
+const reissner_scene *reissner_model_scene(const reissner_model *m);
+const reissner_modal *reissner_model_modal(const reissner_model *m);
+int reissner_model_n_outputs(const reissner_model *m);
+double reissner_model_sample_rate(const reissner_model *m);
+/* The effective cutoff in Hz (scene value, or min(20 kHz, 0.45 fs)). */
+double reissner_model_cutoff(const reissner_model *m);
+/* Projected unit load p_j of mode j. */
+double reissner_model_projection(const reissner_model *m, int j);
+/* Linear output coefficient of mode j for output channel o (see reissner_mode_output_coef). */
+double reissner_model_output_coef(const reissner_model *m, int o, int j);
+
+/* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
+void reissner_model_print_summary(const reissner_model *m, FILE *f);
+
+/* Create the run state of a model (at rest).  The model must outlive the synth. */
+reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out, char *err);
+void reissner_synth_free(reissner_synth *s);
+/* Back to rest (all states zero). Real-time safe. */
+void reissner_synth_reset(reissner_synth *s);
+
+/* Process n samples: in[i] is the input force (NULL = silence); out[o][i] receives output channel
+ * o (reissner_model_n_outputs channels).  Never allocates, locks or prints.  A non-finite input
+ * or state resets the synth to silence, increments the fault counter and returns REISSNER_ENUM;
+ * n = 0 is a no-op. */
+reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
+                                       size_t n);
+
+/* Runtime status: number of recovered faults since creation. */
+typedef struct {
+    unsigned long faults;     /* non-finite values detected and recovered from */
+    unsigned long samples;    /* samples processed */
+} reissner_synth_status;
+void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
+
+/* Modal state of order `order` (1-based; only 1 at present): η_j, η̇_j of the dynamic modes in
+ * model order (quasi-static modes report 0).  Arrays of reissner_modal.n entries. */
+reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
+                                         double *etadot);
+
+/* The raised-cosine strike pulse (DESIGN §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
+double reissner_strike_force(double t, double amplitude, double duration);
+
+/* Render samples [start, start + n) of the scene's built-in excitation at sample rate fs into
+ * buf (a strike at excite.time; zeros for kind = signal). */
+void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
+                               double *buf);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

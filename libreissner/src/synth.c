@@ -1,0 +1,332 @@
+/* libreissner — model planning and the synth runtime (DESIGN §5–§7).  Order 1: exact modal
+ * resonators (D8) in structure-of-arrays form, so the inner loops vectorise. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "internal.h"
+#include "reissner/resonator.h"
+#include "reissner/volterra.h"
+
+struct reissner_model {
+    reissner_scene scene;
+    reissner_modal modal;
+    double fs, cutoff;
+    int n_out;
+    double *proj;  /* p_j, n */
+    double *outc;  /* n_out × n linear output coefficients */
+    reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
+};
+
+struct reissner_synth {
+    const reissner_model *m;
+    int nd;         /* dynamic modes */
+    int n_out;
+    int *idx;       /* model index of dynamic mode i */
+    double *p00, *p01, *p10, *p11;   /* Φ */
+    double *a0x, *a0v, *a1x, *a1v;   /* γ0 p_j, γ1 p_j */
+    double *x, *v;                   /* state */
+    double *cx, *cv;                 /* n_out × nd output weights on x and v */
+    double *dfeed;                   /* n_out direct feed-through of the input */
+    double fprev;                    /* previous input sample */
+    reissner_synth_status status;
+    void *block;                     /* one allocation holding every array */
+};
+
+double reissner_strike_force(double t, double amplitude, double duration)
+{
+    if (!(t >= 0.0 && t <= duration) || !(duration > 0)) return 0.0;
+    return amplitude * 0.5 * (1.0 - cos(2.0 * RS_PI * t / duration));
+}
+
+void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
+                               double *buf)
+{
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)(start + i) / fs - s->excite_time;
+        buf[i] = s->excite_kind == REISSNER_EXCITE_STRIKE
+                     ? reissner_strike_force(t, s->excite_amplitude, s->excite_duration)
+                     : 0.0;
+    }
+}
+
+void reissner_model_free(reissner_model *m)
+{
+    if (!m) return;
+    reissner_modal_free(&m->modal);
+    free(m->proj);
+    free(m->outc);
+    free(m->res);
+    free(m);
+}
+
+reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
+                                      char *err)
+{
+    reissner_status st;
+    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
+    *out = NULL;
+    reissner_model *m = calloc(1, sizeof *m);
+    if (!m) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    m->scene = *scene;
+    if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
+    const reissner_scene *s = &m->scene;
+    if (s->order != 1) {
+        st = rs_error(err, REISSNER_EUNSUP,
+                      "synth.order = %d is not available yet (accepted: 1; orders 2 and 3 come "
+                      "with the Volterra runtime)",
+                      s->order);
+        goto fail;
+    }
+    if (s->oversample > 1) {
+        st = rs_error(err, REISSNER_EUNSUP,
+                      "synth.oversample = %d is not available at order 1 yet (accepted: 0 or 1)",
+                      s->oversample);
+        goto fail;
+    }
+    reissner_beam beam;
+    if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
+    m->fs = s->sample_rate;
+    m->cutoff = s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * m->fs);
+    if (m->cutoff >= 0.5 * m->fs) {
+        st = rs_error(err, REISSNER_EINVAL,
+                      "synth.cutoff = %g Hz is at or above the Nyquist frequency %g Hz of "
+                      "synth.sample_rate = %g Hz (accepted: below %g Hz)",
+                      m->cutoff, 0.5 * m->fs, m->fs, 0.5 * m->fs);
+        goto fail;
+    }
+    unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
+    reissner_modeset set;
+    if ((st = reissner_modeset_rule(&beam, fam, s->order, m->cutoff, s->modes, s->ref_cap,
+                                    s->all_families, &set, err)))
+        goto fail;
+    if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
+    int n = m->modal.n;
+    m->n_out = s->n_outputs;
+    m->proj = calloc((size_t)(n > 0 ? n : 1), sizeof *m->proj);
+    m->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(m->n_out > 0 ? m->n_out : 1),
+                     sizeof *m->outc);
+    m->res = calloc((size_t)(n > 0 ? n : 1), sizeof *m->res);
+    if (!m->proj || !m->outc || !m->res) {
+        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (%d modes)", n);
+        goto fail;
+    }
+    for (int j = 0; j < n; j++) {
+        const reissner_mode *md = &m->modal.modes[j];
+        m->proj[j] = reissner_mode_project_load(&m->modal, j, s->load_type, s->excite_direction,
+                                                s->excite_position, s->excite_width);
+        if (!isfinite(m->proj[j])) {
+            st = rs_error(err, REISSNER_ENUM, "model: projection of mode %d is not finite", j);
+            goto fail;
+        }
+        for (int o = 0; o < m->n_out; o++)
+            m->outc[(size_t)o * n + j] = reissner_mode_output_coef(&m->modal, j, &s->outputs[o]);
+        if (md->dynamic &&
+            (st = reissner_resonator_design(md->omega, md->sigma, 1.0 / m->fs, s->excite_hold,
+                                            &m->res[j], err)))
+            goto fail;
+    }
+    *out = m;
+    return REISSNER_OK;
+fail:
+    reissner_model_free(m);
+    return st;
+}
+
+const reissner_scene *reissner_model_scene(const reissner_model *m) { return &m->scene; }
+const reissner_modal *reissner_model_modal(const reissner_model *m) { return &m->modal; }
+int reissner_model_n_outputs(const reissner_model *m) { return m->n_out; }
+double reissner_model_sample_rate(const reissner_model *m) { return m->fs; }
+double reissner_model_cutoff(const reissner_model *m) { return m->cutoff; }
+double reissner_model_projection(const reissner_model *m, int j) { return m->proj[j]; }
+double reissner_model_output_coef(const reissner_model *m, int o, int j)
+{
+    return m->outc[(size_t)o * m->modal.n + j];
+}
+
+void reissner_model_print_summary(const reissner_model *m, FILE *f)
+{
+    const reissner_modal *mb = &m->modal;
+    const reissner_beam *b = &mb->beam;
+    fprintf(f, "scene: preset %s, order %d, %g Hz, cutoff %g Hz\n", m->scene.preset,
+            m->scene.order, m->fs, m->cutoff);
+    fprintf(f, "beam: L = %.6g m (vibrating %.6g m), lambda = 1 + %.3e, kappa = %.6g N\n", b->L,
+            b->ell, b->lambda - 1.0, b->kappa);
+    for (int fam = 0; fam < REISSNER_NFAM; fam++) {
+        if (mb->set.kmax[fam] < 0) continue;
+        for (int br = 0; br < 2; br++) {
+            int cnt = 0, dyn = 0;
+            double fmin = INFINITY, fmax = 0;
+            for (int j = 0; j < mb->n; j++) {
+                const reissner_mode *md = &mb->modes[j];
+                if ((int)md->family != fam || (int)md->branch != br) continue;
+                cnt++;
+                dyn += md->dynamic;
+                double fr = md->omega / (2.0 * RS_PI);
+                if (fr < fmin) fmin = fr;
+                if (fr > fmax) fmax = fr;
+            }
+            if (!cnt) continue;
+            fprintf(f, "  %-8s %-7s %4d modes (%d dynamic, %d quasi-static), %.6g .. %.6g Hz, "
+                       "first reached at order %d\n",
+                    reissner_family_name((reissner_family)fam), br ? "shear" : "main", cnt, dyn,
+                    cnt - dyn, fmin, fmax, mb->set.first_order[fam]);
+        }
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * synth */
+
+void reissner_synth_free(reissner_synth *s)
+{
+    if (!s) return;
+    free(s->block);
+    free(s);
+}
+
+reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out, char *err)
+{
+    if (!m || !out) return rs_error(err, REISSNER_EINVAL, "synth: NULL argument");
+    *out = NULL;
+    reissner_synth *s = calloc(1, sizeof *s);
+    if (!s) return rs_error(err, REISSNER_ENOMEM, "synth: out of memory");
+    s->m = m;
+    s->n_out = m->n_out;
+    int nd = 0;
+    for (int j = 0; j < m->modal.n; j++) nd += m->modal.modes[j].dynamic;
+    s->nd = nd;
+    size_t nn = (size_t)(nd > 0 ? nd : 1);
+    size_t nvec = 10 + 2 * (size_t)s->n_out; /* arrays of nd doubles */
+    size_t bytes = nvec * nn * sizeof(double) + (size_t)(s->n_out + 1) * sizeof(double) +
+                   nn * sizeof(int);
+    s->block = calloc(1, bytes);
+    if (!s->block) {
+        free(s);
+        return rs_error(err, REISSNER_ENOMEM, "synth: out of memory (%d modes)", nd);
+    }
+    double *p = s->block;
+    double **arrs[] = {&s->p00, &s->p01, &s->p10, &s->p11, &s->a0x,
+                       &s->a0v, &s->a1x, &s->a1v, &s->x,   &s->v};
+    for (size_t i = 0; i < 10; i++, p += nn) *arrs[i] = p;
+    s->cx = p;
+    p += (size_t)s->n_out * nn;
+    s->cv = p;
+    p += (size_t)s->n_out * nn;
+    s->dfeed = p;
+    p += s->n_out + 1;
+    s->idx = (int *)p;
+    int i = 0;
+    for (int j = 0; j < m->modal.n; j++) {
+        const reissner_mode *md = &m->modal.modes[j];
+        const reissner_resonator *r = &m->res[j];
+        double pj = m->proj[j];
+        if (!md->dynamic) continue; /* quasi-static modes join with the Volterra orders */
+        s->idx[i] = j;
+        s->p00[i] = r->phi[0];
+        s->p01[i] = r->phi[1];
+        s->p10[i] = r->phi[2];
+        s->p11[i] = r->phi[3];
+        s->a0x[i] = r->g0[0] * pj;
+        s->a0v[i] = r->g0[1] * pj;
+        s->a1x[i] = r->g1[0] * pj;
+        s->a1v[i] = r->g1[1] * pj;
+        for (int o = 0; o < s->n_out; o++) {
+            double c = m->outc[(size_t)o * m->modal.n + j];
+            int d = m->scene.outputs[o].kind == REISSNER_OUT_SUPPORT ? 0
+                                                                      : m->scene.outputs[o].deriv;
+            size_t k = (size_t)o * nn + (size_t)i;
+            if (d == 0) s->cx[k] = c;
+            else if (d == 1) s->cv[k] = c;
+            else { /* η̈ = p F − 2σ η̇ − ω² η */
+                s->cx[k] = -md->omega * md->omega * c;
+                s->cv[k] = -2.0 * md->sigma * c;
+                s->dfeed[o] += c * pj;
+            }
+        }
+        i++;
+    }
+    *out = s;
+    return REISSNER_OK;
+}
+
+void reissner_synth_reset(reissner_synth *s)
+{
+    if (!s) return;
+    memset(s->x, 0, (size_t)s->nd * sizeof(double));
+    memset(s->v, 0, (size_t)s->nd * sizeof(double));
+    s->fprev = 0;
+}
+
+void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st)
+{
+    if (s && st) *st = s->status;
+}
+
+reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
+                                         double *etadot)
+{
+    if (!s || order != 1) return REISSNER_EINVAL;
+    int n = s->m->modal.n;
+    if (eta) memset(eta, 0, (size_t)n * sizeof(double));
+    if (etadot) memset(etadot, 0, (size_t)n * sizeof(double));
+    for (int i = 0; i < s->nd; i++) {
+        if (eta) eta[s->idx[i]] = s->x[i];
+        if (etadot) etadot[s->idx[i]] = s->v[i];
+    }
+    return REISSNER_OK;
+}
+
+/* One sample of the order-1 bank: s_{n} = Φ s_{n−1} + γ0 p F[n−1] + γ1 p F[n]   (D8). */
+static void bank_step(reissner_synth *restrict s, double f0, double f1)
+{
+    const int nd = s->nd;
+    const double *restrict p00 = s->p00, *restrict p01 = s->p01, *restrict p10 = s->p10,
+                           *restrict p11 = s->p11, *restrict a0x = s->a0x, *restrict a0v = s->a0v,
+                           *restrict a1x = s->a1x, *restrict a1v = s->a1v;
+    double *restrict x = s->x, *restrict v = s->v;
+    for (int i = 0; i < nd; i++) {
+        double xi = x[i], vi = v[i];
+        x[i] = p00[i] * xi + p01[i] * vi + a0x[i] * f0 + a1x[i] * f1;
+        v[i] = p10[i] * xi + p11[i] * vi + a0v[i] * f0 + a1v[i] * f1;
+    }
+}
+
+static double dot2(const double *restrict cx, const double *restrict x, const double *restrict cv,
+                   const double *restrict v, int n)
+{
+    double acc = 0;
+    for (int i = 0; i < n; i++) acc += cx[i] * x[i] + cv[i] * v[i];
+    return acc;
+}
+
+reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
+                                       size_t n)
+{
+    if (!s || (!out && n > 0)) return REISSNER_EINVAL;
+    const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
+    for (size_t t = 0; t < n; t++) {
+        double f = in ? in[t] : 0.0;
+        if (!isfinite(f)) f = 0.0, s->status.faults++;
+        bank_step(s, s->fprev, f);
+        s->fprev = f;
+        for (int o = 0; o < s->n_out; o++)
+            out[o][t] = dot2(s->cx + (size_t)o * nn, s->x, s->cv + (size_t)o * nn, s->v, s->nd) +
+                        s->dfeed[o] * f;
+    }
+    s->status.samples += n;
+    /* Per block: detect non-finite states (recover to silence) and flush states that decayed
+     * far below any audible level, so that they never become denormal. */
+    double sum = 0;
+    for (int i = 0; i < s->nd; i++) {
+        double a = fabs(s->x[i]) + fabs(s->v[i]);
+        sum += a;
+        if (a < 1e-200) s->x[i] = s->v[i] = 0;
+    }
+    if (!isfinite(sum)) {
+        reissner_synth_reset(s);
+        for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
+        s->status.faults++;
+        return REISSNER_ENUM;
+    }
+    return REISSNER_OK;
+}

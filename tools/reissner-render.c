@@ -1,0 +1,289 @@
+/* reissner-render — render a scene to an audio file.
+ *
+ *   reissner-render [SCENE.ini | --preset NAME] [--set section.key=value ...] -o OUT
+ *                   [--input FORCE.wav] [--format float|pcm24|pcm16] [--normalize]
+ *                   [--quiet] [--help]
+ *
+ * Output channels are the scene's [listen] quantities in SI units (N, m, m/s, ...), unless
+ * --normalize scales the whole file to a peak of -1 dBFS (the gain is printed). */
+#define _POSIX_C_SOURCE 200809L
+#include <errno.h>
+#include <math.h>
+#include <sndfile.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+#include <time.h>
+#include <unistd.h>
+#include "reissner/reissner.h"
+
+static double now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: reissner-render [SCENE.ini | --preset NAME] [--set section.key=value ...]\n"
+            "                       -o OUT.{wav,flac,aiff} [--input FORCE.wav]\n"
+            "                       [--format float|pcm24|pcm16] [--normalize] [--quiet]\n"
+            "  SCENE.ini       scene file (starts from the default preset steel-e2)\n"
+            "  --preset NAME   start from a preset:");
+    for (const char *const *p = reissner_preset_names(); *p; p++) fprintf(f, " %s", *p);
+    fprintf(f, "\n"
+               "  --set K=V       override one scene key, e.g. --set string.tension=80\n"
+               "  -o OUT          output file; the extension chooses WAV, FLAC or AIFF\n"
+               "  --input FILE    force signal (first channel, times excite.amplitude); sets\n"
+               "                  excite.kind = signal; its sample rate must equal the scene's\n"
+               "  --format F      float (default; not for FLAC), pcm24 or pcm16\n"
+               "  --normalize     scale to a peak of -1 dBFS (default: SI units)\n"
+               "  --quiet         print nothing but errors\n");
+}
+
+static int fail(const char *msg)
+{
+    fprintf(stderr, "reissner-render: %s\n", msg);
+    return 2;
+}
+
+int main(int argc, char **argv)
+{
+    char err[REISSNER_ERRLEN];
+    reissner_scene scene;
+    reissner_scene_default(&scene);
+    const char *outpath = NULL, *input = NULL, *format = "float";
+    const char *scenefile = NULL, *preset = NULL;
+    int normalize = 0, quiet = 0, format_given = 0;
+    /* pass 1: where the scene starts (a file or a preset), so --set applies on top of it */
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+            usage(stdout);
+            return 0;
+        } else if (!strcmp(a, "--preset") || !strcmp(a, "--set") || !strcmp(a, "-o") ||
+                   !strcmp(a, "--input") || !strcmp(a, "--format")) {
+            if (i + 1 >= argc) {
+                snprintf(err, sizeof err, "option %s needs a value", a);
+                return fail(err);
+            }
+            if (!strcmp(a, "--preset")) preset = argv[i + 1];
+            i++;
+        } else if (!strcmp(a, "--normalize") || !strcmp(a, "--quiet")) {
+        } else if (a[0] == '-' && a[1]) {
+            snprintf(err, sizeof err, "unknown option '%s' (see --help)", a);
+            return fail(err);
+        } else if (scenefile) {
+            snprintf(err, sizeof err, "more than one scene file: '%s' and '%s'", scenefile, a);
+            return fail(err);
+        } else {
+            scenefile = a;
+        }
+    }
+    if (scenefile && preset) return fail("give either a scene file or --preset, not both");
+    if (preset && reissner_scene_preset(&scene, preset, err)) return fail(err);
+    if (scenefile && reissner_scene_load_file(&scene, scenefile, err)) return fail(err);
+    for (int i = 1; i < argc; i++) {
+        const char *a = argv[i];
+        if (!strcmp(a, "--set")) {
+            const char *kv = argv[++i];
+            const char *eq = strchr(kv, '=');
+            if (!eq || eq == kv) {
+                snprintf(err, sizeof err, "--set '%s': expected section.key=value", kv);
+                return fail(err);
+            }
+            char key[128];
+            size_t kl = (size_t)(eq - kv);
+            if (kl >= sizeof key) return fail("--set: key too long");
+            memcpy(key, kv, kl);
+            key[kl] = 0;
+            if (reissner_scene_set(&scene, key, eq + 1, err)) {
+                char msg[REISSNER_ERRLEN + 16];
+                snprintf(msg, sizeof msg, "--set: %s", err);
+                return fail(msg);
+            }
+        } else if (!strcmp(a, "-o")) outpath = argv[++i];
+        else if (!strcmp(a, "--input")) input = argv[++i];
+        else if (!strcmp(a, "--format")) format = argv[++i], format_given = 1;
+        else if (!strcmp(a, "--preset")) i++;
+        else if (!strcmp(a, "--normalize")) normalize = 1;
+        else if (!strcmp(a, "--quiet")) quiet = 1;
+    }
+    if (!outpath) return fail("no output file: give -o OUT.wav (see --help)");
+    int subtype;
+    if (!strcmp(format, "float")) subtype = SF_FORMAT_FLOAT;
+    else if (!strcmp(format, "pcm24")) subtype = SF_FORMAT_PCM_24;
+    else if (!strcmp(format, "pcm16")) subtype = SF_FORMAT_PCM_16;
+    else {
+        snprintf(err, sizeof err, "--format '%s' is not one of float, pcm24, pcm16", format);
+        return fail(err);
+    }
+    const char *ext = strrchr(outpath, '.');
+    int major;
+    if (ext && !strcasecmp(ext, ".wav")) major = SF_FORMAT_WAV;
+    else if (ext && !strcasecmp(ext, ".flac")) major = SF_FORMAT_FLAC;
+    else if (ext && (!strcasecmp(ext, ".aiff") || !strcasecmp(ext, ".aif"))) major = SF_FORMAT_AIFF;
+    else {
+        snprintf(err, sizeof err, "-o '%s': unknown extension (accepted: .wav .flac .aiff)",
+                 outpath);
+        return fail(err);
+    }
+    if (major == SF_FORMAT_FLAC && subtype == SF_FORMAT_FLOAT) {
+        if (format_given)
+            return fail("--format float: FLAC stores integers only (use pcm24 or pcm16)");
+        subtype = SF_FORMAT_PCM_24; /* FLAC's default */
+    }
+
+    /* optional force signal */
+    double *force_file = NULL;
+    sf_count_t force_frames = 0;
+    if (input) {
+        SF_INFO ii;
+        memset(&ii, 0, sizeof ii);
+        SNDFILE *in = sf_open(input, SFM_READ, &ii);
+        if (!in) {
+            snprintf(err, sizeof err, "--input '%s': %s", input, sf_strerror(NULL));
+            return fail(err);
+        }
+        if (fabs(ii.samplerate - scene.sample_rate) > 0) {
+            snprintf(err, sizeof err,
+                     "--input '%s' has sample rate %d Hz but synth.sample_rate = %g Hz (set "
+                     "--set synth.sample_rate=%d or resample the file)",
+                     input, ii.samplerate, scene.sample_rate, ii.samplerate);
+            sf_close(in);
+            return fail(err);
+        }
+        double *buf = malloc((size_t)ii.frames * (size_t)ii.channels * sizeof *buf + 1);
+        force_file = malloc((size_t)ii.frames * sizeof *force_file + 1);
+        if (!buf || !force_file) return fail("out of memory reading --input");
+        force_frames = sf_readf_double(in, buf, ii.frames);
+        for (sf_count_t t = 0; t < force_frames; t++) force_file[t] = buf[t * ii.channels];
+        free(buf);
+        sf_close(in);
+        if (reissner_scene_set(&scene, "excite.kind", "signal", err)) return fail(err);
+    }
+
+    reissner_model *model = NULL;
+    double t0 = now();
+    if (reissner_model_create(&scene, &model, err)) return fail(err);
+    double t_plan = now() - t0;
+    const reissner_scene *sc = reissner_model_scene(model);
+    reissner_synth *syn = NULL;
+    if (reissner_synth_create(model, &syn, err)) return fail(err);
+    double fs = reissner_model_sample_rate(model);
+    size_t total = (size_t)llround(sc->duration * fs);
+    int nch = reissner_model_n_outputs(model);
+    float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
+    double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
+    enum { BLOCK = 256 };
+    double inbuf[BLOCK], outbuf[REISSNER_MAX_OUTPUTS][BLOCK];
+    double *outp[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < nch; o++) outp[o] = outbuf[o];
+    if (!interleaved || !data) return fail("out of memory for the output");
+
+    double t1 = now(), last = t1;
+    int shown = 0, rc = 0;
+    for (size_t pos = 0; pos < total; pos += BLOCK) {
+        size_t n = total - pos < BLOCK ? total - pos : BLOCK;
+        if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
+            for (size_t i = 0; i < n; i++) {
+                sf_count_t t = (sf_count_t)(pos + i);
+                inbuf[i] = (force_file && t < force_frames) ? sc->excite_amplitude * force_file[t]
+                                                            : 0.0;
+            }
+        } else {
+            reissner_scene_excitation(sc, fs, pos, n, inbuf);
+        }
+        if (reissner_synth_process(syn, inbuf, outp, n) != REISSNER_OK) {
+            fprintf(stderr, "reissner-render: warning: non-finite state at t = %.4f s, the synth "
+                            "was reset to silence\n",
+                    pos / fs);
+            rc = 1;
+        }
+        for (size_t i = 0; i < n; i++)
+            for (int o = 0; o < nch; o++) data[(pos + i) * nch + o] = outbuf[o][i];
+        double tn = now();
+        if (!quiet && tn - t1 > 1.0 && (tn - last > 0.1 || pos + n >= total)) {
+            double fr = (double)(pos + n) / total;
+            int w = (int)(fr * 40);
+            fprintf(stderr, "\r[%.*s%*s] %3.0f%%", w, "========================================",
+                    40 - w, "", 100 * fr);
+            last = tn;
+            shown = 1;
+        }
+    }
+    double t_run = now() - t1;
+    if (shown) fprintf(stderr, "\n");
+
+    double peak[REISSNER_MAX_OUTPUTS] = {0}, gpeak = 0;
+    for (size_t i = 0; i < total; i++)
+        for (int o = 0; o < nch; o++) {
+            double a = fabs(data[i * nch + o]);
+            if (a > peak[o]) peak[o] = a;
+            if (a > gpeak) gpeak = a;
+        }
+    double gain = 1.0;
+    if (normalize && gpeak > 0) gain = pow(10.0, -1.0 / 20.0) / gpeak;
+    size_t clipped = 0;
+    for (size_t i = 0; i < total * (size_t)nch; i++) {
+        double y = data[i] * gain;
+        if (subtype != SF_FORMAT_FLOAT && fabs(y) > 1.0) clipped++;
+        interleaved[i] = (float)y;
+    }
+    SF_INFO info;
+    memset(&info, 0, sizeof info);
+    info.samplerate = (int)llround(fs);
+    info.channels = nch;
+    info.format = major | subtype;
+    if (!sf_format_check(&info)) {
+        snprintf(err, sizeof err, "-o '%s': this container does not take --format %s", outpath,
+                 format);
+        return fail(err);
+    }
+    SNDFILE *out = sf_open(outpath, SFM_WRITE, &info);
+    if (!out) {
+        snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
+        return fail(err);
+    }
+    if (subtype != SF_FORMAT_FLOAT) sf_command(out, SFC_SET_CLIPPING, NULL, SF_TRUE);
+    sf_writef_float(out, interleaved, (sf_count_t)total);
+    sf_close(out);
+
+    if (!quiet) {
+        reissner_model_print_summary(model, stdout);
+        printf("excite: %s %s %s at %.4g of the length, direction (%.3g, %.3g, %.3g), amplitude "
+               "%g%s\n",
+               sc->excite_kind == REISSNER_EXCITE_STRIKE ? "strike" : "signal",
+               sc->load_frame == REISSNER_LOAD_DEAD ? "dead" : "follower",
+               sc->load_type == REISSNER_LOAD_FORCE ? "force" : "torque", sc->excite_position,
+               sc->excite_direction[0], sc->excite_direction[1], sc->excite_direction[2],
+               sc->excite_amplitude, sc->load_type == REISSNER_LOAD_FORCE ? " N" : " N m");
+        for (int o = 0; o < nch; o++) {
+            char name[64];
+            reissner_output_name(&sc->outputs[o], name, sizeof name);
+            printf("channel %d: %-12s peak %.6g (%.1f dB re 1)%s\n", o + 1, name, peak[o],
+                   peak[o] > 0 ? 20 * log10(peak[o]) : -INFINITY,
+                   normalize ? "" : " [SI units]");
+        }
+        if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
+        if (clipped)
+            printf("clipping: %zu samples beyond full scale (use --normalize or --format float)\n",
+                   clipped);
+        else
+            printf("clipping: none\n");
+        double dur = total / fs;
+        printf("wrote %s: %zu frames, %d channels, %.0f Hz, %.3f s\n", outpath, total, nch, fs, dur);
+        printf("compute: plan %.3f s, render %.3f s, real-time factor %.1fx (%.1f ns per output "
+               "sample)\n",
+               t_plan, t_run, t_run > 0 ? dur / t_run : INFINITY, 1e9 * t_run / (double)total);
+    }
+    free(interleaved);
+    free(data);
+    free(force_file);
+    reissner_synth_free(syn);
+    reissner_model_free(model);
+    return rc;
+}
