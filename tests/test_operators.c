@@ -276,6 +276,15 @@ START_TEST(exact_weak_equals_strong)
                 field_eval(&f, X, 0.0, &p);
                 field_eval(&phi, X, 0.0, &ph);
                 double r = reissner_exact_weak_integrand(&b, &p, &ld, ph.u, ph.du);
+                /* the projection form φ·P + φ′·Q is the same integrand */
+                double Pv[6], Qv[6], rv = 0, ra = 0;
+                reissner_exact_weak_vectors(&b, &p, &ld, Pv, Qv);
+                for (int c = 0; c < 6; c++) {
+                    rv += ph.u[c] * Pv[c] + ph.du[c] * Qv[c];
+                    ra += fabs(ph.u[c] * Pv[c]) + fabs(ph.du[c] * Qv[c]);
+                }
+                /* same terms summed in another order: rounding of the largest terms */
+                ck_assert_close(rv, r, 1e-13 * ra);
                 double R[6], D[36], eta[6];
                 reissner_exact_strong_residual(&b, &p, &ld, R);
                 reissner_se3_dexp_neg(p.u, D);

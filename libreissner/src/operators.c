@@ -99,6 +99,33 @@ double reissner_exact_weak_integrand(const reissner_beam *b, const reissner_poin
     return r;
 }
 
+static void mat6T_vec(const double M[36], const double x[6], double y[6])
+{
+    for (int i = 0; i < 6; i++) {
+        double a = 0;
+        for (int k = 0; k < 6; k++) a += M[6 * k + i] * x[k];
+        y[i] = a;
+    }
+}
+
+void reissner_exact_weak_vectors(const reissner_beam *b, const reissner_point *p,
+                                 const reissner_load *load, double P[6], double Q[6])
+{
+    reissner_fields fl;
+    double D[36], Dd[36], JT[6], g[6], s[6], F[6], tmp[6];
+    reissner_exact_fields(b, p, load, &fl);
+    reissner_se3_dexp_neg(p->u, D);
+    reissner_se3_dexp_neg_deriv(p->u, p->du, Dd);
+    for (int i = 0; i < 6; i++) JT[i] = b->J[i] * fl.T[i];
+    reissner_se3_adT(fl.T, JT, g);
+    reissner_se3_adT(fl.Xi, fl.Lam, s);
+    for (int i = 0; i < 6; i++) F[i] = b->J[i] * fl.Tdot[i] - g[i] - fl.W[i] + s[i];
+    mat6T_vec(D, F, P);
+    mat6T_vec(Dd, fl.Lam, tmp);
+    vec6_axpy(P, 1.0, tmp);
+    mat6T_vec(D, fl.Lam, Q);
+}
+
 double reissner_exact_energy_density(const reissner_beam *b, const reissner_point *p)
 {
     reissner_fields fl;

@@ -56,6 +56,12 @@ double reissner_exact_weak_integrand(const reissner_beam *b, const reissner_poin
                                      const reissner_load *load, const double phi[6],
                                      const double dphi[6]);
 
+/* The weak integrand as r(φ) = φ·P + φ′·Q for every test function φ (D5):
+ *   P = dexp_{-u}ᵀ (J Ṫ − ad_Tᵀ J T − W + ad_Ξᵀ Λ) + (∂X dexp_{-u})ᵀ Λ,   Q = dexp_{-u}ᵀ Λ.
+ * This is what a projection onto many modes needs (one pointwise evaluation for all modes). */
+void reissner_exact_weak_vectors(const reissner_beam *b, const reissner_point *p,
+                                 const reissner_load *load, double P[6], double Q[6]);
+
 /* Energy density e (kinetic + elastic, including the prestress energy). */
 double reissner_exact_energy_density(const reissner_beam *b, const reissner_point *p);
 

@@ -26,7 +26,8 @@ typedef struct {
 } reissner_resonator;
 
 /* Design the exact one-step map (D8) for ω ≥ 0, σ ≥ 0, h > 0, all finite.
- * Returns REISSNER_EINVAL (with a message naming the argument) otherwise. */
+ * Returns REISSNER_EINVAL (with a message naming the argument) otherwise, and REISSNER_ENUM when a
+ * weight is not representable in double (e.g. h²/2 with ω = σ = 0 and h = 1e300). */
 reissner_status reissner_resonator_design(double omega, double sigma, double h,
                                           reissner_hold hold, reissner_resonator *r, char *err);
 
