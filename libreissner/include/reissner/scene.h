@@ -3,7 +3,8 @@
  * A scene starts from the default preset (steel-e2), or from `preset = NAME` when a file sets it
  * (it must come first, outside any section or in [scene]), and every key then overrides one
  * value.  The same key setter serves scene files, `reissner-render --set section.key=value` and the
- * Pd `set` message.  Keys and their units, defaults and ranges are listed in README.md. */
+ * Pd `set` message.  Keys and their units, defaults and ranges are listed in README.md and
+ * docs/SCENES.md. */
 #ifndef REISSNER_SCENE_H
 #define REISSNER_SCENE_H
 #include <stdio.h>
@@ -89,6 +90,16 @@ typedef struct {
     int ref_order;        /* families reached up to this order set the reference mode set */
     int ref_cap;          /* cap on reference modes per family, 0 = default */
     int ref_substeps;     /* internal steps per (internal) sample, 0 = automatic */
+
+    /* [listen] pending position list.  `listen.position` and `listen.quantity` are separate keys
+     * that may come in either order, so the last position list given is kept here until it is
+     * paired with the quantity list (a single value applies to every quantity); the pairing is
+     * resolved into outputs[i].position by the setters when the counts allow, at the end of
+     * reissner_scene_load_* and by reissner_scene_validate, which then reset the count to 0.
+     * 0 = nothing pending (presets, validated scenes): outputs[i].position is authoritative.
+     * Code that fills outputs[] directly leaves these alone. */
+    int n_listen_positions;
+    double listen_positions[REISSNER_MAX_OUTPUTS];
 } reissner_scene;
 
 /* Names of the built-in presets, NULL-terminated. */
