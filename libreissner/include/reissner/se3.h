@@ -50,6 +50,16 @@ void reissner_se3_dexp_neg_inv(const double u[6], double M[36]);
  * θ = 0: needed for Ṫ = dexp_{-u} ü + D[u̇] u̇ and Ξ′ (D3, D4). */
 void reissner_se3_dexp_neg_deriv(const double u[6], const double w[6], double D[36]);
 
+/* The scalar functions of θ behind D2 and its derivative, as this module evaluates them (Taylor
+ * series in θ² below a switch angle, closed form above; relative error measured ≤ 3.1 DBL_EPSILON
+ * for |θ| ≤ 6):
+ *   k[0] = sin θ/θ,  k[1..4] = c1, c2, c3, c4 of D2,
+ *   k[5] = (1/θ) dc1/dθ = 2 c3 − c2,  k[6] = (1/θ) dc4/dθ,  k[7] = (1/θ) d k[5]/dθ,
+ *   k[8] = (1 − (θ/2) cot(θ/2))/θ², so that V(a)⁻¹ = I − ½ â + k[8] â² (singular at θ = 2π).
+ * Also (1/θ) dc2/dθ = −2 c4.  For callers that assemble the blocks themselves, and for the
+ * tests of the series switch points. */
+void reissner_se3_coefficients(double theta, double k[9]);
+
 /* Small dense helpers used throughout (row-major): y = M x (6x6), C = A B (6x6). */
 void reissner_mat6_vec(const double M[36], const double x[6], double y[6]);
 void reissner_mat6_mul(const double A[36], const double B[36], double C[36]);
