@@ -29,6 +29,9 @@ endif
 CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CFLAGS) $(SANFLAGS)
 LDLIBS  := $(PKG_LIBS) -lm
 LDFLAGS += $(SANFLAGS)
+# tools only: cairo (reissner-bench --plot) and the flags the bench prints
+TOOL_CFLAGS = $(shell pkg-config --cflags cairo 2>/dev/null) -DREISSNER_BUILD_FLAGS='"$(CC) $(filter-out -I%,$(CFLAGS))"'
+TOOL_LIBS := $(shell pkg-config --libs cairo 2>/dev/null)
 
 LIB_SRC := $(wildcard libreissner/src/*.c)
 LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
@@ -69,7 +72,7 @@ $(LIB_SO): $(LIB_OBJ)
 
 $(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
 
 # --- tests -------------------------------------------------------------------------------------
 $(BUILD)/tests/suites.inc: $(TEST_SRC)

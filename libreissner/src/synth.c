@@ -276,27 +276,95 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
     return REISSNER_OK;
 }
 
-/* One sample of the order-1 bank: s_{n} = Φ s_{n−1} + γ0 p F[n−1] + γ1 p F[n]   (D8). */
-static void bank_step(reissner_synth *restrict s, double f0, double f1)
+/* The order-1 runtime (D8), per sample and mode:  s_n = Φ s_{n−1} + γ0 p F[n−1] + γ1 p F[n],
+ * and per output  y_o[n] = cx_o·x + cv_o·v + d_o F[n].
+ *
+ * The mode loops take the modes in pairs, written out, so that GCC's vectoriser at -O2 (whose
+ * "very cheap" cost model refuses any loop that would need a scalar epilogue) turns each pair into
+ * one SSE2 vector, with two partial sums for the output; an odd last mode is done on its own.  The
+ * first output is accumulated in the same pass as the state update.  Each state component is
+ * computed with exactly the operations, in the order, of the plain formula, so the states are
+ * bit-identical to a naive loop (up to the sign of zero); only the outputs are summed in another
+ * order (pairs), which changes them by rounding.  bank_step is specialised through constant flags
+ * after inlining: `drive` 0 skips the input terms (F[n−1] = F[n] = 0: the free decay after a
+ * strike), `foh` 0 skips the γ1 terms (zero-order hold: γ1 = 0), `out1` 1 returns output 0. */
+#if defined(__GNUC__)
+#define RS_KERNEL static inline __attribute__((always_inline))
+#else
+#define RS_KERNEL static inline
+#endif
+
+RS_KERNEL double bank_step(const reissner_synth *restrict s, double f0, double f1,
+                           const int drive, const int foh, const int out1)
 {
     const int nd = s->nd;
     const double *restrict p00 = s->p00, *restrict p01 = s->p01, *restrict p10 = s->p10,
                            *restrict p11 = s->p11, *restrict a0x = s->a0x, *restrict a0v = s->a0v,
-                           *restrict a1x = s->a1x, *restrict a1v = s->a1v;
+                           *restrict a1x = s->a1x, *restrict a1v = s->a1v, *restrict cx = s->cx,
+                           *restrict cv = s->cv;
     double *restrict x = s->x, *restrict v = s->v;
-    for (int i = 0; i < nd; i++) {
-        double xi = x[i], vi = v[i];
-        x[i] = p00[i] * xi + p01[i] * vi + a0x[i] * f0 + a1x[i] * f1;
-        v[i] = p10[i] * xi + p11[i] * vi + a0v[i] * f0 + a1v[i] * f1;
+    double acc0 = 0.0, acc1 = 0.0;
+    int i = 0;
+    for (; i + 1 < nd; i += 2) {
+        const double x0 = x[i], v0 = v[i], x1 = x[i + 1], v1 = v[i + 1];
+        double xn0 = p00[i] * x0 + p01[i] * v0, xn1 = p00[i + 1] * x1 + p01[i + 1] * v1;
+        double vn0 = p10[i] * x0 + p11[i] * v0, vn1 = p10[i + 1] * x1 + p11[i + 1] * v1;
+        if (drive) {
+            xn0 += a0x[i] * f0, xn1 += a0x[i + 1] * f0;
+            vn0 += a0v[i] * f0, vn1 += a0v[i + 1] * f0;
+            if (foh) {
+                xn0 += a1x[i] * f1, xn1 += a1x[i + 1] * f1;
+                vn0 += a1v[i] * f1, vn1 += a1v[i + 1] * f1;
+            }
+        }
+        x[i] = xn0, x[i + 1] = xn1;
+        v[i] = vn0, v[i + 1] = vn1;
+        if (out1) {
+            acc0 += cx[i] * xn0 + cv[i] * vn0;
+            acc1 += cx[i + 1] * xn1 + cv[i + 1] * vn1;
+        }
     }
+    if (i < nd) {
+        const double x0 = x[i], v0 = v[i];
+        double xn0 = p00[i] * x0 + p01[i] * v0, vn0 = p10[i] * x0 + p11[i] * v0;
+        if (drive) {
+            xn0 += a0x[i] * f0, vn0 += a0v[i] * f0;
+            if (foh) xn0 += a1x[i] * f1, vn0 += a1v[i] * f1;
+        }
+        x[i] = xn0, v[i] = vn0;
+        if (out1) acc0 += cx[i] * xn0 + cv[i] * vn0;
+    }
+    return acc0 + acc1;
 }
 
+/* cx·x + cv·v, two partial sums (vectorised like bank_step). */
 static double dot2(const double *restrict cx, const double *restrict x, const double *restrict cv,
                    const double *restrict v, int n)
 {
-    double acc = 0;
-    for (int i = 0; i < n; i++) acc += cx[i] * x[i] + cv[i] * v[i];
-    return acc;
+    double acc0 = 0.0, acc1 = 0.0;
+    int i = 0;
+    for (; i + 1 < n; i += 2) {
+        acc0 += cx[i] * x[i] + cv[i] * v[i];
+        acc1 += cx[i + 1] * x[i + 1] + cv[i + 1] * v[i + 1];
+    }
+    if (i < n) acc0 += cx[i] * x[i] + cv[i] * v[i];
+    return acc0 + acc1;
+}
+
+static int all_zero(const double *a, int n)
+{
+    for (int i = 0; i < n; i++)
+        if (a[i] != 0.0) return 0;
+    return 1;
+}
+
+/* One sample: the state update and output 0 (if out1) in one pass. */
+static double bank_step_any(const reissner_synth *s, double f0, double f1, int foh, int out1)
+{
+    if (f0 == 0.0 && f1 == 0.0)
+        return out1 ? bank_step(s, 0, 0, 0, 0, 1) : bank_step(s, 0, 0, 0, 0, 0);
+    if (foh) return out1 ? bank_step(s, f0, f1, 1, 1, 1) : bank_step(s, f0, f1, 1, 1, 0);
+    return out1 ? bank_step(s, f0, f1, 1, 0, 1) : bank_step(s, f0, f1, 1, 0, 0);
 }
 
 reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
@@ -304,15 +372,30 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
 {
     if (!s || (!out && n > 0)) return REISSNER_EINVAL;
     const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
+    const int n_out = s->n_out;
+    /* γ1 = 0 for every mode under a zero-order hold: skip those terms */
+    const int foh = n > 0 && !(all_zero(s->a1x, s->nd) && all_zero(s->a1v, s->nd));
+    /* a copy of the struct (its array pointers) that nothing in the loop can modify, so that they
+     * are loaded once per call rather than once per sample */
+    const reissner_synth bank = *s;
+    double fprev = s->fprev;
+    int bad_input = 0;
     for (size_t t = 0; t < n; t++) {
         double f = in ? in[t] : 0.0;
-        if (!isfinite(f)) f = 0.0, s->status.faults++;
-        bank_step(s, s->fprev, f);
-        s->fprev = f;
-        for (int o = 0; o < s->n_out; o++)
+        if (!isfinite(f)) { /* volterra.h: reset to silence, count, report REISSNER_ENUM */
+            reissner_synth_reset(s);
+            fprev = f = 0.0;
+            s->status.faults++;
+            bad_input = 1;
+        }
+        double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
+        fprev = f;
+        if (n_out > 0) out[0][t] = y0 + s->dfeed[0] * f;
+        for (int o = 1; o < n_out; o++)
             out[o][t] = dot2(s->cx + (size_t)o * nn, s->x, s->cv + (size_t)o * nn, s->v, s->nd) +
                         s->dfeed[o] * f;
     }
+    s->fprev = fprev;
     s->status.samples += n;
     /* Per block: detect non-finite states (recover to silence) and flush states that decayed
      * far below any audible level, so that they never become denormal. */
@@ -328,5 +411,5 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
         s->status.faults++;
         return REISSNER_ENUM;
     }
-    return REISSNER_OK;
+    return bad_input ? REISSNER_ENUM : REISSNER_OK;
 }
