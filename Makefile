@@ -1,6 +1,6 @@
 # libreissner — top-level build.  See README.md.
 #   make            static + shared library and the tools
-#   make check      the Check test suite (prints Check's summary line)
+#   make check      install missing packages, then the Check test suite (prints its summary line)
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
 #   make demo       install missing packages, build, render the default scene
@@ -47,15 +47,17 @@ TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
 TEST_BIN := $(BUILD)/tests/run_tests
 SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
-.PHONY: all lib tools check sanitize valgrind demo bench install clean deps
+.PHONY: all lib tools check run-check sanitize valgrind demo bench install clean deps
 
 all: lib tools
 
 lib: $(LIB_A) $(LIB_SO)
 tools: $(TOOLS)
 
+# Missing Debian packages are installed first (fast when all are present; skipped without dpkg).
 deps:
-	bash scripts/install-deps.sh
+	@if command -v dpkg-query >/dev/null 2>&1; then bash scripts/install-deps.sh; \
+	else echo "deps: no dpkg-query: install the packages of scripts/install-deps.sh by hand"; fi
 
 $(BUILD)/obj/%.o: libreissner/src/%.c $(HEADERS) $(wildcard libreissner/src/*.h)
 	@mkdir -p $(dir $@)
@@ -91,7 +93,11 @@ $(BUILD)/tests/main.o: tests/main.c $(BUILD)/tests/suites.inc tests/testutil.h
 $(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(LIB_A)
 	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(CHECK_LIBS)
 
-check: $(TEST_BIN) $(TOOLS)
+# pkg-config flags are read when make starts, so the suite is built by a fresh make after `deps`.
+check: deps
+	@$(MAKE) --no-print-directory run-check
+
+run-check: $(TEST_BIN) $(TOOLS)
 	REISSNER_BIN=$(BUILD)/bin $(TEST_BIN)
 
 sanitize:
@@ -102,8 +108,7 @@ valgrind: $(TEST_BIN) $(TOOLS)
 	  --errors-for-leak-kinds=definite $(TEST_BIN)
 
 # --- user-facing ------------------------------------------------------------------------------
-demo:
-	bash scripts/install-deps.sh
+demo: deps
 	$(MAKE) all
 	@mkdir -p out
 	$(BUILD)/bin/reissner-render --preset steel-e2 -o out/demo.wav

@@ -244,7 +244,9 @@ static void one_mode_case(reissner_hold hold)
             double cf = p * c * amp / wd * (G2 - G1) / (omega * omega);
             ecf = fmax(ecf, fabs(cf - t));
         }
-        if (n < first) ck_assert_msg(o[0][n] == 0.0, "y[%zu] = %g before the input", n, o[0][n]);
+        /* strictly before the input sample: exactly 0 (from sample m0 on, the quasi-static shear
+         * partner feeds the input through at once, ~1e-17 of the peak here) */
+        if (n < m0) ck_assert_msg(o[0][n] == 0.0, "y[%zu] = %g before the input", n, o[0][n]);
         peak = fmax(peak, fabs(t));
         errmax = fmax(errmax, fabs(o[0][n] - t));
     }
@@ -742,8 +744,9 @@ static void lever_case(double xi, double width, double *err_out, double *bound_o
     double **o = outs_alloc(1, N);
     ck_assert_int_eq(reissner_synth_process(r.s, F, o, N), REISSNER_OK);
     double f2 = o[0][N - 1];
-    /* (a) Against the statics of the synth's own modes, Σ_dyn c_j p_j F/ω_j²: the remaining
-     * ringing is e^{−σ0 (T − Tr)} ≤ 1e-6 of the response to the ramp's onset (itself small). */
+    /* (a) Against the statics of the synth's own modes, Σ_j c_j p_j F/ω_j² over the dynamic and
+     * the quasi-static (residual flexibility) modes: the remaining ringing is e^{−σ0 (T − Tr)}
+     * ≤ 1e-6 of the response to the ramp's onset (itself small). */
     const reissner_modal *mb = r.mb;
     double sdyn = 0, sqs = 0;
     int K = 0;
@@ -754,8 +757,8 @@ static void lever_case(double xi, double width, double *err_out, double *bound_o
         if (md->dynamic) sdyn += cj, K = md->k > K ? md->k : K;
         else sqs += cj;
     }
-    ck_assert_msg(fabs(f2 - sdyn) <= 1e-6 * fabs(F0), "f2 %.15g vs modal statics %.15g", f2,
-                  sdyn);
+    ck_assert_msg(fabs(f2 - (sdyn + sqs)) <= 1e-6 * fabs(F0), "f2 %.15g vs modal statics %.15g",
+                  f2, sdyn + sqs);
     /* (b) Against the lever rule, within the truncation bound of the ideal-string series, ×2
      * for the stiffness corrections of the real modes. */
     double bound;

@@ -48,16 +48,18 @@ void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
     vec6_axpy(de1, 1.0, p->ddu);
     /* Ξ = ξ0 + dexp_{-u} ε1,  Ξ′ = (∂_X dexp_{-u}) ε1 + dexp_{-u} ε1′ */
     reissner_mat6_vec(D, e1, fl->Xi);
+    double dev3 = fl->Xi[3];
     fl->Xi[3] += b->lambda;
     reissner_se3_dexp_neg_deriv(p->u, p->du, Dd);
     reissner_mat6_vec(Dd, e1, fl->dXi);
     reissner_mat6_vec(D, de1, tmp);
     vec6_axpy(fl->dXi, 1.0, tmp);
 
-    /* Λ = Σ (Ξ − ξn), Λ′ = Σ Ξ′ */
+    /* Λ = Σ (Ξ − ξn) = Λ0 + Σ dexp_{-u} ε1 (Λ0 = (0, N0 e1) exactly: the small strain is not
+     * rounded against λ), Λ′ = Σ Ξ′ */
     for (int i = 0; i < 6; i++) {
-        double xin = (i == 3) ? 1.0 : 0.0;
-        fl->Lam[i] = b->Sigma[i] * (fl->Xi[i] - xin);
+        double dev = i == 3 ? dev3 : fl->Xi[i];
+        fl->Lam[i] = b->Sigma[i] * dev + (i == 3 ? b->N0 : 0.0);
         fl->dLam[i] = b->Sigma[i] * fl->dXi[i];
     }
     load_wrench(load, p->u, fl->W);

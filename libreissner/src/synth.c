@@ -220,7 +220,18 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
         const reissner_mode *md = &m->modal.modes[j];
         const reissner_resonator *r = &m->res[j];
         double pj = m->proj[j];
-        if (!md->dynamic) continue; /* quasi-static modes join with the Volterra orders */
+        if (!md->dynamic) {
+            /* quasi-static mode (above the cutoff): η_j = p_j F/ω_j², residual flexibility (§6),
+             * a direct feed-through of the input into value outputs.  Its rates (p_j Ḟ/ω_j²)
+             * are left out: they are below the rounding of the dynamic part at audio rates. */
+            for (int o = 0; o < s->n_out; o++) {
+                const reissner_output *ou = &m->scene.outputs[o];
+                int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+                if (d == 0 && md->omega > 0)
+                    s->dfeed[o] += m->outc[(size_t)o * m->modal.n + j] * pj / (md->omega * md->omega);
+            }
+            continue;
+        }
         s->idx[i] = j;
         s->p00[i] = r->phi[0];
         s->p01[i] = r->phi[1];

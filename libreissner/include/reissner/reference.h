@@ -1,0 +1,71 @@
+/* libreissner — the exact reference solver: the yardstick of every approximation (DESIGN §3, §6).
+ *
+ * The exact weak form (D5), with no Taylor truncation, on the modal basis of the scene's
+ * reference mode set (reissner_modeset_rule with [reference] order: every family reached up to
+ * that order, wavenumbers up to n·K for a family first reached at order n, all modes dynamic):
+ *   η̈_j + 2σ_j η̇_j + ω_j² η_j = p_j F(t) + N_j(η, η̇, η̈, F),
+ *   N_j = −(r_j − η̈_j − ω_j² η_j + p_j F),   r_j = ∫0^L r(φ_j) dX  (D5, exact closed-form dexp),
+ * i.e. Lagrange's equations of the Reissner beam restricted to the modal subspace (with the modal
+ * loss).  r_j is assembled by Gauss–Legendre quadrature of the pointwise weak vectors (P, Q) and
+ * the load by its own rule on the load's support (a point load: one node).
+ *
+ * Time integration: exponential Gauss collocation with s = 3 nodes per internal step (D9): on a
+ * step the forcing p_j F(t) + N_j(t) is the polynomial through its values at the nodes (plus the
+ * held input), and each mode's linear flow is integrated exactly for it (Van Loan), so the axial
+ * and shear modes at hundreds of kHz are no stability constraint; the node values of N solve a
+ * fixed point, iterated to 1e-13.  The input samples are reconstructed by the scene's
+ * [excite] hold, exactly as in the synth.  Outputs are the exact nonlinear quantities: u, the
+ * world displacement V(a) b and its rates, the support wrench R(0) Λ(0) − Λ0. */
+#ifndef REISSNER_REFERENCE_H
+#define REISSNER_REFERENCE_H
+#include "common.h"
+#include "modal.h"
+#include "scene.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+typedef struct reissner_reference reissner_reference;
+
+/* Plan the reference solver of a scene (validated first, copied).  Sample rate: the scene's
+ * synth.sample_rate times the synth's oversampling (1 at order 1), internal step: that period
+ * divided by [reference] substeps (0 = automatic: the highest source frequency, order·cutoff,
+ * resolved to ωh ≤ 1). */
+reissner_status reissner_reference_create(const reissner_scene *scene, reissner_reference **out,
+                                          char *err);
+void reissner_reference_free(reissner_reference *r);
+void reissner_reference_reset(reissner_reference *r);
+
+/* The reference's modal basis (all modes dynamic), sample rate and internal steps per sample. */
+const reissner_modal *reissner_reference_modal(const reissner_reference *r);
+double reissner_reference_sample_rate(const reissner_reference *r);
+int reissner_reference_substeps(const reissner_reference *r);
+int reissner_reference_n_points(const reissner_reference *r);
+
+/* Process n samples (same contract as reissner_synth_process): in[i] the input force, out[o][i]
+ * the exact outputs.  Returns REISSNER_ENUM when the fixed point did not converge or a value went
+ * non-finite (the solver then resets to rest). */
+reissner_status reissner_reference_process(reissner_reference *r, const double *in,
+                                           double *const *out, size_t n);
+
+/* Modal state (η, η̇) in the reference's mode order: read or set (for tests). */
+void reissner_reference_get_state(const reissner_reference *r, double *eta, double *etadot);
+void reissner_reference_set_state(reissner_reference *r, const double *eta, const double *etadot);
+
+/* Exact energy ∫ e dX (D4's energy, minus the constant prestress energy) by the solver's
+ * quadrature, and the spatial angular momentum about the origin ∫ x × ρA ẋ + R J_a ω dX. */
+double reissner_reference_energy(const reissner_reference *r);
+void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3]);
+
+/* Diagnostics: total fixed-point iterations and steps so far, and the largest final residual. */
+typedef struct {
+    unsigned long steps, iterations, failures;
+    double max_residual;
+} reissner_reference_stats;
+void reissner_reference_get_stats(const reissner_reference *r, reissner_reference_stats *st);
+
+#ifdef __cplusplus
+}
+#endif
+#endif

@@ -1,0 +1,771 @@
+/* libreissner — the exact reference solver (DESIGN §3, §6; reference.h).
+ *
+ * Exponential Radau collocation, s = 2 nodes c = (1/3, 1) per internal step h (D9):
+ *   on [t0, t0 + h] the forcing of mode j is the polynomial g_j(τ) = β0_j + β1_j τ through
+ *   p_j F(τ) + N_j(τ_i) at the nodes (F linear for either hold), and the mode's linear flow is
+ *   integrated exactly:  s(τ) = Φ(τ) s0 + Γ0(τ) β0 + Γ1(τ) β1,  Γ0 = ZOH weight, Γ1 = τ·γ1(FOH)
+ *   (resonator.h, D8).  The node values N(τ_i) = N(s(τ_i), η̈(τ_i)) are a fixed point, iterated
+ *   to convergence.  Classical order 3 (2s − 1); stiffly accurate, exact linear flow. */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef REF_TRACE
+#include <stdio.h>
+#endif
+#include <gsl/gsl_integration.h>
+#include "internal.h"
+#include "reissner/operators.h"
+#include "reissner/reference.h"
+#include "reissner/resonator.h"
+#include "reissner/se3.h"
+
+#define NODES 2
+#define REF_CAP_DEFAULT 512
+#define FP_MAXIT 60
+#define AA_M 6
+
+struct reissner_reference {
+    reissner_scene scene;
+    reissner_modal modal;
+    reissner_beam beam;
+    int n;            /* modes */
+    int kmax;         /* largest wavenumber in the set */
+    double fs;        /* sample rate of process() */
+    int substeps;
+    double h;         /* internal step */
+    /* per mode, per target τ ∈ {c1 h, c2 h, h}: Φ (4), Γ0 (2), Γ1 (2) */
+    double *stepc;    /* n × 3 × 8 */
+    double *proj;     /* p_j */
+    double *r0;       /* r_j at rest: the quadrature's residual of the prestress, subtracted */
+    /* quadrature */
+    int np;
+    double *Xp, *wp;
+    double *S, *C;    /* (kmax+1) × np: sin(q_k X_p), cos(q_k X_p) */
+    int comp_used[6];
+    /* load nodes */
+    int nl;
+    double *Xl, *wl;
+    double *Sl, *Cl;  /* (kmax+1) × nl */
+    reissner_load unit_load;
+    /* state */
+    double *eta, *etad;
+    double *bN0, *bN1; /* previous step's N polynomial (for the initial guess) */
+    double fprev;
+    /* work */
+    double *N, *Nnew, *nodeeta, *nodeetad, *nodeacc, *beta0, *beta1;
+    double *amp;      /* 3 fields × 6 comps × (kmax+1) */
+    double *fld;      /* 5 fields × 6 comps × np */
+    double *PQ;       /* 2 × 6 × np */
+    double *Rk;       /* 6 × (kmax+1) */
+    /* Anderson acceleration of the fixed point (memory AA_M), in weighted coordinates */
+    double *wscale;   /* w_j = 1/(ω_j² + ω_ref²): N in displacement-like units */
+    double *aaF, *aaG; /* AA_M × (NODES n): differences of residuals f = g(x) − x and of g(x) */
+    double *aaf, *aag; /* previous f and g */
+    reissner_reference_stats stats;
+};
+
+/* Radau IIA nodes: the last node is the step end (stiffly accurate), so the stiff shear and
+ * axial modes end each step on the collocation forcing rather than on an extrapolation of it.
+ * (Gauss nodes, tried first, kick undamped MHz shear modes at every step and go unstable.) */
+static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
+                     double F, double *rj);
+
+static const double gl_c[NODES] = {1.0 / 3.0, 1.0};
+
+void reissner_reference_free(reissner_reference *r)
+{
+    if (!r) return;
+    reissner_modal_free(&r->modal);
+    double *arrs[] = {r->stepc, r->proj, r->r0, r->Xp, r->wp, r->S, r->C, r->Xl, r->wl, r->Sl, r->Cl,
+                      r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
+                      r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
+                      r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
+    for (size_t i = 0; i < sizeof arrs / sizeof arrs[0]; i++) free(arrs[i]);
+    free(r);
+}
+
+static double *alloc0(size_t n, int *fail)
+{
+    double *p = calloc(n ? n : 1, sizeof(double));
+    if (!p) *fail = 1;
+    return p;
+}
+
+reissner_status reissner_reference_create(const reissner_scene *scene, reissner_reference **out,
+                                          char *err)
+{
+    reissner_status st;
+    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "reference: NULL argument");
+    *out = NULL;
+    reissner_reference *r = calloc(1, sizeof *r);
+    if (!r) return rs_error(err, REISSNER_ENOMEM, "reference: out of memory");
+    r->scene = *scene;
+    if ((st = reissner_scene_validate(&r->scene, err))) goto fail;
+    const reissner_scene *s = &r->scene;
+    if ((st = reissner_beam_init(&r->beam, &s->beam, err))) goto fail;
+    int over = s->oversample > 0 ? s->oversample : s->order;
+    r->fs = s->sample_rate * over;
+    double cutoff = s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * s->sample_rate);
+    unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
+    reissner_modeset set;
+    int cap = s->ref_cap > 0 ? s->ref_cap : REF_CAP_DEFAULT;
+    if ((st = reissner_modeset_rule(&r->beam, fam, s->ref_order, cutoff, s->modes, cap,
+                                    s->all_families, &set, err)))
+        goto fail;
+    if ((st = reissner_modal_build(&r->modal, &r->beam, &set, err))) goto fail;
+    const int n = r->n = r->modal.n;
+    int kmax = 0;
+    for (int j = 0; j < n; j++) {
+        r->modal.modes[j].dynamic = 1; /* the reference integrates every mode */
+        if (r->modal.modes[j].k > kmax) kmax = r->modal.modes[j].k;
+        for (int c = 0; c < 6; c++)
+            if (r->modal.modes[j].coef[c] != 0) r->comp_used[c] = 1;
+    }
+    r->kmax = kmax;
+    /* substeps: every mode must be either resolved (ω_j h ≤ 1) or damped within a step
+     * (σ_j h ≥ 1).  A weakly damped mode with ω_j h near π resonates with the node sampling of
+     * the nonlinear forcing and grows (measured: an undamped axial mode at ω h = 3.05); the
+     * highest source frequency (order × cutoff) is resolved likewise. */
+    if (s->ref_substeps > 0) r->substeps = s->ref_substeps;
+    else {
+        double om = 2.0 * RS_PI * s->ref_order * cutoff;
+        int msub = 0;
+        for (int mm = (int)ceil(om / r->fs); mm <= 4096 && !msub; mm++) {
+            double hh = 1.0 / (r->fs * (mm > 0 ? mm : 1));
+            int good = 1;
+            for (int j = 0; j < n && good; j++) {
+                const reissner_mode *md = &r->modal.modes[j];
+                if (!(md->omega * hh <= 1.0 || md->sigma * hh >= 1.0)) good = 0;
+            }
+            if (good) msub = mm > 0 ? mm : 1;
+        }
+        r->substeps = msub ? msub : 4096;
+    }
+    r->h = 1.0 / (r->fs * r->substeps);
+
+    /* quadrature: P = (order + 2) kmax, about πP/4 + 9 P^{1/3} Gauss–Legendre points (§6) */
+    double P = (s->ref_order + 2.0) * (kmax > 0 ? kmax : 1);
+    r->np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
+    if (r->np < 16) r->np = 16;
+    int fail = 0;
+    const size_t K1 = (size_t)kmax + 1, np = (size_t)r->np;
+    r->Xp = alloc0(np, &fail);
+    r->wp = alloc0(np, &fail);
+    r->S = alloc0(K1 * np, &fail);
+    r->C = alloc0(K1 * np, &fail);
+    r->stepc = alloc0((size_t)n * 3 * 8, &fail);
+    r->proj = alloc0((size_t)n, &fail);
+    r->r0 = alloc0((size_t)n, &fail);
+    r->eta = alloc0((size_t)n, &fail);
+    r->etad = alloc0((size_t)n, &fail);
+    r->bN0 = alloc0((size_t)n, &fail);
+    r->bN1 = alloc0((size_t)n, &fail);
+    r->N = alloc0((size_t)n * NODES, &fail);
+    r->Nnew = alloc0((size_t)n * NODES, &fail);
+    r->nodeeta = alloc0((size_t)n * NODES, &fail);
+    r->nodeetad = alloc0((size_t)n * NODES, &fail);
+    r->nodeacc = alloc0((size_t)n * NODES, &fail);
+    r->beta0 = alloc0((size_t)n, &fail);
+    r->beta1 = alloc0((size_t)n, &fail);
+    r->amp = alloc0(3 * 6 * K1, &fail);
+    r->fld = alloc0(5 * 6 * np, &fail);
+    r->PQ = alloc0(2 * 6 * np, &fail);
+    r->Rk = alloc0(6 * K1, &fail);
+    r->wscale = alloc0((size_t)n, &fail);
+    r->aaF = alloc0((size_t)AA_M * NODES * n, &fail);
+    r->aaG = alloc0((size_t)AA_M * NODES * n, &fail);
+    r->aaf = alloc0((size_t)NODES * n, &fail);
+    r->aag = alloc0((size_t)NODES * n, &fail);
+    if (fail) {
+        st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (%d modes, %d points)", n,
+                      r->np);
+        goto fail;
+    }
+    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc(np);
+    if (!gl) {
+        st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (quadrature)");
+        goto fail;
+    }
+    for (size_t p = 0; p < np; p++)
+        gsl_integration_glfixed_point(0.0, r->beam.L, p, &r->Xp[p], &r->wp[p], gl);
+    gsl_integration_glfixed_table_free(gl);
+    for (size_t k = 0; k < K1; k++)
+        for (size_t p = 0; p < np; p++) {
+            double q = (double)k * RS_PI / r->beam.L;
+            r->S[k * np + p] = sin(q * r->Xp[p]);
+            r->C[k * np + p] = cos(q * r->Xp[p]);
+        }
+    /* load nodes: a point, or Gauss–Legendre on the raised-cosine window's support */
+    double L = r->beam.L, Xe = s->excite_position * L;
+    if (s->excite_width <= 0) r->nl = 1;
+    else r->nl = 32 + (int)(2.0 * kmax * s->excite_width);
+    r->Xl = alloc0((size_t)r->nl, &fail);
+    r->wl = alloc0((size_t)r->nl, &fail);
+    r->Sl = alloc0(K1 * r->nl, &fail);
+    r->Cl = alloc0(K1 * r->nl, &fail);
+    if (fail) {
+        st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)");
+        goto fail;
+    }
+    if (r->nl == 1) {
+        r->Xl[0] = Xe;
+        r->wl[0] = 1.0;
+    } else {
+        double W = s->excite_width * L;
+        gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc((size_t)r->nl);
+        if (!t) {
+            st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)");
+            goto fail;
+        }
+        for (int i = 0; i < r->nl; i++) {
+            double xi, wi;
+            gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
+            r->Xl[i] = Xe + xi;
+            r->wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
+        }
+        gsl_integration_glfixed_table_free(t);
+    }
+    for (size_t k = 0; k < K1; k++)
+        for (int i = 0; i < r->nl; i++) {
+            double q = (double)k * RS_PI / L;
+            r->Sl[k * r->nl + i] = sin(q * r->Xl[i]);
+            r->Cl[k * r->nl + i] = cos(q * r->Xl[i]);
+        }
+    memset(&r->unit_load, 0, sizeof r->unit_load);
+    r->unit_load.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
+    for (int i = 0; i < 3; i++) {
+        if (s->load_type == REISSNER_LOAD_FORCE) r->unit_load.f[i] = s->excite_direction[i];
+        else r->unit_load.tau[i] = s->excite_direction[i];
+    }
+    /* per-mode step coefficients and projections */
+    for (int j = 0; j < n; j++) {
+        const reissner_mode *m = &r->modal.modes[j];
+        double wref = 2.0 * RS_PI * 100.0;
+        r->wscale[j] = 1.0 / (m->omega * m->omega + wref * wref);
+        r->proj[j] = reissner_mode_project_load(&r->modal, j, s->load_type, s->excite_direction,
+                                                s->excite_position, s->excite_width);
+        for (int t = 0; t < 3; t++) {
+            double tau = (t < NODES ? gl_c[t] : 1.0) * r->h;
+            reissner_resonator z, f;
+            if ((st = reissner_resonator_design(m->omega, m->sigma, tau, REISSNER_HOLD_ZOH, &z,
+                                                err)) ||
+                (st = reissner_resonator_design(m->omega, m->sigma, tau, REISSNER_HOLD_FOH, &f,
+                                                err)))
+                goto fail;
+            double *c = &r->stepc[((size_t)j * 3 + t) * 8];
+            memcpy(c, z.phi, 4 * sizeof(double));
+            c[4] = z.g0[0];
+            c[5] = z.g0[1];
+            c[6] = tau * f.g1[0];
+            c[7] = tau * f.g1[1];
+        }
+    }
+    /* the rest residual (zero but for rounding of the prestress terms) */
+    residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
+    *out = r;
+    return REISSNER_OK;
+fail:
+    reissner_reference_free(r);
+    return st;
+}
+
+void reissner_reference_reset(reissner_reference *r)
+{
+    if (!r) return;
+    size_t n = (size_t)r->n;
+    memset(r->eta, 0, n * sizeof(double));
+    memset(r->etad, 0, n * sizeof(double));
+    memset(r->bN0, 0, n * sizeof(double));
+    memset(r->bN1, 0, n * sizeof(double));
+    r->fprev = 0;
+}
+
+const reissner_modal *reissner_reference_modal(const reissner_reference *r) { return &r->modal; }
+double reissner_reference_sample_rate(const reissner_reference *r) { return r->fs; }
+int reissner_reference_substeps(const reissner_reference *r) { return r->substeps; }
+int reissner_reference_n_points(const reissner_reference *r) { return r->np; }
+
+void reissner_reference_get_state(const reissner_reference *r, double *eta, double *etadot)
+{
+    if (eta) memcpy(eta, r->eta, (size_t)r->n * sizeof(double));
+    if (etadot) memcpy(etadot, r->etad, (size_t)r->n * sizeof(double));
+}
+
+void reissner_reference_set_state(reissner_reference *r, const double *eta, const double *etadot)
+{
+    if (eta) memcpy(r->eta, eta, (size_t)r->n * sizeof(double));
+    if (etadot) memcpy(r->etad, etadot, (size_t)r->n * sizeof(double));
+    memset(r->bN0, 0, (size_t)r->n * sizeof(double));
+    memset(r->bN1, 0, (size_t)r->n * sizeof(double));
+}
+
+void reissner_reference_get_stats(const reissner_reference *r, reissner_reference_stats *st)
+{
+    if (r && st) *st = r->stats;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * fields from modal amplitudes */
+
+/* Per-component, per-wavenumber amplitudes of the three modal vectors (value, rate, accel). */
+static void modal_to_amp(reissner_reference *r, const double *x, const double *xd,
+                         const double *xa)
+{
+    const size_t K1 = (size_t)r->kmax + 1;
+    memset(r->amp, 0, 3 * 6 * K1 * sizeof(double));
+    for (int j = 0; j < r->n; j++) {
+        const reissner_mode *m = &r->modal.modes[j];
+        for (int c = 0; c < 6; c++) {
+            double a = m->coef[c];
+            if (a == 0) continue;
+            r->amp[(0 * 6 + c) * K1 + m->k] += a * x[j];
+            if (xd) r->amp[(1 * 6 + c) * K1 + m->k] += a * xd[j];
+            if (xa) r->amp[(2 * 6 + c) * K1 + m->k] += a * xa[j];
+        }
+    }
+}
+
+/* Point fields at nodes X given tables S, C ((kmax+1) × npts): fld[f][c][p] for
+ * f = 0 u, 1 u′, 2 u″, 3 u̇, 4 ü. */
+static void amp_to_fields(const reissner_reference *r, const double *S, const double *C,
+                          int npts, double *fld, int with_rates)
+{
+    const size_t K1 = (size_t)r->kmax + 1, np = (size_t)npts;
+    const double L = r->beam.L;
+    memset(fld, 0, 5 * 6 * np * sizeof(double));
+    for (int c = 0; c < 6; c++) {
+        if (!r->comp_used[c]) continue;
+        int isc = reissner_component_is_cos(r->beam.twist, c);
+        const double *A0 = &r->amp[(0 * 6 + c) * K1], *A1 = &r->amp[(1 * 6 + c) * K1],
+                     *A2 = &r->amp[(2 * 6 + c) * K1];
+        double *u = &fld[(0 * 6 + c) * np], *du = &fld[(1 * 6 + c) * np],
+               *ddu = &fld[(2 * 6 + c) * np], *ut = &fld[(3 * 6 + c) * np],
+               *utt = &fld[(4 * 6 + c) * np];
+        for (size_t k = 0; k < K1; k++) {
+            double a0 = A0[k], a1 = with_rates ? A1[k] : 0, a2 = with_rates ? A2[k] : 0;
+            if (a0 == 0 && a1 == 0 && a2 == 0) continue;
+            double q = (double)k * RS_PI / L;
+            const double *T = isc ? &C[k * np] : &S[k * np]; /* the basis */
+            const double *D = isc ? &S[k * np] : &C[k * np]; /* its derivative's trig */
+            double dq = isc ? -q * a0 : q * a0, ddq = -q * q * a0;
+            for (size_t p = 0; p < np; p++) {
+                u[p] += a0 * T[p];
+                du[p] += dq * D[p];
+                ddu[p] += ddq * T[p];
+                ut[p] += a1 * T[p];
+                utt[p] += a2 * T[p];
+            }
+        }
+    }
+}
+
+static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
+{
+    for (int c = 0; c < 6; c++) {
+        pt->u[c] = fld[(0 * 6 + c) * np + p];
+        pt->du[c] = fld[(1 * 6 + c) * np + p];
+        pt->ddu[c] = fld[(2 * 6 + c) * np + p];
+        pt->ut[c] = fld[(3 * 6 + c) * np + p];
+        pt->utt[c] = fld[(4 * 6 + c) * np + p];
+    }
+}
+
+/* The exact projected weak residual r_j (D5) for modal state (x, xd, xa) and input force F. */
+static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
+                     double F, double *rj)
+{
+    const size_t K1 = (size_t)r->kmax + 1, np = (size_t)r->np;
+    const double L = r->beam.L;
+    modal_to_amp(r, x, xd, xa);
+    amp_to_fields(r, r->S, r->C, r->np, r->fld, 1);
+    for (size_t p = 0; p < np; p++) {
+        reissner_point pt;
+        double P[6], Q[6];
+        point_at(r->fld, np, p, &pt);
+        reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
+        for (int c = 0; c < 6; c++) {
+            r->PQ[c * np + p] = r->wp[p] * P[c];
+            r->PQ[(6 + c) * np + p] = r->wp[p] * Q[c];
+        }
+    }
+    memset(r->Rk, 0, 6 * K1 * sizeof(double));
+    for (int c = 0; c < 6; c++) {
+        if (!r->comp_used[c]) continue;
+        int isc = reissner_component_is_cos(r->beam.twist, c);
+        const double *Pc = &r->PQ[c * np], *Qc = &r->PQ[(6 + c) * np];
+        for (size_t k = 0; k < K1; k++) {
+            double q = (double)k * RS_PI / L;
+            const double *T = isc ? &r->C[k * np] : &r->S[k * np];
+            const double *D = isc ? &r->S[k * np] : &r->C[k * np];
+            double sp = 0, sq = 0;
+            for (size_t p = 0; p < np; p++) {
+                sp += T[p] * Pc[p];
+                sq += D[p] * Qc[p];
+            }
+            r->Rk[c * K1 + k] = sp + (isc ? -q : q) * sq;
+        }
+    }
+    /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
+    if (F != 0) {
+        double fl[5 * 6 * 64], *fldl = fl;
+        double *heap = NULL;
+        if (r->nl > 64) fldl = heap = malloc(5 * 6 * (size_t)r->nl * sizeof(double));
+        if (fldl) {
+            amp_to_fields(r, r->Sl, r->Cl, r->nl, fldl, 0);
+            for (int i = 0; i < r->nl; i++) {
+                double u[6], D[36], W[6], V[6];
+                for (int c = 0; c < 6; c++) u[c] = fldl[(0 * 6 + c) * (size_t)r->nl + i];
+                reissner_point pt;
+                memset(&pt, 0, sizeof pt);
+                memcpy(pt.u, u, sizeof u);
+                reissner_fields f;
+                reissner_exact_fields(&r->beam, &pt, &r->unit_load, &f);
+                memcpy(W, f.W, sizeof W);
+                reissner_se3_dexp_neg(u, D);
+                for (int c = 0; c < 6; c++) {
+                    double a = 0;
+                    for (int k = 0; k < 6; k++) a += D[6 * k + c] * W[k];
+                    V[c] = a * F * r->wl[i];
+                }
+                for (int c = 0; c < 6; c++) {
+                    if (!r->comp_used[c]) continue;
+                    int isc = reissner_component_is_cos(r->beam.twist, c);
+                    for (size_t k = 0; k < K1; k++)
+                        r->Rk[c * K1 + k] -= (isc ? r->Cl : r->Sl)[k * r->nl + i] * V[c];
+                }
+            }
+        }
+        free(heap);
+    }
+    for (int j = 0; j < r->n; j++) {
+        const reissner_mode *m = &r->modal.modes[j];
+        double a = 0;
+        for (int c = 0; c < 6; c++)
+            if (m->coef[c] != 0) a += m->coef[c] * r->Rk[c * K1 + m->k];
+        rj[j] = a;
+    }
+}
+
+/* N_j = −(r_j − η̈_j − ω_j² η_j + p_j F): the nonlinear remainder; *lin gets a scale of the
+ * linear terms (for the convergence test). */
+static void nonlinear(reissner_reference *r, const double *x, const double *xd, const double *xa,
+                      double F, double *Nout, double *lin)
+{
+    residual(r, x, xd, xa, F, Nout);
+    for (int j = 0; j < r->n; j++) Nout[j] -= r->r0[j];
+    double ls = 0;
+    for (int j = 0; j < r->n; j++) {
+        const reissner_mode *m = &r->modal.modes[j];
+        double l = xa[j] + m->omega * m->omega * x[j] - r->proj[j] * F;
+        Nout[j] = -(Nout[j] - l);
+        double s = r->wscale[j] *
+                   (fabs(xa[j]) + fabs(m->omega * m->omega * x[j]) + fabs(r->proj[j] * F));
+        if (s > ls) ls = s;
+    }
+    *lin = ls;
+}
+
+/* State of mode j at target t (0, 1: nodes; 2: step end) given β0, β1. */
+static inline void mode_state(const reissner_reference *r, int j, int t, double b0, double b1,
+                              double *x, double *v)
+{
+    const double *c = &r->stepc[((size_t)j * 3 + t) * 8];
+    double x0 = r->eta[j], v0 = r->etad[j];
+    *x = c[0] * x0 + c[1] * v0 + c[4] * b0 + c[6] * b1;
+    *v = c[2] * x0 + c[3] * v0 + c[5] * b0 + c[7] * b1;
+}
+
+/* Anderson acceleration (type II, memory AA_M) of the node fixed point N = g(N): with
+ * f_k = g(x_k) − x_k in the weighted norm, γ = argmin ‖f_k − ΔF γ‖ (normal equations, m ≤ 6,
+ * lightly regularised), x_{k+1} = g(x_k) − ΔG γ.  The plain iteration is not a contraction when
+ * the stiff shear modes couple to bending through the nonlinear mass (normalised coupling
+ * ~ |b|/R), while AA converges in a few iterations (measured). */
+static void anderson_update(reissner_reference *r, int it)
+{
+    const int nn = NODES * r->n;
+    double *f = r->Nnew; /* becomes f_k below, g_k kept in aag after */
+    int m = it < AA_M ? it : AA_M;
+    int slot = it % AA_M;
+    /* f_k = w (g − x) ; store differences */
+    for (int k = 0; k < nn; k++) {
+        double w = r->wscale[k % r->n];
+        double fk = w * (f[k] - r->N[k]), gk = f[k];
+        if (it > 0) {
+            r->aaF[(size_t)slot * nn + k] = fk - r->aaf[k];
+            r->aaG[(size_t)slot * nn + k] = gk - r->aag[k];
+        }
+        r->aaf[k] = fk;
+        r->aag[k] = gk;
+    }
+    if (it == 0) {
+        memcpy(r->N, f, (size_t)nn * sizeof(double));
+        return;
+    }
+    /* slots holding valid differences: the last m written (it-m+1 .. it) mod AA_M */
+    double A[AA_M * AA_M], bvec[AA_M], gam[AA_M];
+    int idx[AA_M];
+    for (int a = 0; a < m; a++) idx[a] = (it - a) % AA_M;
+    for (int a = 0; a < m; a++) {
+        const double *Fa = &r->aaF[(size_t)idx[a] * nn];
+        double sb = 0;
+        for (int k = 0; k < nn; k++) sb += Fa[k] * r->aaf[k];
+        bvec[a] = sb;
+        for (int c = 0; c <= a; c++) {
+            const double *Fc = &r->aaF[(size_t)idx[c] * nn];
+            double sa = 0;
+            for (int k = 0; k < nn; k++) sa += Fa[k] * Fc[k];
+            A[a * AA_M + c] = A[c * AA_M + a] = sa;
+        }
+    }
+    double tr = 0;
+    for (int a = 0; a < m; a++) tr += A[a * AA_M + a];
+    for (int a = 0; a < m; a++) A[a * AA_M + a] += 1e-12 * tr + 1e-300;
+    /* Cholesky solve */
+    double Lc[AA_M * AA_M];
+    int okc = 1;
+    for (int a = 0; a < m && okc; a++) {
+        for (int c = 0; c <= a; c++) {
+            double sum = A[a * AA_M + c];
+            for (int k = 0; k < c; k++) sum -= Lc[a * AA_M + k] * Lc[c * AA_M + k];
+            if (a == c) {
+                if (!(sum > 0)) { okc = 0; break; }
+                Lc[a * AA_M + a] = sqrt(sum);
+            } else Lc[a * AA_M + c] = sum / Lc[c * AA_M + c];
+        }
+    }
+    if (!okc) {
+        memcpy(r->N, f, (size_t)nn * sizeof(double));
+        return;
+    }
+    for (int a = 0; a < m; a++) {
+        double sum = bvec[a];
+        for (int k = 0; k < a; k++) sum -= Lc[a * AA_M + k] * gam[k];
+        gam[a] = sum / Lc[a * AA_M + a];
+    }
+    for (int a = m - 1; a >= 0; a--) {
+        double sum = gam[a];
+        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_M + a] * gam[k];
+        gam[a] = sum / Lc[a * AA_M + a];
+    }
+    for (int k = 0; k < nn; k++) {
+        double x = f[k];
+        for (int a = 0; a < m; a++) x -= r->aaG[(size_t)idx[a] * nn + k] * gam[a];
+        r->N[k] = x;
+    }
+}
+
+/* One internal step; input force linear over the step: F(τ) = Fa + Fs τ. */
+static int ref_step(reissner_reference *r, double Fa, double Fs)
+{
+    const int n = r->n;
+    const double h = r->h;
+    /* initial guess: the previous step's N polynomial, extrapolated */
+    for (int j = 0; j < n; j++)
+        for (int i = 0; i < NODES; i++) r->N[i * n + j] = r->bN0[j] + r->bN1[j] * (h + gl_c[i] * h);
+    int it, ok = 0;
+    double resid = 0, dprev = INFINITY;
+    for (it = 0; it < FP_MAXIT; it++) {
+        double dmax = 0, nmax = 0, lmax = 0;
+        for (int j = 0; j < n; j++) {
+            const reissner_mode *m = &r->modal.modes[j];
+            double b1N = (r->N[n + j] - r->N[j]) / ((gl_c[1] - gl_c[0]) * h);
+            double b0N = r->N[j] - b1N * gl_c[0] * h;
+            r->beta0[j] = r->proj[j] * Fa + b0N;
+            r->beta1[j] = r->proj[j] * Fs + b1N;
+            for (int i = 0; i < NODES; i++) {
+                double xx, vv;
+                mode_state(r, j, i, r->beta0[j], r->beta1[j], &xx, &vv);
+                double g = r->beta0[j] + r->beta1[j] * gl_c[i] * h;
+                r->nodeeta[i * n + j] = xx;
+                r->nodeetad[i * n + j] = vv;
+                r->nodeacc[i * n + j] = g - 2.0 * m->sigma * vv - m->omega * m->omega * xx;
+            }
+        }
+        for (int i = 0; i < NODES; i++) {
+            double lin;
+            nonlinear(r, &r->nodeeta[i * n], &r->nodeetad[i * n], &r->nodeacc[i * n],
+                      Fa + Fs * gl_c[i] * h, &r->Nnew[i * n], &lin);
+            if (lin > lmax) lmax = lin;
+        }
+        for (int k = 0; k < NODES * n; k++) {
+            double w = r->wscale[k % n];
+            double d = w * fabs(r->Nnew[k] - r->N[k]);
+            if (d > dmax) dmax = d;
+            if (w * fabs(r->Nnew[k]) > nmax) nmax = w * fabs(r->Nnew[k]);
+        }
+        resid = dmax;
+#ifdef REF_TRACE
+        fprintf(stderr, "step %lu it %d dmax/nmax %.3e dmax/lmax %.3e\n", r->stats.steps, it,
+                dmax / nmax, dmax / lmax);
+#endif
+        if (!isfinite(dmax)) break;
+        /* converged: changes below 1e-12 of N or of the linear terms (an error of N that size
+         * moves the outputs by ~1e-12 relative); or stagnating (no halving) at the rounding
+         * floor of N, which the cancellation of the large shear-stiffness terms sets at
+         * 1e-16..1e-12 of the linear terms (measured; relatively larger at small amplitude) */
+        if (dmax <= 1e-12 * (nmax + lmax) ||
+            (it >= 2 && dmax > 0.5 * dprev && dmax <= 1e-6 * nmax + 1e-10 * lmax)) {
+            memcpy(r->N, r->Nnew, (size_t)(NODES * n) * sizeof(double));
+            ok = 1;
+            break;
+        }
+        dprev = dmax;
+        anderson_update(r, it);
+    }
+    r->stats.steps++;
+    r->stats.iterations += (unsigned long)(it + 1);
+    if (resid > r->stats.max_residual) r->stats.max_residual = resid;
+    /* advance with the converged (or last) polynomial */
+    for (int j = 0; j < n; j++) {
+        double b1N = (r->N[n + j] - r->N[j]) / ((gl_c[1] - gl_c[0]) * h);
+        double b0N = r->N[j] - b1N * gl_c[0] * h;
+        double b0 = r->proj[j] * Fa + b0N, b1 = r->proj[j] * Fs + b1N, xx, vv;
+        mode_state(r, j, 2, b0, b1, &xx, &vv);
+        r->eta[j] = xx;
+        r->etad[j] = vv;
+        /* N polynomial re-based at the new step start, for the next guess */
+        r->bN0[j] = b0N + b1N * h;
+        r->bN1[j] = b1N;
+        r->beta0[j] = b0 + b1 * h; /* forcing at the step end, for the outputs */
+    }
+    if (!ok) r->stats.failures++;
+
+    return ok;
+}
+
+/* Fields (u, u′, u″, u̇, ü) at one point X from the modal state. */
+static void state_point(const reissner_reference *r, double X, const double *acc,
+                        reissner_point *pt)
+{
+    memset(pt, 0, sizeof *pt);
+    for (int j = 0; j < r->n; j++) {
+        double phi[6], dphi[6], ddphi[6];
+        reissner_mode_eval(&r->modal, j, X, phi, dphi, ddphi);
+        for (int c = 0; c < 6; c++) {
+            pt->u[c] += r->eta[j] * phi[c];
+            pt->du[c] += r->eta[j] * dphi[c];
+            pt->ddu[c] += r->eta[j] * ddphi[c];
+            pt->ut[c] += r->etad[j] * phi[c];
+            if (acc) pt->utt[c] += acc[j] * phi[c];
+        }
+    }
+}
+
+static double output_value(const reissner_reference *r, const reissner_output *o, const double *acc)
+{
+    const reissner_beam *b = &r->beam;
+    reissner_point pt;
+    double X = o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * b->L;
+    state_point(r, X, acc, &pt);
+    switch (o->kind) {
+    case REISSNER_OUT_U:
+        return o->deriv == 0 ? pt.u[o->index] : o->deriv == 1 ? pt.ut[o->index] : pt.utt[o->index];
+    case REISSNER_OUT_X: {
+        double x[3], R[9];
+        reissner_exact_centroid(b, X, pt.u, x, R);
+        if (o->deriv == 0) return o->index == 0 ? x[0] - b->lambda * X : x[o->index];
+        reissner_fields f;
+        reissner_exact_fields(b, &pt, NULL, &f);
+        double v[3];
+        if (o->deriv == 1) memcpy(v, f.T + 3, sizeof v);
+        else { /* d/dt (R T_v) = R (T_a × T_v + Ṫ_v) */
+            const double *w = f.T, *tv = f.T + 3;
+            v[0] = w[1] * tv[2] - w[2] * tv[1] + f.Tdot[3];
+            v[1] = w[2] * tv[0] - w[0] * tv[2] + f.Tdot[4];
+            v[2] = w[0] * tv[1] - w[1] * tv[0] + f.Tdot[5];
+        }
+        return R[3 * o->index] * v[0] + R[3 * o->index + 1] * v[1] + R[3 * o->index + 2] * v[2];
+    }
+    case REISSNER_OUT_SUPPORT: {
+        reissner_fields f;
+        double R[9];
+        reissner_exact_fields(b, &pt, NULL, &f);
+        reissner_so3_exp(pt.u, R);
+        int off = o->index < 3 ? 3 : 0, i = o->index % 3;
+        double val = R[3 * i] * f.Lam[off] + R[3 * i + 1] * f.Lam[off + 1] +
+                     R[3 * i + 2] * f.Lam[off + 2];
+        if (o->index == 0) val -= b->N0;
+        return val;
+    }
+    }
+    return 0;
+}
+
+reissner_status reissner_reference_process(reissner_reference *r, const double *in,
+                                           double *const *out, size_t n)
+{
+    if (!r || (!out && n > 0)) return REISSNER_EINVAL;
+    reissner_status st = REISSNER_OK;
+    const int m = r->substeps;
+    const double hs = 1.0 / r->fs;
+    double *acc = r->nodeacc; /* reuse: accelerations at the sample instant */
+    for (size_t t = 0; t < n; t++) {
+        double f = in ? in[t] : 0.0;
+        if (!isfinite(f)) f = 0;
+        /* input over [t_{n−1}, t_n]: ZOH holds F[n−1]; FOH is linear F[n−1] → F[n] */
+        double f0 = r->fprev, slope = 0;
+        if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
+        for (int k = 0; k < m; k++)
+            if (!ref_step(r, f0 + slope * k * r->h, slope)) st = REISSNER_ENUM;
+        r->fprev = f;
+        /* outputs at t_n: η̈ from the collocation forcing at the step end, with the input's right
+         * limit F[n] (for ZOH the force jumps to F[n] at t_n) */
+        for (int j = 0; j < r->n; j++) {
+            const reissner_mode *md = &r->modal.modes[j];
+            double g = r->beta0[j] + r->proj[j] * (f - (f0 + slope * hs));
+            acc[j] = g - 2.0 * md->sigma * r->etad[j] - md->omega * md->omega * r->eta[j];
+        }
+        for (int o = 0; o < r->scene.n_outputs; o++)
+            out[o][t] = output_value(r, &r->scene.outputs[o], acc);
+        double chk = 0;
+        for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
+        if (!isfinite(chk)) {
+            reissner_reference_reset(r);
+            for (int o = 0; o < r->scene.n_outputs; o++) out[o][t] = 0;
+            st = REISSNER_ENUM;
+        }
+    }
+    return st;
+}
+
+double reissner_reference_energy(const reissner_reference *r)
+{
+    reissner_reference *rw = (reissner_reference *)r; /* work buffers only */
+    const size_t np = (size_t)r->np;
+    modal_to_amp(rw, r->eta, r->etad, NULL);
+    amp_to_fields(rw, r->S, r->C, r->np, rw->fld, 1);
+    double e = 0;
+    for (size_t p = 0; p < np; p++) {
+        reissner_point pt;
+        point_at(r->fld, np, p, &pt);
+        e += r->wp[p] * reissner_exact_energy_density(&r->beam, &pt);
+    }
+    return e - 0.5 * r->beam.Sigma[3] * pow(r->beam.lambda - 1.0, 2) * r->beam.L;
+}
+
+void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3])
+{
+    reissner_reference *rw = (reissner_reference *)r;
+    const size_t np = (size_t)r->np;
+    const reissner_beam *b = &r->beam;
+    modal_to_amp(rw, r->eta, r->etad, NULL);
+    amp_to_fields(rw, r->S, r->C, r->np, rw->fld, 1);
+    Lw[0] = Lw[1] = Lw[2] = 0;
+    for (size_t p = 0; p < np; p++) {
+        reissner_point pt;
+        point_at(r->fld, np, p, &pt);
+        memset(pt.utt, 0, sizeof pt.utt);
+        reissner_fields f;
+        reissner_exact_fields(b, &pt, NULL, &f);
+        double x[3], R[9], v[3], s[3];
+        reissner_exact_centroid(b, r->Xp[p], pt.u, x, R);
+        for (int i = 0; i < 3; i++) {
+            v[i] = b->J[3] * (R[3 * i] * f.T[3] + R[3 * i + 1] * f.T[4] + R[3 * i + 2] * f.T[5]);
+            s[i] = R[3 * i] * b->J[0] * f.T[0] + R[3 * i + 1] * b->J[1] * f.T[1] +
+                   R[3 * i + 2] * b->J[2] * f.T[2];
+        }
+        double c[3] = {x[1] * v[2] - x[2] * v[1], x[2] * v[0] - x[0] * v[2],
+                       x[0] * v[1] - x[1] * v[0]};
+        for (int i = 0; i < 3; i++) Lw[i] += r->wp[p] * (c[i] + s[i]);
+    }
+}

@@ -1,0 +1,326 @@
+/* Tests of the exact reference solver (reference.h, DESIGN §3, §6), each against independent
+ * truth: the order-1 synth at tiny amplitude, energy conservation converging at the integrator's
+ * order, conservation of the spatial angular momentum about e1 (the sign of the gyroscopic
+ * term), the Kirchhoff–Carrier pitch glide, and axial motion at the sums and differences of the
+ * transverse frequencies. */
+#include <string.h>
+#include "testutil.h"
+#include "reissner/reference.h"
+#include "reissner/volterra.h"
+
+#define PI 3.14159265358979323846
+
+static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
+
+static void set(reissner_scene *s, const char *k, const char *v)
+{
+    char err[REISSNER_ERRLEN];
+    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
+}
+
+static double rel_db(const double *y, const double *r, size_t n)
+{
+    double e = 0, s = 0;
+    for (size_t i = 0; i < n; i++) e += (y[i] - r[i]) * (y[i] - r[i]), s += r[i] * r[i];
+    return 10 * log10(e / s);
+}
+
+/* At tiny amplitude the exact solution is the linear one: reference vs order-1 synth on the
+ * transverse support force and a transverse displacement.  What limits the agreement: the
+ * nonlinear part itself (−135 dB at 3 mN by the measured F² law) and the reference's rounding
+ * floor from the cancellation of the shear-stiffness terms in N (−120 dB measured on
+ * support.f2); the synth's quasi-static shear modes carry its residual flexibility (without
+ * them the gap is −98 dB).  Asserted: below −100 dB on both. */
+START_TEST(reference_tiny_equals_linear)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    set(&s, "synth.modes", "8");
+    set(&s, "excite.amplitude", "0.003");
+    set(&s, "listen.quantity", "support.f2,b2,x2.vel");
+    set(&s, "listen.position", "0,0.3,0.55");
+    set(&s, "reference.substeps", "2");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    reissner_synth *sy;
+    reissner_reference *r;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    enum { N = 480 };
+    static double in[N], y[3][N], z[3][N];
+    double *yo[3] = {y[0], y[1], y[2]}, *zo[3] = {z[0], z[1], z[2]};
+    reissner_scene_excitation(&s, 48000, 0, N, in);
+    reissner_synth_process(sy, in, yo, N);
+    reissner_reference_process(r, in, zo, N);
+    for (int c = 0; c < 3; c++) {
+        double d = rel_db(y[c], z[c], N);
+        if (verbose()) printf("tiny: channel %d: %.1f dB\n", c, d);
+        ck_assert_msg(d < -100, "channel %d: reference vs linear %.1f dB", c, d);
+    }
+    reissner_reference_stats st;
+    reissner_reference_get_stats(r, &st);
+    ck_assert_msg(st.iterations < 8 * st.steps, "fixed point: %lu iterations in %lu steps",
+                  st.iterations, st.steps);
+    reissner_reference_free(r);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+END_TEST
+
+/* Undamped, after a strong strike: the exact energy (the solver's quadrature of D4's energy) is
+ * conserved by the semi-discrete system, so its drift measures the time integrator alone and
+ * must fall at its order (3: two Radau nodes) as the step halves.  Asserted: measured order
+ * ≥ 3 − 0.2, at steps where the drift is far above rounding (measured 2.99, 3.00). */
+START_TEST(reference_energy_order)
+{
+    double drift[3];
+    int subs[3] = {1, 2, 4};
+    for (int t = 0; t < 3; t++) {
+        /* the soft thick bar: every mode (shear and axial included) resolved by the step */
+        reissner_scene s;
+        reissner_scene_default(&s);
+        set(&s, "preset", "rubber-bar");
+        set(&s, "synth.modes", "4");
+        set(&s, "synth.sample_rate", "8000");
+        set(&s, "loss.sigma0", "0");
+        set(&s, "loss.sigma1", "0");
+        set(&s, "excite.amplitude", "50");
+        set(&s, "excite.duration", "0.002");
+        char sub[8];
+        snprintf(sub, sizeof sub, "%d", subs[t]);
+        set(&s, "reference.substeps", sub);
+        char err[REISSNER_ERRLEN];
+        reissner_reference *r;
+        ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+        enum { N = 800, NS = 24 };
+        static double in[N], y[2][N];
+        double *yo[2] = {y[0], y[1]};
+        reissner_scene_excitation(&s, 8000, 0, N, in);
+        reissner_reference_process(r, in, yo, NS); /* strike: 2 ms = 16 samples */
+        double e0 = reissner_reference_energy(r);
+        reissner_reference_process(r, in + NS, yo, N - NS);
+        double e1 = reissner_reference_energy(r);
+        drift[t] = fabs(e1 - e0) / e0;
+        if (verbose()) {
+            const reissner_modal *mb = reissner_reference_modal(r);
+            double wmax = 0;
+            for (int j = 0; j < mb->n; j++) wmax = fmax(wmax, mb->modes[j].omega);
+            printf("energy: substeps %d: %d modes, max omega h %.3f, E = %.6e, drift %.3e\n",
+                   subs[t], mb->n, wmax / (8000.0 * subs[t]), e0, drift[t]);
+        }
+        reissner_reference_free(r);
+    }
+    double p1 = log2(drift[0] / drift[1]), p2 = log2(drift[1] / drift[2]);
+    if (verbose()) printf("energy: observed orders %.2f %.2f\n", p1, p2);
+    ck_assert_msg(p1 >= 2.8 && p2 >= 2.8, "observed orders %.2f %.2f (drifts %.3e %.3e %.3e)", p1,
+                  p2, drift[0], drift[1], drift[2]);
+}
+END_TEST
+
+static int find_mode(const reissner_modal *mb, reissner_family f, reissner_branch b, int k)
+{
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == f && mb->modes[j].branch == b && mb->modes[j].k == k) return j;
+    return -1;
+}
+
+/* Spatial angular momentum about e1 is conserved for ball-jointed ends and no load (the support
+ * reactions act on the axis, so their moment about it vanishes).  A whirling, twisting initial
+ * state couples torsion and both bending planes through the gyroscopic term ad_Tᵀ J T; a wrong
+ * sign would break conservation, which energy cannot see.  The modal subspace is not invariant
+ * under rotations about e1 (u ↦ log(R exp û) is not linear), so the truncated system conserves L1
+ * only up to the modal truncation (measured: the drift does not change with the step).  Asserted:
+ * with the same initial state (k ≤ 2), the drift falls tenfold from K = 3 to K = 6 modes per
+ * family, and is tiny beside the change of the non-conserved L2, L3. */
+static double momentum_drift(int modes, double *other)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    set(&s, "preset", "rubber-bar");
+    char md[8];
+    snprintf(md, sizeof md, "%d", modes);
+    set(&s, "synth.modes", md);
+    set(&s, "synth.sample_rate", "8000");
+    set(&s, "synth.families", "all");
+    set(&s, "string.twist", "free");
+    set(&s, "excite.direction", "0 0.6 0.8");
+    set(&s, "loss.sigma0", "0");
+    set(&s, "loss.sigma1", "0");
+    set(&s, "reference.substeps", "4");
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_reference_modal(r);
+    double eta[256] = {0}, ed[256] = {0};
+    ck_assert_int_le(mb->n, 256);
+    unsigned long long seed = 5;
+    for (int j = 0; j < mb->n; j++) {
+        const reissner_mode *m = &mb->modes[j];
+        if (m->branch != REISSNER_BRANCH_MAIN || m->family == REISSNER_FAM_AXIAL || m->k > 2)
+            continue;
+        /* the same initial state at every truncation: k ≤ 2 only, in a fixed order */
+        seed = 5 + 131 * (unsigned long long)(m->family * 8 + m->k);
+        /* transverse displacement ~ 4 mm, twist ~ 0.2 rad: strongly nonlinear */
+        double c = 0;
+        for (int q = 0; q < 6; q++) c = fmax(c, fabs(m->coef[q]));
+        double amp = (m->family == REISSNER_FAM_TORSION ? 0.2 : 4e-3) / c;
+        eta[j] = tu_rand(&seed, -amp, amp);
+        ed[j] = tu_rand(&seed, -amp, amp) * fmax(m->omega, 50.0);
+    }
+    reissner_reference_set_state(r, eta, ed);
+    double L0[3], L1[3];
+    reissner_reference_angular_momentum(r, L0);
+    enum { N = 200 };
+    static double y[2][N];
+    double *yo[2] = {y[0], y[1]};
+    reissner_reference_process(r, NULL, yo, N);
+    reissner_reference_angular_momentum(r, L1);
+    double nL = sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
+    if (verbose())
+        printf("momentum: modes %d: L0 = (%.9e %.9e %.9e), L1 = (%.9e %.9e %.9e)\n", modes,
+               L0[0], L0[1], L0[2], L1[0], L1[1], L1[2]);
+    ck_assert_msg(fabs(L0[0]) > 0.02 * nL, "L1 too small to test: %g of %g", L0[0], nL);
+    *other = (fabs(L1[1] - L0[1]) + fabs(L1[2] - L0[2])) / nL;
+    reissner_reference_free(r);
+    return fabs(L1[0] - L0[0]) / nL;
+}
+
+START_TEST(reference_angular_momentum)
+{
+    double o3, o6;
+    double d3 = momentum_drift(3, &o3), d6 = momentum_drift(6, &o6);
+    if (verbose()) printf("momentum: drift %.3e (K = 3) %.3e (K = 6), L2/L3 change %.3e\n", d3, d6, o6);
+    ck_assert_msg(d6 < 0.1 * d3, "L1 drift %.3e, %.3e does not fall with the truncation", d3, d6);
+    ck_assert_msg(d6 < 1e-5 * o6, "L1 drift %.3e not small beside the L2, L3 change %.3e", d6, o6);
+}
+END_TEST
+
+/* Pitch glide in the thin-string limit: one transverse mode of amplitude a, free, nearly
+ * undamped.  The Kirchhoff–Carrier string (axial motion quasi-static, ends fixed) gives the
+ * tension ΔN = EA q² A²/(4λ), hence the Duffing equation Ä + ω0² A + β A³ = 0 with
+ * β = EA q⁴/(4 λ² ρA) (natural coordinates), whose frequency is ω0 + 3 β a²/(8 ω0).  Measured from
+ * zero crossings over 0.25 s.  Tolerance 2% of the shift: bending and shear corrections O(B),
+ * axial inertia (2ω/ω_axial)² ≈ 5e-4, and the next Duffing term O(δω/ω) ≈ 5e-3.  The shift must
+ * be positive (pitch rises) and scale as a² (ratio 4 ± 1%). */
+static double glide(double a, double *predicted)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    set(&s, "synth.modes", "1");
+    set(&s, "synth.sample_rate", "8000");
+    set(&s, "loss.sigma0", "0");
+    set(&s, "loss.sigma1", "3.6e-8"); /* damps the axial and shear modes, not mode 1 (σ ≈ 0.01) */
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_reference_modal(r);
+    int j1 = find_mode(mb, REISSNER_FAM_PLANE2, REISSNER_BRANCH_MAIN, 1);
+    ck_assert_int_ge(j1, 0);
+    const reissner_mode *m = &mb->modes[j1];
+    double eta[64] = {0}, ed[64] = {0};
+    eta[j1] = a / m->coef[4];
+    reissner_reference_set_state(r, eta, ed);
+    const reissner_beam *b = &mb->beam;
+    double q = PI / b->L, w0 = m->omega;
+    double beta = b->Sigma[3] * pow(q, 4) / (4 * b->lambda * b->lambda * b->J[3]);
+    *predicted = 3 * beta * a * a / (8 * w0);
+    int N = tu_quick() ? 1000 : 2000;
+    double prev = eta[j1], t0 = -1, t1 = -1, y[2], *yo[2] = {&y[0], &y[1]};
+    int crossings = 0;
+    for (int i = 1; i <= N; i++) {
+        reissner_reference_process(r, NULL, yo, 1);
+        reissner_reference_get_state(r, eta, ed);
+        double cur = eta[j1];
+        if ((prev < 0) != (cur < 0)) {
+            double t = (i - 1 + prev / (prev - cur)) / 8000.0;
+            if (t0 < 0) t0 = t;
+            t1 = t;
+            crossings++;
+        }
+        prev = cur;
+    }
+    reissner_reference_free(r);
+    double w = PI * (crossings - 1) / (t1 - t0);
+    return w - w0;
+}
+
+START_TEST(reference_pitch_glide)
+{
+    double p1, p2;
+    double d1 = glide(1e-3, &p1), d2 = glide(0.5e-3, &p2);
+    if (verbose())
+        printf("glide: a = 1 mm: %.6f rad/s (KC %.6f); 0.5 mm: %.6f (KC %.6f); ratio %.4f\n", d1,
+               p1, d2, p2, d1 / d2);
+    ck_assert_msg(d1 > 0, "pitch must rise with amplitude (shift %g)", d1);
+    ck_assert_rel(d1, p1, 0.02, 0);
+    ck_assert_rel(d1 / d2, 4.0, 0.01, 0);
+}
+END_TEST
+
+/* Axial motion at the sums and differences of the transverse frequencies (the even orders, the
+ * "phantom" partials), and none at the transverse frequencies themselves (parity): a bar (no
+ * tension, so f2 ≈ 4 f1 and the combinations stand apart from the modes) with modes k = 1, 2 set ringing; the support's axial force is analysed
+ * with a Hann window.  Asserted: each of 2f1, f2 − f1, f1 + f2, 2f2 stands > 40 dB above the level
+ * at f1 and f2. */
+START_TEST(reference_phantom_partials)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    set(&s, "preset", "rubber-bar"); /* every mode resolved at a few substeps: fast */
+    set(&s, "synth.modes", "2");
+    set(&s, "synth.sample_rate", "8000");
+    set(&s, "listen.quantity", "support.f1");
+    set(&s, "listen.position", "0");
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_reference_modal(r);
+    int j1 = find_mode(mb, REISSNER_FAM_PLANE2, REISSNER_BRANCH_MAIN, 1);
+    int j2 = find_mode(mb, REISSNER_FAM_PLANE2, REISSNER_BRANCH_MAIN, 2);
+    ck_assert(j1 >= 0 && j2 >= 0);
+    double eta[64] = {0}, ed[64] = {0};
+    eta[j1] = 2e-3 / mb->modes[j1].coef[4];
+    eta[j2] = 1e-3 / mb->modes[j2].coef[4];
+    reissner_reference_set_state(r, eta, ed);
+    enum { N = 1600 };
+    static double y[N];
+    double *yo[1] = {y};
+    reissner_reference_process(r, NULL, yo, N);
+    double f1 = mb->modes[j1].omega / (2 * PI), f2 = mb->modes[j2].omega / (2 * PI);
+    reissner_reference_free(r);
+    double fr[6] = {2 * f1, f2 - f1, f1 + f2, 2 * f2, f1, f2}, lev[6];
+    for (int c = 0; c < 6; c++) {
+        double re = 0, im = 0;
+        for (int i = 0; i < N; i++) {
+            double w = 0.5 - 0.5 * cos(2 * PI * i / (N - 1));
+            re += w * y[i] * cos(2 * PI * fr[c] * i / 8000.0);
+            im += w * y[i] * sin(2 * PI * fr[c] * i / 8000.0);
+        }
+        lev[c] = 10 * log10(re * re + im * im + 1e-300);
+    }
+    if (verbose())
+        printf("phantom: f1 %.2f f2 %.2f: 2f1 %.1f, f2-f1 %.1f, f1+f2 %.1f, 2f2 %.1f, at f1 %.1f, f2 "
+               "%.1f dB\n", f1, f2, lev[0], lev[1], lev[2], lev[3], lev[4], lev[5]);
+    double floor_ = fmax(lev[4], lev[5]);
+    for (int c = 0; c < 4; c++)
+        ck_assert_msg(lev[c] > floor_ + 40, "combination %d at %.1f Hz: %.1f dB vs %.1f", c, fr[c],
+                      lev[c], floor_);
+}
+END_TEST
+
+Suite *reference_suite(void)
+{
+    Suite *s = suite_create("reference");
+    TCase *tc = tcase_create("exact");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, reference_tiny_equals_linear);
+    if (!tu_quick()) { /* the long runs (20 s) stay out of valgrind's quick pass */
+        tcase_add_test(tc, reference_energy_order);
+        tcase_add_test(tc, reference_angular_momentum);
+        tcase_add_test(tc, reference_pitch_glide);
+        tcase_add_test(tc, reference_phantom_partials);
+    }
+    suite_add_tcase(s, tc);
+    return s;
+}
