@@ -114,7 +114,7 @@ demo: deps
 	$(BUILD)/bin/reissner-render --preset steel-e2 -o out/demo.wav
 
 bench: all
-	$(BUILD)/bin/reissner-bench
+	$(BUILD)/bin/reissner-bench --csv $(BUILD)/bench.csv --plot $(BUILD)/bench.png
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/include/reissner $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin

@@ -16,6 +16,7 @@
 #include <strings.h>
 #include <time.h>
 #include <unistd.h>
+#include "reissner/reference.h"
 #include "reissner/reissner.h"
 
 static double now(void)
@@ -137,7 +138,12 @@ int main(int argc, char **argv)
         subtype = SF_FORMAT_PCM_24; /* FLAC's default */
     }
 
-    /* optional force signal */
+    /* the force signal: --input, or the scene's excite.file for kind = signal */
+    if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL && scene.excite_file[0])
+        input = scene.excite_file;
+    if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL)
+        return fail("excite.kind = signal needs a force signal: give --input FILE or set "
+                    "excite.file");
     double *force_file = NULL;
     sf_count_t force_frames = 0;
     if (input) {
@@ -166,16 +172,27 @@ int main(int argc, char **argv)
         if (reissner_scene_set(&scene, "excite.kind", "signal", err)) return fail(err);
     }
 
+    /* plan: the Volterra synth, or the exact reference solver (slow: its cost is printed) */
     reissner_model *model = NULL;
-    double t0 = now();
-    if (reissner_model_create(&scene, &model, err)) return fail(err);
-    double t_plan = now() - t0;
-    const reissner_scene *sc = reissner_model_scene(model);
     reissner_synth *syn = NULL;
-    if (reissner_synth_create(model, &syn, err)) return fail(err);
-    double fs = reissner_model_sample_rate(model);
+    reissner_reference *ref = NULL;
+    double t0 = now();
+    if (reissner_scene_validate(&scene, err)) return fail(err);
+    const int use_ref = scene.engine == REISSNER_ENGINE_REFERENCE;
+    if (use_ref) {
+        if (reissner_reference_create(&scene, &ref, err)) return fail(err);
+        if (reissner_reference_sample_rate(ref) != scene.sample_rate)
+            return fail("synth.engine = reference: oversampled runs need the decimator of the "
+                        "Volterra runtime, not available yet (use synth.oversample = 1)");
+    } else {
+        if (reissner_model_create(&scene, &model, err)) return fail(err);
+        if (reissner_synth_create(model, &syn, err)) return fail(err);
+    }
+    double t_plan = now() - t0;
+    const reissner_scene *sc = &scene;
+    double fs = scene.sample_rate;
     size_t total = (size_t)llround(sc->duration * fs);
-    int nch = reissner_model_n_outputs(model);
+    int nch = sc->n_outputs;
     float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
     double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
@@ -197,10 +214,17 @@ int main(int argc, char **argv)
         } else {
             reissner_scene_excitation(sc, fs, pos, n, inbuf);
         }
-        if (reissner_synth_process(syn, inbuf, outp, n) != REISSNER_OK) {
-            fprintf(stderr, "reissner-render: warning: non-finite state at t = %.4f s, the synth "
-                            "was reset to silence\n",
-                    pos / fs);
+        reissner_status pst = use_ref ? reissner_reference_process(ref, inbuf, outp, n)
+                                      : reissner_synth_process(syn, inbuf, outp, n);
+        if (pst != REISSNER_OK) {
+            if (use_ref)
+                fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
+                                "or went non-finite near t = %.4f s\n",
+                        pos / fs);
+            else
+                fprintf(stderr, "reissner-render: warning: non-finite value at t = %.4f s, the "
+                                "synth was reset to silence\n",
+                        pos / fs);
             rc = 1;
         }
         for (size_t i = 0; i < n; i++)
@@ -253,14 +277,33 @@ int main(int argc, char **argv)
     sf_close(out);
 
     if (!quiet) {
-        reissner_model_print_summary(model, stdout);
-        printf("excite: %s %s %s at %.4g of the length, direction (%.3g, %.3g, %.3g), amplitude "
+        if (model) reissner_model_print_summary(model, stdout);
+        if (ref) {
+            const reissner_modal *mb = reissner_reference_modal(ref);
+            reissner_reference_stats rs;
+            reissner_reference_get_stats(ref, &rs);
+            printf("engine: exact reference solver, %d modes (all dynamic), %d quadrature points, "
+                   "%d internal steps per sample\n",
+                   mb->n, reissner_reference_n_points(ref), reissner_reference_substeps(ref));
+            for (int f = 0; f < REISSNER_NFAM; f++)
+                if (mb->set.kmax[f] >= 0)
+                    printf("  %-8s k <= %d (first reached at order %d)\n",
+                           reissner_family_name((reissner_family)f), mb->set.kmax[f],
+                           mb->set.first_order[f]);
+            printf("  fixed point: %.2f iterations per step, %lu steps unconverged\n",
+                   rs.steps ? (double)rs.iterations / rs.steps : 0.0, rs.failures);
+        }
+        printf("excite: %s %s %s at %.4g of the length, direction (%.3g, %.3g, %.3g), %s "
                "%g%s\n",
                sc->excite_kind == REISSNER_EXCITE_STRIKE ? "strike" : "signal",
                sc->load_frame == REISSNER_LOAD_DEAD ? "dead" : "follower",
                sc->load_type == REISSNER_LOAD_FORCE ? "force" : "torque", sc->excite_position,
                sc->excite_direction[0], sc->excite_direction[1], sc->excite_direction[2],
-               sc->excite_amplitude, sc->load_type == REISSNER_LOAD_FORCE ? " N" : " N m");
+               sc->excite_kind == REISSNER_EXCITE_STRIKE ? "amplitude" : "gain",
+               sc->excite_amplitude,
+               sc->excite_kind != REISSNER_EXCITE_STRIKE ? ""
+               : sc->load_type == REISSNER_LOAD_FORCE    ? " N"
+                                                         : " N m");
         for (int o = 0; o < nch; o++) {
             char name[64];
             reissner_output_name(&sc->outputs[o], name, sizeof name);
@@ -276,14 +319,21 @@ int main(int argc, char **argv)
             printf("clipping: none\n");
         double dur = total / fs;
         printf("wrote %s: %zu frames, %d channels, %.0f Hz, %.3f s\n", outpath, total, nch, fs, dur);
-        printf("compute: plan %.3f s, render %.3f s, real-time factor %.1fx (%.1f ns per output "
-               "sample)\n",
-               t_plan, t_run, t_run > 0 ? dur / t_run : INFINITY, 1e9 * t_run / (double)total);
+        double rtf = t_run > 0 ? dur / t_run : INFINITY;
+        if (rtf >= 1.0)
+            printf("compute: plan %.3f s, render %.3f s, real-time factor %.1fx (%.1f ns per "
+                   "output sample)\n",
+                   t_plan, t_run, rtf, 1e9 * t_run / (double)total);
+        else
+            printf("compute: plan %.3f s, render %.3f s, %.4g s of compute per second of sound "
+                   "(%.4g ms per output sample)\n",
+                   t_plan, t_run, t_run / dur, 1e3 * t_run / (double)total);
     }
     free(interleaved);
     free(data);
     free(force_file);
     reissner_synth_free(syn);
     reissner_model_free(model);
+    reissner_reference_free(ref);
     return rc;
 }

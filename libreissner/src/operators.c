@@ -27,11 +27,12 @@ static void load_wrench(const reissner_load *load, const double a[3], double W[6
     }
 }
 
-void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
-                           const reissner_load *load, reissner_fields *fl)
+/* The fields, also returning dexp_{-u} (D) and its X-derivative ∂X dexp_{-u} (DX) for reuse. */
+static void fields_dexp(const reissner_beam *b, const reissner_point *p, const reissner_load *load,
+                        reissner_fields *fl, double D[36], double DX[36])
 {
     const double xi0[6] = {0, 0, 0, b->lambda, 0, 0};
-    double D[36], Dd[36], e1[6], de1[6], tmp[6];
+    double Dd[36], e1[6], de1[6], tmp[6];
 
     reissner_se3_dexp_neg(p->u, D);
     /* T = dexp_{-u} u̇;  Ṫ = dexp_{-u} ü + (d/dt dexp_{-u}) u̇ */
@@ -50,8 +51,8 @@ void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
     reissner_mat6_vec(D, e1, fl->Xi);
     double dev3 = fl->Xi[3];
     fl->Xi[3] += b->lambda;
-    reissner_se3_dexp_neg_deriv(p->u, p->du, Dd);
-    reissner_mat6_vec(Dd, e1, fl->dXi);
+    reissner_se3_dexp_neg_deriv(p->u, p->du, DX);
+    reissner_mat6_vec(DX, e1, fl->dXi);
     reissner_mat6_vec(D, de1, tmp);
     vec6_axpy(fl->dXi, 1.0, tmp);
 
@@ -63,6 +64,13 @@ void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
         fl->dLam[i] = b->Sigma[i] * fl->dXi[i];
     }
     load_wrench(load, p->u, fl->W);
+}
+
+void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
+                           const reissner_load *load, reissner_fields *fl)
+{
+    double D[36], DX[36];
+    fields_dexp(b, p, load, fl, D, DX);
 }
 
 void reissner_exact_strong_residual(const reissner_beam *b, const reissner_point *p,
@@ -115,9 +123,7 @@ void reissner_exact_weak_vectors(const reissner_beam *b, const reissner_point *p
 {
     reissner_fields fl;
     double D[36], Dd[36], JT[6], g[6], s[6], F[6], tmp[6];
-    reissner_exact_fields(b, p, load, &fl);
-    reissner_se3_dexp_neg(p->u, D);
-    reissner_se3_dexp_neg_deriv(p->u, p->du, Dd);
+    fields_dexp(b, p, load, &fl, D, Dd);
     for (int i = 0; i < 6; i++) JT[i] = b->J[i] * fl.T[i];
     reissner_se3_adT(fl.T, JT, g);
     reissner_se3_adT(fl.Xi, fl.Lam, s);

@@ -3,8 +3,8 @@
  * A scene starts from the default preset (steel-e2), or from `preset = NAME` when a file sets it
  * (it must come first, outside any section or in [scene]), and every key then overrides one
  * value.  The same key setter serves scene files, `reissner-render --set section.key=value` and the
- * Pd `set` message.  Keys and their units, defaults and ranges are listed in README.md and
- * docs/SCENES.md. */
+ * Pd `set` message.  Keys and their units, defaults and ranges are listed in README.md; the
+ * parsing rules (syntax, pairing, validation) in docs/SCENES.md. */
 #ifndef REISSNER_SCENE_H
 #define REISSNER_SCENE_H
 #include <stdio.h>
