@@ -40,6 +40,7 @@ static void usage(FILE *f)
                "  -o OUT          output file; the extension chooses WAV, FLAC or AIFF\n"
                "  --input FILE    force signal (first channel, times excite.amplitude); sets\n"
                "                  excite.kind = signal; its sample rate must equal the scene's\n"
+               "                  (a scene with kind = signal may name it in excite.file instead)\n"
                "  --format F      float (default; not for FLAC), pcm24 or pcm16\n"
                "  --normalize     scale to a peak of -1 dBFS (default: SI units)\n"
                "  --quiet         print nothing but errors\n");
