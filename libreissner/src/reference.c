@@ -18,6 +18,7 @@
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
 #include "reissner/se3.h"
+#include "reissner/volterra.h"
 
 #define NODES 2
 #define REF_CAP_DEFAULT 512
@@ -105,7 +106,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     if ((st = reissner_beam_init(&r->beam, &s->beam, err))) goto fail;
     int over = s->oversample > 0 ? s->oversample : s->order;
     r->fs = s->sample_rate * over;
-    double cutoff = s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * s->sample_rate);
+    double cutoff = reissner_scene_effective_cutoff(s);
     unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
     reissner_modeset set;
     int cap = s->ref_cap > 0 ? s->ref_cap : REF_CAP_DEFAULT;

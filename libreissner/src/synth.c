@@ -49,6 +49,11 @@ void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start,
     }
 }
 
+double reissner_scene_effective_cutoff(const reissner_scene *s)
+{
+    return s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * s->sample_rate);
+}
+
 void reissner_model_free(reissner_model *m)
 {
     if (!m) return;
@@ -86,7 +91,7 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     reissner_beam beam;
     if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
     m->fs = s->sample_rate;
-    m->cutoff = s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * m->fs);
+    m->cutoff = reissner_scene_effective_cutoff(s);
     if (m->cutoff >= 0.5 * m->fs) {
         st = rs_error(err, REISSNER_EINVAL,
                       "synth.cutoff = %g Hz is at or above the Nyquist frequency %g Hz of "

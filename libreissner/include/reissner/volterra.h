@@ -30,6 +30,9 @@ const reissner_scene *reissner_model_scene(const reissner_model *m);
 const reissner_modal *reissner_model_modal(const reissner_model *m);
 int reissner_model_n_outputs(const reissner_model *m);
 double reissner_model_sample_rate(const reissner_model *m);
+/* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
+double reissner_scene_effective_cutoff(const reissner_scene *s);
+
 /* The effective cutoff in Hz (scene value, or min(20 kHz, 0.45 fs)). */
 double reissner_model_cutoff(const reissner_model *m);
 /* Projected unit load p_j of mode j. */
