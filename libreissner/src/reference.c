@@ -13,6 +13,7 @@
 #include <stdio.h>
 #endif
 #include <gsl/gsl_integration.h>
+#include "fieldgrid.h"
 #include "internal.h"
 #include "reissner/operators.h"
 #include "reissner/reference.h"
@@ -38,15 +39,9 @@ struct reissner_reference {
     double *stepc;    /* n × 3 × 8 */
     double *proj;     /* p_j */
     double *r0;       /* r_j at rest: the quadrature's residual of the prestress, subtracted */
-    /* quadrature */
-    int np;
-    double *Xp, *wp;
-    double *S, *C;    /* (kmax+1) × np: sin(q_k X_p), cos(q_k X_p) */
-    int comp_used[6];
-    /* load nodes */
-    int nl;
-    double *Xl, *wl;
-    double *Sl, *Cl;  /* (kmax+1) × nl */
+    /* quadrature and load nodes */
+    int np, nl;
+    rs_grid grid, lgrid;
     reissner_load unit_load;
     /* state */
     double *eta, *etad;
@@ -56,6 +51,7 @@ struct reissner_reference {
     double *N, *Nnew, *nodeeta, *nodeetad, *nodeacc, *beta0, *beta1;
     double *amp;      /* 3 fields × 6 comps × (kmax+1) */
     double *fld;      /* 5 fields × 6 comps × np */
+    double *fldl;     /* 5 fields × 6 comps × nl */
     double *PQ;       /* 2 × 6 × np */
     double *Rk;       /* 6 × (kmax+1) */
     /* Anderson acceleration of the fixed point (memory AA_M), in weighted coordinates */
@@ -65,19 +61,21 @@ struct reissner_reference {
     reissner_reference_stats stats;
 };
 
-/* Radau IIA nodes: the last node is the step end (stiffly accurate), so the stiff shear and
- * axial modes end each step on the collocation forcing rather than on an extrapolation of it.
- * (Gauss nodes, tried first, kick undamped MHz shear modes at every step and go unstable.) */
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
                      double F, double *rj);
 
+/* Radau IIA nodes: the last node is the step end (stiffly accurate), so the stiff shear and
+ * axial modes end each step on the collocation forcing rather than on an extrapolation of it.
+ * (Gauss nodes, tried first, kick undamped MHz shear modes at every step and go unstable.) */
 static const double gl_c[NODES] = {1.0 / 3.0, 1.0};
 
 void reissner_reference_free(reissner_reference *r)
 {
     if (!r) return;
     reissner_modal_free(&r->modal);
-    double *arrs[] = {r->stepc, r->proj, r->r0, r->Xp, r->wp, r->S, r->C, r->Xl, r->wl, r->Sl, r->Cl,
+    rs_grid_free(&r->grid);
+    rs_grid_free(&r->lgrid);
+    double *arrs[] = {r->stepc, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
@@ -119,8 +117,6 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     for (int j = 0; j < n; j++) {
         r->modal.modes[j].dynamic = 1; /* the reference integrates every mode */
         if (r->modal.modes[j].k > kmax) kmax = r->modal.modes[j].k;
-        for (int c = 0; c < 6; c++)
-            if (r->modal.modes[j].coef[c] != 0) r->comp_used[c] = 1;
     }
     r->kmax = kmax;
     /* substeps: every mode must be either resolved (ω_j h ≤ 1) or damped within a step
@@ -150,10 +146,33 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     if (r->np < 16) r->np = 16;
     int fail = 0;
     const size_t K1 = (size_t)kmax + 1, np = (size_t)r->np;
-    r->Xp = alloc0(np, &fail);
-    r->wp = alloc0(np, &fail);
-    r->S = alloc0(K1 * np, &fail);
-    r->C = alloc0(K1 * np, &fail);
+    if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
+    /* load nodes: a point, or Gauss–Legendre on the raised-cosine window's support */
+    {
+        double L = r->beam.L, Xe = s->excite_position * L;
+        r->nl = s->excite_width <= 0 ? 1 : 32 + (int)(2.0 * kmax * s->excite_width);
+        double *Xl = alloc0((size_t)r->nl, &fail), *wl = alloc0((size_t)r->nl, &fail);
+        gsl_integration_glfixed_table *t =
+            r->nl > 1 ? gsl_integration_glfixed_table_alloc((size_t)r->nl) : NULL;
+        if (!fail && r->nl == 1) {
+            Xl[0] = Xe;
+            wl[0] = 1.0;
+        } else if (!fail && t) {
+            double W = s->excite_width * L;
+            for (int i = 0; i < r->nl; i++) {
+                double xi, wi;
+                gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
+                Xl[i] = Xe + xi;
+                wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
+            }
+        } else fail = 1;
+        if (t) gsl_integration_glfixed_table_free(t);
+        st = fail ? rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)")
+                  : rs_grid_init(&r->lgrid, &r->modal, r->nl, Xl, wl, err);
+        free(Xl);
+        free(wl);
+        if (st) goto fail;
+    }
     r->stepc = alloc0((size_t)n * 3 * 8, &fail);
     r->proj = alloc0((size_t)n, &fail);
     r->r0 = alloc0((size_t)n, &fail);
@@ -170,7 +189,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->beta1 = alloc0((size_t)n, &fail);
     r->amp = alloc0(3 * 6 * K1, &fail);
     r->fld = alloc0(5 * 6 * np, &fail);
-    r->PQ = alloc0(2 * 6 * np, &fail);
+    r->fldl = alloc0(5 * 6 * (size_t)r->nl, &fail);
+    r->PQ = alloc0(2 * 6 * (np > (size_t)r->nl ? np : (size_t)r->nl), &fail);
     r->Rk = alloc0(6 * K1, &fail);
     r->wscale = alloc0((size_t)n, &fail);
     r->aaF = alloc0((size_t)AA_M * NODES * n, &fail);
@@ -182,56 +202,6 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
                       r->np);
         goto fail;
     }
-    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc(np);
-    if (!gl) {
-        st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (quadrature)");
-        goto fail;
-    }
-    for (size_t p = 0; p < np; p++)
-        gsl_integration_glfixed_point(0.0, r->beam.L, p, &r->Xp[p], &r->wp[p], gl);
-    gsl_integration_glfixed_table_free(gl);
-    for (size_t k = 0; k < K1; k++)
-        for (size_t p = 0; p < np; p++) {
-            double q = (double)k * RS_PI / r->beam.L;
-            r->S[k * np + p] = sin(q * r->Xp[p]);
-            r->C[k * np + p] = cos(q * r->Xp[p]);
-        }
-    /* load nodes: a point, or Gauss–Legendre on the raised-cosine window's support */
-    double L = r->beam.L, Xe = s->excite_position * L;
-    if (s->excite_width <= 0) r->nl = 1;
-    else r->nl = 32 + (int)(2.0 * kmax * s->excite_width);
-    r->Xl = alloc0((size_t)r->nl, &fail);
-    r->wl = alloc0((size_t)r->nl, &fail);
-    r->Sl = alloc0(K1 * r->nl, &fail);
-    r->Cl = alloc0(K1 * r->nl, &fail);
-    if (fail) {
-        st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)");
-        goto fail;
-    }
-    if (r->nl == 1) {
-        r->Xl[0] = Xe;
-        r->wl[0] = 1.0;
-    } else {
-        double W = s->excite_width * L;
-        gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc((size_t)r->nl);
-        if (!t) {
-            st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)");
-            goto fail;
-        }
-        for (int i = 0; i < r->nl; i++) {
-            double xi, wi;
-            gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
-            r->Xl[i] = Xe + xi;
-            r->wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
-        }
-        gsl_integration_glfixed_table_free(t);
-    }
-    for (size_t k = 0; k < K1; k++)
-        for (int i = 0; i < r->nl; i++) {
-            double q = (double)k * RS_PI / L;
-            r->Sl[k * r->nl + i] = sin(q * r->Xl[i]);
-            r->Cl[k * r->nl + i] = cos(q * r->Xl[i]);
-        }
     memset(&r->unit_load, 0, sizeof r->unit_load);
     r->unit_load.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     for (int i = 0; i < 3; i++) {
@@ -308,56 +278,16 @@ void reissner_reference_get_stats(const reissner_reference *r, reissner_referenc
 /* ---------------------------------------------------------------------------------------------
  * fields from modal amplitudes */
 
-/* Per-component, per-wavenumber amplitudes of the three modal vectors (value, rate, accel). */
-static void modal_to_amp(reissner_reference *r, const double *x, const double *xd,
-                         const double *xa)
+/* Fields (u, u′, u″, u̇, ü) on grid g from the modal vectors (xd, xa may be NULL). */
+static void grid_fields(reissner_reference *r, const rs_grid *g, const double *x, const double *xd,
+                        const double *xa, double *fld)
 {
     const size_t K1 = (size_t)r->kmax + 1;
-    memset(r->amp, 0, 3 * 6 * K1 * sizeof(double));
-    for (int j = 0; j < r->n; j++) {
-        const reissner_mode *m = &r->modal.modes[j];
-        for (int c = 0; c < 6; c++) {
-            double a = m->coef[c];
-            if (a == 0) continue;
-            r->amp[(0 * 6 + c) * K1 + m->k] += a * x[j];
-            if (xd) r->amp[(1 * 6 + c) * K1 + m->k] += a * xd[j];
-            if (xa) r->amp[(2 * 6 + c) * K1 + m->k] += a * xa[j];
-        }
-    }
-}
-
-/* Point fields at nodes X given tables S, C ((kmax+1) × npts): fld[f][c][p] for
- * f = 0 u, 1 u′, 2 u″, 3 u̇, 4 ü. */
-static void amp_to_fields(const reissner_reference *r, const double *S, const double *C,
-                          int npts, double *fld, int with_rates)
-{
-    const size_t K1 = (size_t)r->kmax + 1, np = (size_t)npts;
-    const double L = r->beam.L;
-    memset(fld, 0, 5 * 6 * np * sizeof(double));
-    for (int c = 0; c < 6; c++) {
-        if (!r->comp_used[c]) continue;
-        int isc = reissner_component_is_cos(r->beam.twist, c);
-        const double *A0 = &r->amp[(0 * 6 + c) * K1], *A1 = &r->amp[(1 * 6 + c) * K1],
-                     *A2 = &r->amp[(2 * 6 + c) * K1];
-        double *u = &fld[(0 * 6 + c) * np], *du = &fld[(1 * 6 + c) * np],
-               *ddu = &fld[(2 * 6 + c) * np], *ut = &fld[(3 * 6 + c) * np],
-               *utt = &fld[(4 * 6 + c) * np];
-        for (size_t k = 0; k < K1; k++) {
-            double a0 = A0[k], a1 = with_rates ? A1[k] : 0, a2 = with_rates ? A2[k] : 0;
-            if (a0 == 0 && a1 == 0 && a2 == 0) continue;
-            double q = (double)k * RS_PI / L;
-            const double *T = isc ? &C[k * np] : &S[k * np]; /* the basis */
-            const double *D = isc ? &S[k * np] : &C[k * np]; /* its derivative's trig */
-            double dq = isc ? -q * a0 : q * a0, ddq = -q * q * a0;
-            for (size_t p = 0; p < np; p++) {
-                u[p] += a0 * T[p];
-                du[p] += dq * D[p];
-                ddu[p] += ddq * T[p];
-                ut[p] += a1 * T[p];
-                utt[p] += a2 * T[p];
-            }
-        }
-    }
+    double *a0 = r->amp, *a1 = r->amp + 6 * K1, *a2 = r->amp + 12 * K1;
+    rs_grid_amp(g, &r->modal, x, a0);
+    if (xd) rs_grid_amp(g, &r->modal, xd, a1);
+    if (xa) rs_grid_amp(g, &r->modal, xa, a2);
+    rs_grid_fields(g, a0, xd ? a1 : NULL, xa ? a2 : NULL, fld);
 }
 
 static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
@@ -375,76 +305,42 @@ static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
                      double F, double *rj)
 {
-    const size_t K1 = (size_t)r->kmax + 1, np = (size_t)r->np;
-    const double L = r->beam.L;
-    modal_to_amp(r, x, xd, xa);
-    amp_to_fields(r, r->S, r->C, r->np, r->fld, 1);
+    const size_t np = (size_t)r->np, nl = (size_t)r->nl, K1 = (size_t)r->kmax + 1;
+    grid_fields(r, &r->grid, x, xd, xa, r->fld);
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
         double P[6], Q[6];
         point_at(r->fld, np, p, &pt);
         reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
         for (int c = 0; c < 6; c++) {
-            r->PQ[c * np + p] = r->wp[p] * P[c];
-            r->PQ[(6 + c) * np + p] = r->wp[p] * Q[c];
+            r->PQ[c * np + p] = r->grid.w[p] * P[c];
+            r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
         }
     }
-    memset(r->Rk, 0, 6 * K1 * sizeof(double));
-    for (int c = 0; c < 6; c++) {
-        if (!r->comp_used[c]) continue;
-        int isc = reissner_component_is_cos(r->beam.twist, c);
-        const double *Pc = &r->PQ[c * np], *Qc = &r->PQ[(6 + c) * np];
-        for (size_t k = 0; k < K1; k++) {
-            double q = (double)k * RS_PI / L;
-            const double *T = isc ? &r->C[k * np] : &r->S[k * np];
-            const double *D = isc ? &r->S[k * np] : &r->C[k * np];
-            double sp = 0, sq = 0;
-            for (size_t p = 0; p < np; p++) {
-                sp += T[p] * Pc[p];
-                sq += D[p] * Qc[p];
-            }
-            r->Rk[c * K1 + k] = sp + (isc ? -q : q) * sq;
-        }
-    }
+    rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
     /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
     if (F != 0) {
-        double fl[5 * 6 * 64], *fldl = fl;
-        double *heap = NULL;
-        if (r->nl > 64) fldl = heap = malloc(5 * 6 * (size_t)r->nl * sizeof(double));
-        if (fldl) {
-            amp_to_fields(r, r->Sl, r->Cl, r->nl, fldl, 0);
-            for (int i = 0; i < r->nl; i++) {
-                double u[6], D[36], W[6], V[6];
-                for (int c = 0; c < 6; c++) u[c] = fldl[(0 * 6 + c) * (size_t)r->nl + i];
-                reissner_point pt;
-                memset(&pt, 0, sizeof pt);
-                memcpy(pt.u, u, sizeof u);
-                reissner_fields f;
-                reissner_exact_fields(&r->beam, &pt, &r->unit_load, &f);
-                memcpy(W, f.W, sizeof W);
-                reissner_se3_dexp_neg(u, D);
-                for (int c = 0; c < 6; c++) {
-                    double a = 0;
-                    for (int k = 0; k < 6; k++) a += D[6 * k + c] * W[k];
-                    V[c] = a * F * r->wl[i];
-                }
-                for (int c = 0; c < 6; c++) {
-                    if (!r->comp_used[c]) continue;
-                    int isc = reissner_component_is_cos(r->beam.twist, c);
-                    for (size_t k = 0; k < K1; k++)
-                        r->Rk[c * K1 + k] -= (isc ? r->Cl : r->Sl)[k * r->nl + i] * V[c];
-                }
+        grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl);
+        double *V = r->PQ; /* 6 × nl, reused */
+        for (size_t i = 0; i < nl; i++) {
+            reissner_point pt;
+            memset(&pt, 0, sizeof pt);
+            for (int c = 0; c < 6; c++) pt.u[c] = r->fldl[c * nl + i];
+            reissner_fields f;
+            reissner_exact_fields(&r->beam, &pt, &r->unit_load, &f);
+            double D[36];
+            reissner_se3_dexp_neg(pt.u, D);
+            for (int c = 0; c < 6; c++) {
+                double a = 0;
+                for (int k = 0; k < 6; k++) a += D[6 * k + c] * f.W[k];
+                V[c * nl + i] = -a * F * r->lgrid.w[i];
             }
         }
-        free(heap);
+        double *Rl = r->amp; /* 6 × K1, reused */
+        rs_grid_project(&r->lgrid, V, NULL, Rl);
+        for (size_t k = 0; k < 6 * K1; k++) r->Rk[k] += Rl[k];
     }
-    for (int j = 0; j < r->n; j++) {
-        const reissner_mode *m = &r->modal.modes[j];
-        double a = 0;
-        for (int c = 0; c < 6; c++)
-            if (m->coef[c] != 0) a += m->coef[c] * r->Rk[c * K1 + m->k];
-        rj[j] = a;
-    }
+    rs_grid_modal(&r->grid, &r->modal, r->Rk, rj);
 }
 
 /* N_j = −(r_j − η̈_j − ω_j² η_j + p_j F): the nonlinear remainder; *lin gets a scale of the
@@ -733,13 +629,12 @@ double reissner_reference_energy(const reissner_reference *r)
 {
     reissner_reference *rw = (reissner_reference *)r; /* work buffers only */
     const size_t np = (size_t)r->np;
-    modal_to_amp(rw, r->eta, r->etad, NULL);
-    amp_to_fields(rw, r->S, r->C, r->np, rw->fld, 1);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
     double e = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
         point_at(r->fld, np, p, &pt);
-        e += r->wp[p] * reissner_exact_energy_density(&r->beam, &pt);
+        e += r->grid.w[p] * reissner_exact_energy_density(&r->beam, &pt);
     }
     return e - 0.5 * r->beam.Sigma[3] * pow(r->beam.lambda - 1.0, 2) * r->beam.L;
 }
@@ -749,8 +644,7 @@ void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[
     reissner_reference *rw = (reissner_reference *)r;
     const size_t np = (size_t)r->np;
     const reissner_beam *b = &r->beam;
-    modal_to_amp(rw, r->eta, r->etad, NULL);
-    amp_to_fields(rw, r->S, r->C, r->np, rw->fld, 1);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
     Lw[0] = Lw[1] = Lw[2] = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
@@ -759,7 +653,7 @@ void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[
         reissner_fields f;
         reissner_exact_fields(b, &pt, NULL, &f);
         double x[3], R[9], v[3], s[3];
-        reissner_exact_centroid(b, r->Xp[p], pt.u, x, R);
+        reissner_exact_centroid(b, r->grid.X[p], pt.u, x, R);
         for (int i = 0; i < 3; i++) {
             v[i] = b->J[3] * (R[3 * i] * f.T[3] + R[3 * i + 1] * f.T[4] + R[3 * i + 2] * f.T[5]);
             s[i] = R[3 * i] * b->J[0] * f.T[0] + R[3 * i + 1] * b->J[1] * f.T[1] +
@@ -767,6 +661,6 @@ void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[
         }
         double c[3] = {x[1] * v[2] - x[2] * v[1], x[2] * v[0] - x[0] * v[2],
                        x[0] * v[1] - x[1] * v[0]};
-        for (int i = 0; i < 3; i++) Lw[i] += r->wp[p] * (c[i] + s[i]);
+        for (int i = 0; i < 3; i++) Lw[i] += r->grid.w[p] * (c[i] + s[i]);
     }
 }

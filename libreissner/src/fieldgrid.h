@@ -1,0 +1,40 @@
+/* libreissner — internal: modal fields on a set of points (quadrature nodes, load nodes, output
+ * points), shared by the reference solver and the Volterra runtime.
+ *
+ *   u_c(X_p) = Σ_j η_j coef_{j,c} trig_c(q_j X_p),  trig_c = sin or cos (modal.h),
+ * evaluated through per-component, per-wavenumber amplitudes A_c[k] = Σ_{j: k_j = k} η_j coef_{j,c}
+ * and tables of sin(q_k X_p), cos(q_k X_p); the projection r_j = Σ_p (φ_j·P_p + φ_j′·Q_p) is the
+ * transpose (weights folded into P and Q by the caller). */
+#ifndef REISSNER_FIELDGRID_H
+#define REISSNER_FIELDGRID_H
+#include "reissner/modal.h"
+
+typedef struct {
+    int kmax, np;
+    size_t K1;                 /* kmax + 1 */
+    reissner_twist twist;
+    double L;
+    double *X, *w;             /* points and weights (w may be all zero for output points) */
+    double *S, *C;             /* K1 × np: sin(q_k X_p), cos(q_k X_p) */
+    int comp_used[6];          /* components some mode uses */
+} rs_grid;
+
+/* Points: Gauss–Legendre with np nodes on [0, L] (X = NULL), or the given nodes and weights. */
+reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const double *X,
+                             const double *w, char *err);
+void rs_grid_free(rs_grid *g);
+
+/* Amplitudes (6 × K1) of a modal vector x (n entries) into amp. */
+void rs_grid_amp(const rs_grid *g, const reissner_modal *mb, const double *x, double *amp);
+
+/* Fields at the points from the amplitudes of η (a0), η̇ (a1, may be NULL) and η̈ (a2, may be
+ * NULL): fld[f][c][p], f = 0 u, 1 u′, 2 u″, 3 u̇, 4 ü (5 × 6 × np). */
+void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                    double *fld);
+
+/* Projection: Rk[c][k] = Σ_p trig_c(k, p) P[c][p] + ∂X trig_c(k, p) Q[c][p]  (Q may be NULL). */
+void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double *Rk);
+
+/* r_j = Σ_c coef_{j,c} Rk[c][k_j] for every mode. */
+void rs_grid_modal(const rs_grid *g, const reissner_modal *mb, const double *Rk, double *r);
+#endif
