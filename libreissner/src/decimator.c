@@ -6,7 +6,7 @@
 #include "reissner/decimator.h"
 
 struct reissner_decimator {
-    int M, ch, len, D, phase, pos;
+    int M, ch, len, D, phase, phase0, pos;
     double *h;    /* taps, len */
     double *buf;  /* ch × 2len ring (doubled, so a window is contiguous) */
 };
@@ -64,7 +64,7 @@ reissner_status reissner_decimator_create(int M, int channels, double fs_out, do
         reissner_decimator_free(d);
         return rs_error(err, REISSNER_ENOMEM, "decimator: out of memory (%d taps)", len);
     }
-    d->phase = M - 1; /* the first frame (internal index 0) is on the output grid */
+    d->phase = d->phase0 = M - 1; /* the first frame (internal index 0) is on the output grid */
     if (M == 1) d->h[0] = 1.0;
     else {
         double fs_in = fs_out * M, fc = 0.5 * fs_out; /* middle of [pass, fs_out − pass] */
@@ -98,7 +98,13 @@ void reissner_decimator_reset(reissner_decimator *d)
     if (!d) return;
     memset(d->buf, 0, (size_t)d->ch * 2 * (size_t)d->len * sizeof *d->buf);
     d->pos = 0;
-    d->phase = d->M - 1;
+    d->phase = d->phase0;
+}
+
+void reissner_decimator_align(reissner_decimator *d, int next_index)
+{
+    int r = ((next_index % d->M) + d->M) % d->M;
+    d->phase = d->phase0 = (d->M - 1 + r) % d->M;
 }
 
 int reissner_decimator_delay(const reissner_decimator *d) { return d->D / d->M; }

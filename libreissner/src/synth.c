@@ -6,6 +6,7 @@
 #include "internal.h"
 #include "reissner/resonator.h"
 #include "reissner/volterra.h"
+#include "vruntime.h"
 
 struct reissner_model {
     reissner_scene scene;
@@ -30,6 +31,7 @@ struct reissner_synth {
     double fprev;                    /* previous input sample */
     reissner_synth_status status;
     void *block;                     /* one allocation holding every array */
+    rs_volterra *vol;                /* orders >= 2 or oversampled: the Volterra runtime */
 };
 
 double reissner_strike_force(double t, double amplitude, double duration)
@@ -75,19 +77,7 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     m->scene = *scene;
     if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
     const reissner_scene *s = &m->scene;
-    if (s->order != 1) {
-        st = rs_error(err, REISSNER_EUNSUP,
-                      "synth.order = %d is not available yet (accepted: 1; orders 2 and 3 come "
-                      "with the Volterra runtime)",
-                      s->order);
-        goto fail;
-    }
-    if (s->oversample > 1) {
-        st = rs_error(err, REISSNER_EUNSUP,
-                      "synth.oversample = %d is not available at order 1 yet (accepted: 0 or 1)",
-                      s->oversample);
-        goto fail;
-    }
+    if ((st = rs_volterra_check(s, err))) goto fail;
     reissner_beam beam;
     if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
     m->fs = s->sample_rate;
@@ -105,6 +95,20 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
                                     s->all_families, &set, err)))
         goto fail;
     if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
+    if (s->order > 1) {
+        /* Families reached only at order n ≥ 2 are driven up to n times the band: their modes
+         * are resonators up to the internal band (0.45 of the internal rate), quasi-static only
+         * beyond.  (Quasi-static axial modes just above the output band left a −60 dB floor on
+         * the order-2 axial force against the reference; dynamic ones follow the F² law.) */
+        int over = s->oversample > 0 ? s->oversample : s->order;
+        double wint = 2.0 * RS_PI * 0.45 * m->fs * over;
+        m->modal.n_dynamic = 0;
+        for (int j = 0; j < m->modal.n; j++) {
+            reissner_mode *md = &m->modal.modes[j];
+            if (set.first_order[md->family] >= 2 && md->omega < wint) md->dynamic = 1;
+            m->modal.n_dynamic += md->dynamic;
+        }
+    }
     int n = m->modal.n;
     m->n_out = s->n_outputs;
     m->proj = calloc((size_t)(n > 0 ? n : 1), sizeof *m->proj);
@@ -152,8 +156,9 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
 {
     const reissner_modal *mb = &m->modal;
     const reissner_beam *b = &mb->beam;
-    fprintf(f, "scene: preset %s, order %d, %g Hz, cutoff %g Hz\n", m->scene.preset,
-            m->scene.order, m->fs, m->cutoff);
+    int over = m->scene.oversample > 0 ? m->scene.oversample : m->scene.order;
+    fprintf(f, "scene: preset %s, order %d, %g Hz (internal %g Hz), cutoff %g Hz\n",
+            m->scene.preset, m->scene.order, m->fs, m->fs * over, m->cutoff);
     fprintf(f, "beam: L = %.6g m (vibrating %.6g m), lambda = 1 + %.3e, kappa = %.6g N\n", b->L,
             b->ell, b->lambda - 1.0, b->kappa);
     for (int fam = 0; fam < REISSNER_NFAM; fam++) {
@@ -185,6 +190,7 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
 void reissner_synth_free(reissner_synth *s)
 {
     if (!s) return;
+    rs_volterra_free(s->vol);
     free(s->block);
     free(s);
 }
@@ -197,6 +203,13 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     if (!s) return rs_error(err, REISSNER_ENOMEM, "synth: out of memory");
     s->m = m;
     s->n_out = m->n_out;
+    if (m->scene.order > 1 || m->scene.oversample > 1) {
+        reissner_status st = rs_volterra_create(m, &s->vol, err);
+        if (st) {
+            free(s);
+            return st;
+        }
+    }
     int nd = 0;
     for (int j = 0; j < m->modal.n; j++) nd += m->modal.modes[j].dynamic;
     s->nd = nd;
@@ -268,6 +281,7 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
 void reissner_synth_reset(reissner_synth *s)
 {
     if (!s) return;
+    if (s->vol) rs_volterra_reset(s->vol);
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     s->fprev = 0;
@@ -383,10 +397,32 @@ static double bank_step_any(const reissner_synth *s, double f0, double f1, int f
     return out1 ? bank_step(s, f0, f1, 1, 0, 1) : bank_step(s, f0, f1, 1, 0, 0);
 }
 
+int reissner_synth_latency(const reissner_synth *s)
+{
+    return s && s->vol ? rs_volterra_latency(s->vol) : 0;
+}
+
+reissner_status reissner_synth_process_orders(reissner_synth *s, const double *in,
+                                              double *const *out_orders, size_t n)
+{
+    if (!s || (!out_orders && n > 0)) return REISSNER_EINVAL;
+    if (s->vol) {
+        reissner_status st = rs_volterra_process(s->vol, in, NULL, out_orders, n, &s->status.faults);
+        s->status.samples += n;
+        return st;
+    }
+    return reissner_synth_process(s, in, out_orders, n); /* order 1: one part per channel */
+}
+
 reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
                                        size_t n)
 {
     if (!s || (!out && n > 0)) return REISSNER_EINVAL;
+    if (s->vol) {
+        reissner_status st = rs_volterra_process(s->vol, in, out, NULL, n, &s->status.faults);
+        s->status.samples += n;
+        return st;
+    }
     const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
     const int n_out = s->n_out;
     /* γ1 = 0 for every mode under a zero-order hold: skip those terms */

@@ -34,6 +34,10 @@ int reissner_decimator_length(const reissner_decimator *d);
 /* The taps (length entries). */
 const double *reissner_decimator_taps(const reissner_decimator *d);
 
+/* Declare the internal index (mod M) of the next frame pushed (default 0, and after a reset the
+ * value given here): outputs are written for the frames whose index is a multiple of M. */
+void reissner_decimator_align(reissner_decimator *d, int next_index);
+
 /* Push one internal-rate frame x[channels] (internal index n, counted from 0 since creation or
  * reset); when n is a multiple of M, writes the output frame y[channels] for output index n/M
  * (which represents internal index n − D, i.e. output time n/M − delay) and returns 1, else 0.

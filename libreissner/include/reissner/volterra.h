@@ -5,6 +5,9 @@
  *
  * Order 1 is a bank of exact modal resonators (D8):  η̈_j + 2σ_j η̇_j + ω_j² η_j = p_j F(t),
  * p_j = ∫ φ_j·W dX the projected unit load and F the input force in newtons (or torque in N·m).
+ * Order n ≥ 2 is the same bank driven by g_n (D11): minus the order-n Taylor coefficient of the
+ * projected weak residual (jets.h) with u_n := 0, from orders 1..n−1, sample by sample at the
+ * internal rate synth.oversample·fs (default N), decimated by a linear-phase filter.
  * Output sample y[n] is the output at t_n = n/fs after the input samples F[0..n]. */
 #ifndef REISSNER_VOLTERRA_H
 #define REISSNER_VOLTERRA_H
@@ -55,6 +58,15 @@ void reissner_synth_reset(reissner_synth *s);
  * n = 0 is a no-op. */
 reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
                                        size_t n);
+
+/* The same, with every order's part separately: out_orders[o * N + k − 1] receives order k of
+ * output channel o (N = synth.order); their sum is what reissner_synth_process writes. */
+reissner_status reissner_synth_process_orders(reissner_synth *s, const double *in,
+                                              double *const *out_orders, size_t n);
+
+/* Delay of the outputs in samples: the decimator's D/M for an oversampled run, 0 otherwise.
+ * Output sample i represents time (i − latency)/fs. */
+int reissner_synth_latency(const reissner_synth *s);
 
 /* Runtime status: number of recovered faults since creation. */
 typedef struct {

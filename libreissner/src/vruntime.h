@@ -1,0 +1,19 @@
+/* libreissner — internal: the Volterra runtime for orders ≥ 2 and oversampled runs (DESIGN §5,
+ * §6).  synth.c dispatches to it; order 1 without oversampling keeps its fast bank. */
+#ifndef REISSNER_VRUNTIME_H
+#define REISSNER_VRUNTIME_H
+#include "reissner/volterra.h"
+
+typedef struct rs_volterra rs_volterra;
+
+/* Check at plan time that the scene is supported by the runtime (outputs, orders). */
+reissner_status rs_volterra_check(const reissner_scene *s, char *err);
+reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err);
+void rs_volterra_free(rs_volterra *v);
+void rs_volterra_reset(rs_volterra *v);
+/* out_orders: n_out × N channel pointers (channel o, order k at o*N + k − 1), or NULL; out: the
+ * sum over orders, or NULL. */
+reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *const *out,
+                                    double *const *out_orders, size_t n, unsigned long *faults);
+int rs_volterra_latency(const rs_volterra *v);
+#endif

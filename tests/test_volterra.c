@@ -1,0 +1,198 @@
+/* Tests of the Volterra runtime (orders 2, 3; DESIGN §5, §6), against independent truth: the
+ * exact reference solver (same internal rate, same held input, same decimator), the homogeneity
+ * law u_n(c f) = cⁿ u_n(f), parity (odd orders transverse, even orders axial) and planarity. */
+#include <string.h>
+#include "testutil.h"
+#include "reissner/decimator.h"
+#include "reissner/reference.h"
+#include "reissner/volterra.h"
+
+static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
+
+static void set(reissner_scene *s, const char *k, const char *v)
+{
+    char err[REISSNER_ERRLEN];
+    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
+}
+
+static reissner_scene base(const char *amp, int order)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    set(&s, "synth.modes", "8");
+    set(&s, "synth.oversample", "3");
+    set(&s, "excite.amplitude", amp);
+    char o[4];
+    snprintf(o, sizeof o, "%d", order);
+    set(&s, "synth.order", o);
+    set(&s, "listen.quantity", "support.f2,support.f1");
+    set(&s, "listen.position", "0,0");
+    return s;
+}
+
+enum { NS = 480 }; /* 10 ms at 48 kHz */
+
+/* Per-order outputs of the synth: y[o][k][t]. */
+static void run_orders(const reissner_scene *s, double y[2][3][NS], int *latency)
+{
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    int N = s->order;
+    double *outs[6];
+    for (int o = 0; o < 2; o++)
+        for (int k = 0; k < N; k++) outs[o * N + k] = y[o][k];
+    static double in[NS];
+    reissner_scene_excitation(s, s->sample_rate, 0, NS, in);
+    ck_assert_int_eq(reissner_synth_process_orders(sy, in, outs, NS), REISSNER_OK);
+    *latency = reissner_synth_latency(sy);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+/* u_n(c f) = cⁿ u_n(f): each order's part scales with the n-th power of the input, to rounding
+ * (1e-9 of the part's peak: the jets are exact polynomials; rounding of the quadrature sums). */
+START_TEST(volterra_homogeneity)
+{
+    static double a[2][3][NS], b[2][3][NS];
+    int lat;
+    reissner_scene s1 = base("0.1", 3), s2 = base("0.25", 3);
+    run_orders(&s1, a, &lat);
+    run_orders(&s2, b, &lat);
+    for (int o = 0; o < 2; o++)
+        for (int k = 0; k < 3; k++) {
+            double c = pow(2.5, k + 1), pk = 0, e = 0;
+            for (int t = 0; t < NS; t++) {
+                pk = fmax(pk, fabs(b[o][k][t]));
+                e = fmax(e, fabs(b[o][k][t] - c * a[o][k][t]));
+            }
+            if (verbose()) printf("homogeneity: channel %d order %d: peak %.3e, err %.3e\n", o, k + 1, pk, e);
+            /* parity: support.f2 (transverse) has only odd orders, support.f1 only even */
+            int zero = (o == 0) == (k == 1);
+            if (zero) ck_assert_msg(pk < 1e-12 * 0.3, "channel %d order %d must vanish: %g", o, k + 1, pk);
+            else ck_assert_msg(e <= 1e-9 * pk, "channel %d order %d: %.3g of %.3g", o, k + 1, e, pk);
+        }
+}
+END_TEST
+
+/* Against the exact reference at small amplitudes: the reference is fed the same held input at
+ * the internal rate (3 × 48 kHz) and decimated by the same filter.  The relative error of the
+ * transverse support force falls as F² for orders 1–2 and F⁴ for order 3; of the axial force
+ * as F² for orders 2–3 (DESIGN §5: 2⌈N/2⌉, 2⌊N/2⌋).  Two amplitudes a factor 3 apart: slopes
+ * in dB per decade, asserted within ±10 for orders 1, 2 and above 60 for order 3 (measured
+ * 40.0, 39.9, 78); order 3 beats order 1 by more than 40 dB at 0.3 N. */
+static void errors(const char *amp, double err[3][2])
+{
+    reissner_scene s = base(amp, 3);
+    static double y[3][2][3][NS];
+    int lat = 0;
+    for (int N = 1; N <= 3; N++) {
+        reissner_scene sn = s;
+        char o[4];
+        snprintf(o, sizeof o, "%d", N);
+        set(&sn, "synth.order", o);
+        run_orders(&sn, y[N - 1], &lat);
+    }
+    /* reference at the internal rate, held input replicated, same decimator */
+    char errs[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, errs) == 0, "%s", errs);
+    reissner_decimator *d;
+    ck_assert_int_eq(reissner_decimator_create(3, 2, 48000, 20000, 120, &d, NULL), 0);
+    ck_assert_int_eq(reissner_decimator_delay(d), lat);
+    static double in[NS], zin[3 * NS], z[2][3 * NS], ref[2][NS];
+    reissner_scene_excitation(&s, 48000, 0, NS, in);
+    for (int t = 0; t < 3 * NS; t++) zin[t] = in[t / 3]; /* ZOH at 48 kHz = repeated samples */
+    double *zo[2] = {z[0], z[1]};
+    reissner_reference_process(r, zin, zo, 3 * NS);
+    for (int t = 0, k = 0; t < 3 * NS; t++) {
+        double xy[2] = {z[0][t], z[1][t]}, yy[2];
+        if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
+    }
+    reissner_decimator_free(d);
+    reissner_reference_free(r);
+    for (int N = 1; N <= 3; N++)
+        for (int o = 0; o < 2; o++) {
+            double e = 0, sref = 0;
+            for (int t = 0; t < NS; t++) {
+                double sum = 0;
+                for (int k = 0; k < N; k++) sum += y[N - 1][o][k][t];
+                e += (sum - ref[o][t]) * (sum - ref[o][t]);
+                sref += ref[o][t] * ref[o][t];
+            }
+            err[N - 1][o] = 10 * log10(e / sref);
+        }
+}
+
+START_TEST(volterra_against_reference)
+{
+    double lo[3][2], hi[3][2], big[3][2];
+    errors("0.1", lo);
+    errors("0.3", hi);
+    errors("1.0", big);
+    const char *nm[2] = {"support.f2", "support.f1"};
+    for (int N = 1; N <= 3; N++)
+        for (int o = 0; o < 2; o++)
+            if (verbose())
+                printf("vs reference: order %d %s: %.1f dB at 0.1 N, %.1f dB at 0.3 N (slope %.1f "
+                       "dB/decade)\n",
+                       N, nm[o], lo[N - 1][o], hi[N - 1][o],
+                       (hi[N - 1][o] - lo[N - 1][o]) / log10(3.0));
+    /* order 3's transverse error at 0.1 N (−130 dB) sits on the reference's rounding floor:
+     * its slope is taken between 0.3 N and 1 N */
+    double sl = (hi[0][0] - lo[0][0]) / log10(3.0), s3 = (big[2][0] - hi[2][0]) / log10(1.0 / 0.3);
+    if (verbose())
+        printf("vs reference at 1 N: order 1 %.1f dB, order 3 %.1f dB (transverse); order 2 axial "
+               "%.1f dB; order-3 slope %.1f\n", big[0][0], big[2][0], big[1][1], s3);
+    double s2a = (hi[1][1] - lo[1][1]) / log10(3.0);
+    ck_assert_msg(fabs(sl - 40) < 10, "order 1 transverse slope %.1f (40 expected)", sl);
+    ck_assert_msg(fabs(s2a - 40) < 10, "order 2 axial slope %.1f (40 expected)", s2a);
+    ck_assert_msg(s3 > 60, "order 3 transverse slope %.1f (80 expected)", s3);
+    ck_assert_msg(hi[2][0] < hi[0][0] - 40, "order 3 must beat order 1 on the transverse force");
+    ck_assert_msg(big[2][0] < big[0][0], "order 3 must beat order 1 at 1 N too");
+    ck_assert_msg(hi[1][1] < -50, "order 2 axial force vs reference %.1f dB", hi[1][1]);
+}
+END_TEST
+
+/* With every family forced on, a planar strike (force along e2) keeps the motion planar at
+ * every order: the out-of-plane (b3, a2) and torsion (a1) components stay exactly zero (the
+ * mirror x3 → −x3 is a symmetry of the input), while b1 (even orders) and b2 (odd) do not. */
+START_TEST(volterra_planar_strike)
+{
+    reissner_scene s = base("0.3", 3);
+    set(&s, "synth.families", "all");
+    set(&s, "listen.quantity", "b3,a2,a1,b1,b2");
+    set(&s, "listen.position", "0.3");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    static double in[NS], y[5][NS];
+    double *o[5] = {y[0], y[1], y[2], y[3], y[4]};
+    reissner_scene_excitation(&s, 48000, 0, NS, in);
+    ck_assert_int_eq(reissner_synth_process(sy, in, o, NS), REISSNER_OK);
+    double pk[5] = {0};
+    for (int c = 0; c < 5; c++)
+        for (int t = 0; t < NS; t++) pk[c] = fmax(pk[c], fabs(y[c][t]));
+    if (verbose()) printf("planar: peaks b3 %g a2 %g a1 %g b1 %g b2 %g\n", pk[0], pk[1], pk[2], pk[3], pk[4]);
+    for (int c = 0; c < 3; c++) ck_assert_msg(pk[c] == 0.0, "component %d: %g", c, pk[c]);
+    ck_assert(pk[3] > 0 && pk[4] > 0);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+END_TEST
+
+Suite *volterra_suite(void)
+{
+    Suite *s = suite_create("volterra");
+    TCase *tc = tcase_create("orders");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, volterra_homogeneity);
+    tcase_add_test(tc, volterra_planar_strike);
+    if (!tu_quick()) tcase_add_test(tc, volterra_against_reference);
+    suite_add_tcase(s, tc);
+    return s;
+}
