@@ -43,6 +43,8 @@ static void usage(FILE *f)
                "                  (a scene with kind = signal may name it in excite.file instead)\n"
                "  --format F      float (default; not for FLAC), pcm24 or pcm16\n"
                "  --normalize     scale to a peak of -1 dBFS (default: SI units)\n"
+               "  --per-order     one channel per listen quantity and Volterra order\n"
+               "                  (channel o*N + k is order k of quantity o; they sum to it)\n"
                "  --quiet         print nothing but errors\n");
 }
 
@@ -59,7 +61,7 @@ int main(int argc, char **argv)
     reissner_scene_default(&scene);
     const char *outpath = NULL, *input = NULL, *format = "float";
     const char *scenefile = NULL, *preset = NULL;
-    int normalize = 0, quiet = 0, format_given = 0;
+    int normalize = 0, quiet = 0, format_given = 0, per_order = 0;
     /* pass 1: where the scene starts (a file or a preset), so --set applies on top of it */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -74,7 +76,8 @@ int main(int argc, char **argv)
             }
             if (!strcmp(a, "--preset")) preset = argv[i + 1];
             i++;
-        } else if (!strcmp(a, "--normalize") || !strcmp(a, "--quiet")) {
+        } else if (!strcmp(a, "--normalize") || !strcmp(a, "--quiet") ||
+                   !strcmp(a, "--per-order")) {
         } else if (a[0] == '-' && a[1]) {
             snprintf(err, sizeof err, "unknown option '%s' (see --help)", a);
             return fail(err);
@@ -112,6 +115,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--format")) format = argv[++i], format_given = 1;
         else if (!strcmp(a, "--preset")) i++;
         else if (!strcmp(a, "--normalize")) normalize = 1;
+        else if (!strcmp(a, "--per-order")) per_order = 1;
         else if (!strcmp(a, "--quiet")) quiet = 1;
     }
     if (!outpath) return fail("no output file: give -o OUT.wav (see --help)");
@@ -193,7 +197,11 @@ int main(int argc, char **argv)
     const reissner_scene *sc = &scene;
     double fs = scene.sample_rate;
     size_t total = (size_t)llround(sc->duration * fs);
-    int nch = sc->n_outputs;
+    const int nord = per_order ? sc->order : 1;
+    if (per_order && use_ref) return fail("--per-order needs synth.engine = volterra");
+    if (per_order && sc->n_outputs * nord > REISSNER_MAX_OUTPUTS)
+        return fail("--per-order: too many channels (listen quantities x synth.order > 16)");
+    int nch = sc->n_outputs * nord;
     float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
     double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
@@ -216,6 +224,7 @@ int main(int argc, char **argv)
             reissner_scene_excitation(sc, fs, pos, n, inbuf);
         }
         reissner_status pst = use_ref ? reissner_reference_process(ref, inbuf, outp, n)
+                          : per_order ? reissner_synth_process_orders(syn, inbuf, outp, n)
                                       : reissner_synth_process(syn, inbuf, outp, n);
         if (pst != REISSNER_OK) {
             if (use_ref)
@@ -305,10 +314,17 @@ int main(int argc, char **argv)
                sc->excite_kind != REISSNER_EXCITE_STRIKE ? ""
                : sc->load_type == REISSNER_LOAD_FORCE    ? " N"
                                                          : " N m");
+        if (syn && reissner_synth_latency(syn))
+            printf("latency: %d samples (the linear-phase decimator of the %gx oversampled "
+                   "recursion)\n",
+                   reissner_synth_latency(syn),
+                   (double)(sc->oversample > 0 ? sc->oversample : sc->order));
         for (int o = 0; o < nch; o++) {
-            char name[64];
-            reissner_output_name(&sc->outputs[o], name, sizeof name);
-            printf("channel %d: %-12s peak %.6g (%.1f dB re 1)%s\n", o + 1, name, peak[o],
+            char name[64], full[80];
+            reissner_output_name(&sc->outputs[o / nord], name, sizeof name);
+            if (per_order) snprintf(full, sizeof full, "%s[%d]", name, o % nord + 1);
+            else snprintf(full, sizeof full, "%s", name);
+            printf("channel %d: %-14s peak %.6g (%.1f dB re 1)%s\n", o + 1, full, peak[o],
                    peak[o] > 0 ? 20 * log10(peak[o]) : -INFINITY,
                    normalize ? "" : " [SI units]");
         }
