@@ -22,7 +22,7 @@ static reissner_scene base(const char *amp, int order)
     set(&s, "synth.modes", "8");
     set(&s, "synth.oversample", "3");
     set(&s, "excite.amplitude", amp);
-    char o[4];
+    char o[16];
     snprintf(o, sizeof o, "%d", order);
     set(&s, "synth.order", o);
     set(&s, "listen.quantity", "support.f2,support.f1");
@@ -90,7 +90,7 @@ static void errors(const char *amp, double err[3][2])
     int lat = 0;
     for (int N = 1; N <= 3; N++) {
         reissner_scene sn = s;
-        char o[4];
+        char o[16];
         snprintf(o, sizeof o, "%d", N);
         set(&sn, "synth.order", o);
         run_orders(&sn, y[N - 1], &lat);
