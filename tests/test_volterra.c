@@ -185,6 +185,41 @@ START_TEST(volterra_planar_strike)
 }
 END_TEST
 
+/* The Kirchhoff–Carrier convergence indicator: quadratic in the input (the mean slope² of the
+ * order-1 state, scaling law to rounding), the same at orders 1 and 3 (it reads order 1 only),
+ * and infinite — a warning — for an undamped run (DESIGN §5). */
+static reissner_synth_status kc_run(const char *amp, int order, int undamped)
+{
+    reissner_scene s = base(amp, order);
+    if (undamped) set(&s, "loss.sigma0", "0"), set(&s, "loss.sigma1", "0");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    static double in[NS], y[2][NS];
+    double *o[2] = {y[0], y[1]};
+    reissner_scene_excitation(&s, 48000, 0, NS, in);
+    reissner_synth_process(sy, in, o, NS);
+    reissner_synth_status st;
+    reissner_synth_get_status(sy, &st);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+    return st;
+}
+
+START_TEST(volterra_convergence_indicator)
+{
+    reissner_synth_status a = kc_run("0.3", 1, 0), b = kc_run("0.9", 1, 0), c = kc_run("0.3", 3, 0);
+    if (verbose()) printf("kc: 0.3 N %.6g, 0.9 N %.6g, order 3 %.6g\n", a.kc_ratio, b.kc_ratio, c.kc_ratio);
+    ck_assert(a.kc_ratio > 0 && isfinite(a.kc_ratio));
+    ck_assert_rel(b.kc_ratio / a.kc_ratio, 9.0, 1e-9, 0);
+    ck_assert_rel(c.kc_ratio, a.kc_ratio, 1e-6, 0); /* order 1's state, oversampled or not */
+    reissner_synth_status u = kc_run("0.3", 3, 1);
+    ck_assert_msg(isinf(u.kc_ratio_max) && u.kc_warnings > 0, "undamped run must warn");
+}
+END_TEST
+
 Suite *volterra_suite(void)
 {
     Suite *s = suite_create("volterra");
@@ -192,6 +227,7 @@ Suite *volterra_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, volterra_homogeneity);
     tcase_add_test(tc, volterra_planar_strike);
+    tcase_add_test(tc, volterra_convergence_indicator);
     if (!tu_quick()) tcase_add_test(tc, volterra_against_reference);
     suite_add_tcase(s, tc);
     return s;

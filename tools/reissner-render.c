@@ -251,6 +251,17 @@ int main(int argc, char **argv)
     }
     double t_run = now() - t1;
     if (shown) fprintf(stderr, "\n");
+    if (syn) {
+        reissner_synth_status ss;
+        reissner_synth_get_status(syn, &ss);
+        if (ss.kc_ratio_max > 1.0) {
+            fprintf(stderr,
+                    "reissner-render: warning: the input leaves the Volterra series' domain: the "
+                    "Kirchhoff-Carrier pitch-glide ratio reached %.3g (> 1)%s; lower "
+                    "excite.amplitude, add loss, or check against synth.engine = reference\n",
+                    ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
+        }
+    }
 
     double peak[REISSNER_MAX_OUTPUTS] = {0}, gpeak = 0;
     for (size_t i = 0; i < total; i++)
@@ -327,6 +338,13 @@ int main(int argc, char **argv)
             printf("channel %d: %-14s peak %.6g (%.1f dB re 1)%s\n", o + 1, full, peak[o],
                    peak[o] > 0 ? 20 * log10(peak[o]) : -INFINITY,
                    normalize ? "" : " [SI units]");
+        }
+        if (syn) {
+            reissner_synth_status ss;
+            reissner_synth_get_status(syn, &ss);
+            printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' domain "
+                   "ends near 1)\n",
+                   ss.kc_ratio_max);
         }
         if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
         if (clipped)

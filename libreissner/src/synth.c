@@ -16,7 +16,23 @@ struct reissner_model {
     double *proj;  /* p_j, n */
     double *outc;  /* n_out × n linear output coefficients */
     reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
+    double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
+    double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
 };
+
+/* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state (x, v over the model's modes). */
+static double kc_ratio(const reissner_model *m, const double *x, const double *v)
+{
+    double S = 0;
+    for (int j = 0; j < m->modal.n; j++) {
+        const reissner_mode *md = &m->modal.modes[j];
+        if (m->kc_w[j] == 0 || md->omega <= 0) continue;
+        double a = v[j] / md->omega;
+        S += m->kc_w[j] * (x[j] * x[j] + a * a);
+    }
+    if (S == 0) return 0.0;
+    return m->kc_c * S;
+}
 
 struct reissner_synth {
     const reissner_model *m;
@@ -63,6 +79,7 @@ void reissner_model_free(reissner_model *m)
     free(m->proj);
     free(m->outc);
     free(m->res);
+    free(m->kc_w);
     free(m);
 }
 
@@ -115,7 +132,8 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     m->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(m->n_out > 0 ? m->n_out : 1),
                      sizeof *m->outc);
     m->res = calloc((size_t)(n > 0 ? n : 1), sizeof *m->res);
-    if (!m->proj || !m->outc || !m->res) {
+    m->kc_w = calloc((size_t)(n > 0 ? n : 1), sizeof *m->kc_w);
+    if (!m->proj || !m->outc || !m->res || !m->kc_w) {
         st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (%d modes)", n);
         goto fail;
     }
@@ -133,6 +151,17 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
             (st = reissner_resonator_design(md->omega, md->sigma, 1.0 / m->fs, s->excite_hold,
                                             &m->res[j], err)))
             goto fail;
+        if (md->family == REISSNER_FAM_PLANE2 || md->family == REISSNER_FAM_PLANE3) {
+            const reissner_beam *b = &m->modal.beam;
+            double cb = md->coef[4] + md->coef[5]; /* one of them is zero */
+            m->kc_w[j] = cb * cb * md->q * md->q;
+            if (md->branch == REISSNER_BRANCH_MAIN && md->dynamic && md->omega > 0) {
+                double c = md->q * md->q / (2.0 * b->lambda * b->J[3] * md->omega) *
+                           b->Sigma[3] / (2.0 * b->lambda * b->lambda * b->L) * b->L / 4.0;
+                c = md->sigma > 0 ? c / md->sigma : INFINITY;
+                if (c > m->kc_c) m->kc_c = c;
+            }
+        }
     }
     *out = m;
     return REISSNER_OK;
@@ -282,6 +311,7 @@ void reissner_synth_reset(reissner_synth *s)
 {
     if (!s) return;
     if (s->vol) rs_volterra_reset(s->vol);
+    s->status.kc_ratio = s->status.kc_ratio_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     s->fprev = 0;
@@ -397,6 +427,29 @@ static double bank_step_any(const reissner_synth *s, double f0, double f1, int f
     return out1 ? bank_step(s, f0, f1, 1, 0, 1) : bank_step(s, f0, f1, 1, 0, 0);
 }
 
+/* The convergence indicator at the end of a block (O(modes), no allocation). */
+static void update_kc(reissner_synth *s)
+{
+    const reissner_model *m = s->m;
+    double S = 0;
+    if (s->vol) {
+        const double *x, *v;
+        rs_volterra_order1(s->vol, &x, &v);
+        s->status.kc_ratio = kc_ratio(m, x, v);
+    } else {
+        for (int i = 0; i < s->nd; i++) {
+            int j = s->idx[i];
+            const reissner_mode *md = &m->modal.modes[j];
+            if (m->kc_w[j] == 0 || md->omega <= 0) continue;
+            double a = s->v[i] / md->omega;
+            S += m->kc_w[j] * (s->x[i] * s->x[i] + a * a);
+        }
+        s->status.kc_ratio = S == 0 ? 0.0 : m->kc_c * S;
+    }
+    if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
+    if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
+}
+
 int reissner_synth_latency(const reissner_synth *s)
 {
     return s && s->vol ? rs_volterra_latency(s->vol) : 0;
@@ -409,6 +462,7 @@ reissner_status reissner_synth_process_orders(reissner_synth *s, const double *i
     if (s->vol) {
         reissner_status st = rs_volterra_process(s->vol, in, NULL, out_orders, n, &s->status.faults);
         s->status.samples += n;
+        if (n > 0) update_kc(s);
         return st;
     }
     return reissner_synth_process(s, in, out_orders, n); /* order 1: one part per channel */
@@ -421,6 +475,7 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
     if (s->vol) {
         reissner_status st = rs_volterra_process(s->vol, in, out, NULL, n, &s->status.faults);
         s->status.samples += n;
+        if (n > 0) update_kc(s);
         return st;
     }
     const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
@@ -463,5 +518,6 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
         s->status.faults++;
         return REISSNER_ENUM;
     }
+    if (n > 0) update_kc(s);
     return bad_input ? REISSNER_ENUM : REISSNER_OK;
 }

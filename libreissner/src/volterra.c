@@ -90,6 +90,12 @@ void rs_volterra_reset(rs_volterra *v)
 
 int rs_volterra_latency(const rs_volterra *v) { return reissner_decimator_delay(v->dec); }
 
+void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd)
+{
+    *x = v->x;
+    *xd = v->v;
+}
+
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err)
 {
     reissner_status st;

@@ -16,4 +16,6 @@ void rs_volterra_reset(rs_volterra *v);
 reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *const *out,
                                     double *const *out_orders, size_t n, unsigned long *faults);
 int rs_volterra_latency(const rs_volterra *v);
+/* The order-1 state (η, η̇ over the model's modes). */
+void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd);
 #endif

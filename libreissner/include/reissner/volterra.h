@@ -72,6 +72,14 @@ int reissner_synth_latency(const reissner_synth *s);
 typedef struct {
     unsigned long faults;     /* non-finite values detected and recovered from */
     unsigned long samples;    /* samples processed */
+    /* Convergence margin (DESIGN §5), Kirchhoff–Carrier estimate from the order-1 state at the
+     * end of the last block:  ΔN = (EA/2ℓ) ⟨∫ (transverse slope)² dx⟩ (time mean per mode:
+     * ½ (η² + η̇²/ω²)), δω_j = q_j² ΔN / (2 λ ρA ω_j), ratio = max_j δω_j/σ_j over the
+     * transverse modes (infinite for an undamped mode under way).  Above 1 the series is outside
+     * its domain (pitch glide no longer small over the decay time). */
+    double kc_ratio;          /* at the end of the last block */
+    double kc_ratio_max;      /* largest since creation or reset */
+    unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 */
 } reissner_synth_status;
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
