@@ -6,6 +6,10 @@
 #include "beam.h"
 #include "scene.h"
 #include "modal.h"
+#include "operators.h"
+#include "jets.h"
 #include "resonator.h"
+#include "decimator.h"
 #include "volterra.h"
+#include "reference.h"
 #endif
