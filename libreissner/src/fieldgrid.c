@@ -51,6 +51,39 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
     return REISSNER_OK;
 }
 
+reissner_status rs_grid_init_load(rs_grid *g, const reissner_modal *mb, double position,
+                                  double width, char *err)
+{
+    int kmax = 0;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
+    double L = mb->beam.L, Xe = position * L;
+    int nl = width <= 0 ? 1 : 32 + (int)(2.0 * kmax * width);
+    double *Xl = calloc((size_t)nl, sizeof(double)), *wl = calloc((size_t)nl, sizeof(double));
+    gsl_integration_glfixed_table *t = nl > 1 ? gsl_integration_glfixed_table_alloc((size_t)nl)
+                                              : NULL;
+    reissner_status st;
+    if (!Xl || !wl || (nl > 1 && !t)) {
+        st = rs_error(err, REISSNER_ENOMEM, "fields: out of memory (load nodes)");
+    } else {
+        if (nl == 1) Xl[0] = Xe, wl[0] = 1.0;
+        else {
+            double W = width * L;
+            for (int i = 0; i < nl; i++) {
+                double xi, wi;
+                gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
+                Xl[i] = Xe + xi;
+                wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
+            }
+        }
+        st = rs_grid_init(g, mb, nl, Xl, wl, err);
+    }
+    if (t) gsl_integration_glfixed_table_free(t);
+    free(Xl);
+    free(wl);
+    return st;
+}
+
 void rs_grid_free(rs_grid *g)
 {
     free(g->X);

@@ -24,6 +24,12 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
                              const double *w, char *err);
 void rs_grid_free(rs_grid *g);
 
+/* The load's nodes: one node of weight 1 at the excitation point (a point load), or
+ * Gauss–Legendre on the raised-cosine window's support with the window folded into the weights
+ * (32 + 2·kmax·width nodes). */
+reissner_status rs_grid_init_load(rs_grid *g, const reissner_modal *mb, double position,
+                                  double width, char *err);
+
 /* Amplitudes (6 × K1) of a modal vector x (n entries) into amp. */
 void rs_grid_amp(const rs_grid *g, const reissner_modal *mb, const double *x, double *amp);
 

@@ -12,7 +12,6 @@
 #ifdef REF_TRACE
 #include <stdio.h>
 #endif
-#include <gsl/gsl_integration.h>
 #include "fieldgrid.h"
 #include "internal.h"
 #include "reissner/operators.h"
@@ -147,32 +146,9 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     int fail = 0;
     const size_t K1 = (size_t)kmax + 1, np = (size_t)r->np;
     if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
-    /* load nodes: a point, or Gauss–Legendre on the raised-cosine window's support */
-    {
-        double L = r->beam.L, Xe = s->excite_position * L;
-        r->nl = s->excite_width <= 0 ? 1 : 32 + (int)(2.0 * kmax * s->excite_width);
-        double *Xl = alloc0((size_t)r->nl, &fail), *wl = alloc0((size_t)r->nl, &fail);
-        gsl_integration_glfixed_table *t =
-            r->nl > 1 ? gsl_integration_glfixed_table_alloc((size_t)r->nl) : NULL;
-        if (!fail && r->nl == 1) {
-            Xl[0] = Xe;
-            wl[0] = 1.0;
-        } else if (!fail && t) {
-            double W = s->excite_width * L;
-            for (int i = 0; i < r->nl; i++) {
-                double xi, wi;
-                gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
-                Xl[i] = Xe + xi;
-                wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
-            }
-        } else fail = 1;
-        if (t) gsl_integration_glfixed_table_free(t);
-        st = fail ? rs_error(err, REISSNER_ENOMEM, "reference: out of memory (load nodes)")
-                  : rs_grid_init(&r->lgrid, &r->modal, r->nl, Xl, wl, err);
-        free(Xl);
-        free(wl);
-        if (st) goto fail;
-    }
+    if ((st = rs_grid_init_load(&r->lgrid, &r->modal, s->excite_position, s->excite_width, err)))
+        goto fail;
+    r->nl = r->lgrid.np;
     r->stepc = alloc0((size_t)n * 3 * 8, &fail);
     r->proj = alloc0((size_t)n, &fail);
     r->r0 = alloc0((size_t)n, &fail);

@@ -13,7 +13,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_integration.h>
 #include "fieldgrid.h"
 #include "internal.h"
 #include "reissner/decimator.h"
@@ -123,29 +122,10 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     if (np < 16) np = 16;
     if ((st = rs_grid_init(&v->grid, v->mb, np, NULL, NULL, err))) goto fail;
     v->K1 = v->grid.K1;
+    if ((st = rs_grid_init_load(&v->lgrid, v->mb, s->excite_position, s->excite_width, err)))
+        goto fail;
     {
-        double L = v->beam.L, Xe = s->excite_position * L;
-        int nl = s->excite_width <= 0 ? 1 : 32 + (int)(2.0 * kmax * s->excite_width);
-        double *Xl = calloc((size_t)nl, sizeof(double)), *wl = calloc((size_t)nl, sizeof(double));
-        gsl_integration_glfixed_table *t =
-            nl > 1 ? gsl_integration_glfixed_table_alloc((size_t)nl) : NULL;
-        int bad = !Xl || !wl || (nl > 1 && !t);
-        if (!bad && nl == 1) Xl[0] = Xe, wl[0] = 1.0;
-        else if (!bad) {
-            double W = s->excite_width * L;
-            for (int i = 0; i < nl; i++) {
-                double xi, wi;
-                gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
-                Xl[i] = Xe + xi;
-                wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
-            }
-        }
-        if (t) gsl_integration_glfixed_table_free(t);
-        st = bad ? rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (load nodes)")
-                 : rs_grid_init(&v->lgrid, v->mb, nl, Xl, wl, err);
-        free(Xl);
-        free(wl);
-        if (st) goto fail;
+        double L = v->beam.L;
         double Xo[REISSNER_MAX_OUTPUTS];
         for (int o = 0; o < v->n_out; o++)
             Xo[o] = s->outputs[o].kind == REISSNER_OUT_SUPPORT ? 0.0 : s->outputs[o].position * L;
@@ -361,7 +341,6 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
 {
     const int N = v->N, M = v->M, nm = v->n;
     const size_t np = (size_t)v->grid.np, nl = (size_t)v->lgrid.np, no = (size_t)v->ogrid.np;
-    const int nch = (v->n_out > 0 ? v->n_out : 1) * N;
     reissner_status st = REISSNER_OK;
     double *g1 = v->r; /* order-1 end source lives in r while order 1 advances */
     for (size_t t = 0; t < n; t++) {
@@ -426,7 +405,6 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             }
         }
         v->fprev = f;
-        (void)nch;
     }
     /* non-finite states: back to silence, report */
     double chk = 0;
