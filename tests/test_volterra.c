@@ -215,6 +215,11 @@ START_TEST(volterra_convergence_indicator)
     ck_assert(a.kc_ratio > 0 && isfinite(a.kc_ratio));
     ck_assert_rel(b.kc_ratio / a.kc_ratio, 9.0, 1e-9, 0);
     ck_assert_rel(c.kc_ratio, a.kc_ratio, 1e-6, 0); /* order 1's state, oversampled or not */
+    /* ρ31 is the ratio of the order-3 and order-1 energy norms: it scales as F² exactly */
+    reissner_synth_status d = kc_run("0.9", 3, 0);
+    if (verbose()) printf("rho31: 0.3 N %.6g, 0.9 N %.6g\n", c.rho31, d.rho31);
+    ck_assert(c.rho31 > 0 && a.rho31 == 0);
+    ck_assert_rel(d.rho31 / c.rho31, 9.0, 1e-9, 0);
     reissner_synth_status u = kc_run("0.3", 3, 1);
     ck_assert_msg(isinf(u.kc_ratio_max) && u.kc_warnings > 0, "undamped run must warn");
 }

@@ -343,8 +343,10 @@ int main(int argc, char **argv)
             reissner_synth_status ss;
             reissner_synth_get_status(syn, &ss);
             printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' domain "
-                   "ends near 1)\n",
+                   "ends near 1)",
                    ss.kc_ratio_max);
+            if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
+            printf("\n");
         }
         if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
         if (clipped)

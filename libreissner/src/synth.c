@@ -312,6 +312,7 @@ void reissner_synth_reset(reissner_synth *s)
     if (!s) return;
     if (s->vol) rs_volterra_reset(s->vol);
     s->status.kc_ratio = s->status.kc_ratio_max = 0;
+    s->status.rho31 = s->status.rho31_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     s->fprev = 0;
@@ -447,6 +448,8 @@ static void update_kc(reissner_synth *s)
         s->status.kc_ratio = S == 0 ? 0.0 : m->kc_c * S;
     }
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
+    s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
+    if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
 }
 

@@ -40,6 +40,7 @@ struct rs_volterra {
     reissner_decimator *dec;
     double fprev;
     reissner_jetload unit;
+    double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
 };
 
 reissner_status rs_volterra_check(const reissner_scene *s, char *err)
@@ -85,6 +86,13 @@ void rs_volterra_reset(rs_volterra *v)
     memset(v->gs, 0, nn * sizeof(double));
     reissner_decimator_reset(v->dec);
     v->fprev = 0;
+    memset(v->enorm, 0, sizeof v->enorm);
+}
+
+double rs_volterra_rho31(const rs_volterra *v)
+{
+    if (v->N < 3 || !(v->enorm[1] > 0)) return 0.0;
+    return sqrt(v->enorm[3] / v->enorm[1]);
 }
 
 int rs_volterra_latency(const rs_volterra *v) { return reissner_decimator_delay(v->dec); }
@@ -174,6 +182,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     /* the frames pushed for output sample t are internal times 3t − (M − 1) .. 3t (M = 3): the
      * first is index 1 − M ≡ 1 (mod M), and output t is the decimated frame at index tM */
     reissner_decimator_align(v->dec, 1);
+    v->eleak = exp(-1.0 / (0.05 * s->sample_rate));
     memset(&v->unit, 0, sizeof v->unit);
     v->unit.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     *out = v;
@@ -405,6 +414,16 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             }
         }
         v->fprev = f;
+        /* the modal energy norm of each order, leaky-averaged (convergence margin, §5) */
+        for (int k = 1; k <= N && k <= 3; k++) {
+            const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
+            double e = 0;
+            for (int j = 0; j < nm; j++) {
+                double w = v->mb->modes[j].omega;
+                e += w * w * x[j] * x[j] + xd[j] * xd[j];
+            }
+            v->enorm[k] = v->eleak * v->enorm[k] + (1.0 - v->eleak) * e;
+        }
     }
     /* non-finite states: back to silence, report */
     double chk = 0;

@@ -16,6 +16,8 @@ void rs_volterra_reset(rs_volterra *v);
 reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *const *out,
                                     double *const *out_orders, size_t n, unsigned long *faults);
 int rs_volterra_latency(const rs_volterra *v);
+/* ρ31 = √(⟨E3⟩/⟨E1⟩) of the leaky-averaged modal energy norms (0 if N < 3 or at rest). */
+double rs_volterra_rho31(const rs_volterra *v);
 /* The order-1 state (η, η̇ over the model's modes). */
 void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd);
 #endif

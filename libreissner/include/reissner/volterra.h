@@ -80,6 +80,12 @@ typedef struct {
     double kc_ratio;          /* at the end of the last block */
     double kc_ratio_max;      /* largest since creation or reset */
     unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 */
+    /* Same-parity ratio (N ≥ 3): ρ31 = √(⟨E3⟩/⟨E1⟩), E_n = Σ_j ω_j² η_nj² + η̇_nj² the modal energy
+     * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Its threshold is to be
+     * calibrated against the reference (DESIGN §5: a prototype's ρ31 reached 1 at 0.5–0.55 of
+     * the true limit). */
+    double rho31;             /* at the end of the last block */
+    double rho31_max;
 } reissner_synth_status;
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
