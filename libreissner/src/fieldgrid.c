@@ -107,8 +107,18 @@ void rs_grid_amp(const rs_grid *g, const reissner_modal *mb, const double *x, do
 void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const double *a2,
                     double *fld)
 {
+    rs_grid_fields_some(g, a0, a1, a2, fld, RS_F_ALL);
+}
+
+void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                         double *fld, int want)
+{
     const size_t np = (size_t)g->np, K1 = g->K1;
-    memset(fld, 0, 5 * 6 * np * sizeof(double));
+    for (int f = 0; f < 5; f++)
+        if (want & (1 << f)) memset(fld + (size_t)f * 6 * np, 0, 6 * np * sizeof(double));
+    if (!(want & (RS_F_UT))) a1 = NULL;
+    if (!(want & (RS_F_UTT))) a2 = NULL;
+    const int wu = want & RS_F_U, wdu = want & RS_F_DU, wddu = want & RS_F_DDU;
     for (int c = 0; c < 6; c++) {
         if (!g->comp_used[c]) continue;
         int isc = reissner_component_is_cos(g->twist, c);
@@ -122,13 +132,16 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
             const double *T = isc ? &g->C[k * np] : &g->S[k * np]; /* the basis */
             const double *D = isc ? &g->S[k * np] : &g->C[k * np]; /* its derivative's trig */
             double dq = isc ? -q * b0 : q * b0, ddq = -q * q * b0;
-            for (size_t p = 0; p < np; p++) {
-                u[p] += b0 * T[p];
-                du[p] += dq * D[p];
-                ddu[p] += ddq * T[p];
-                ut[p] += b1 * T[p];
-                utt[p] += b2 * T[p];
-            }
+            if (wu && b0 != 0)
+                for (size_t p = 0; p < np; p++) u[p] += b0 * T[p];
+            if (wdu && dq != 0)
+                for (size_t p = 0; p < np; p++) du[p] += dq * D[p];
+            if (wddu && ddq != 0)
+                for (size_t p = 0; p < np; p++) ddu[p] += ddq * T[p];
+            if (b1 != 0)
+                for (size_t p = 0; p < np; p++) ut[p] += b1 * T[p];
+            if (b2 != 0)
+                for (size_t p = 0; p < np; p++) utt[p] += b2 * T[p];
         }
     }
 }
@@ -141,12 +154,18 @@ void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double 
         if (!g->comp_used[c]) continue;
         int isc = reissner_component_is_cos(g->twist, c);
         const double *Pc = &P[c * np], *Qc = Q ? &Q[c * np] : NULL;
+        int zp = 1, zq = 1;
+        for (size_t p = 0; p < np && zp; p++) zp = Pc[p] == 0.0;
+        for (size_t p = 0; Qc && p < np && zq; p++) zq = Qc[p] == 0.0;
+        if (zq) Qc = NULL;
+        if (zp && zq) continue;
         for (size_t k = 0; k < K1; k++) {
             double q = (double)k * RS_PI / g->L;
             const double *T = isc ? &g->C[k * np] : &g->S[k * np];
             const double *D = isc ? &g->S[k * np] : &g->C[k * np];
             double sp = 0, sq = 0;
-            for (size_t p = 0; p < np; p++) sp += T[p] * Pc[p];
+            if (!zp)
+                for (size_t p = 0; p < np; p++) sp += T[p] * Pc[p];
             if (Qc)
                 for (size_t p = 0; p < np; p++) sq += D[p] * Qc[p];
             Rk[c * K1 + k] = sp + (isc ? -q : q) * sq;

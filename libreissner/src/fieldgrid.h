@@ -37,8 +37,19 @@ void rs_grid_amp(const rs_grid *g, const reissner_modal *mb, const double *x, do
  * NULL): fld[f][c][p], f = 0 u, 1 u′, 2 u″, 3 u̇, 4 ü (5 × 6 × np). */
 void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const double *a2,
                     double *fld);
+/* The same for a subset of the five fields: bit f of `want` selects field f (RS_F_ALL = 31);
+ * the others are left as they are (zero them once if they are read). */
+#define RS_F_U 1
+#define RS_F_DU 2
+#define RS_F_DDU 4
+#define RS_F_UT 8
+#define RS_F_UTT 16
+#define RS_F_ALL 31
+void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                         double *fld, int want);
 
-/* Projection: Rk[c][k] = Σ_p trig_c(k, p) P[c][p] + ∂X trig_c(k, p) Q[c][p]  (Q may be NULL). */
+/* Projection: Rk[c][k] = Σ_p trig_c(k, p) P[c][p] + ∂X trig_c(k, p) Q[c][p]  (Q may be NULL).
+ * Components whose P and Q vanish at every point are skipped (parity zeros cost nothing). */
 void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double *Rk);
 
 /* r_j = Σ_c coef_{j,c} Rk[c][k_j] for every mode. */

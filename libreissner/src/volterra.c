@@ -192,8 +192,8 @@ fail:
     return st;
 }
 
-/* Fields (u, u′, u″, u̇, ü) of order k (1-based) on grid g into dst. */
-static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst)
+/* Fields of order k (1-based) on grid g into dst: the `want` subset of (u, u′, u″, u̇, ü). */
+static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst, int want)
 {
     const size_t K1 = v->K1;
     const double *x = v->x + (size_t)(k - 1) * v->n, *xd = v->v + (size_t)(k - 1) * v->n,
@@ -201,7 +201,7 @@ static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst)
     rs_grid_amp(g, v->mb, x, v->amp);
     rs_grid_amp(g, v->mb, xd, v->amp + 6 * K1);
     rs_grid_amp(g, v->mb, xa, v->amp + 12 * K1);
-    rs_grid_fields(g, v->amp, v->amp + 6 * K1, v->amp + 12 * K1, dst);
+    rs_grid_fields_some(g, v->amp, v->amp + 6 * K1, v->amp + 12 * K1, dst, want);
 }
 
 /* The jet point at node p of a grid from the per-order fields (orders 1..upto). */
@@ -371,8 +371,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double *gs1 = v->gs;
             for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             bank_advance(v, 1, v->res1, gs1, g1);
-            order_fields(v, &v->grid, 1, v->fld);
-            order_fields(v, &v->lgrid, 1, v->lfld);
+            order_fields(v, &v->grid, 1, v->fld, RS_F_ALL & ~RS_F_DDU);
+            order_fields(v, &v->lgrid, 1, v->lfld, RS_F_U);
             /* orders 2..N */
             for (int k = 2; k <= N; k++) {
                 source(v, k, Fb);
@@ -380,8 +380,9 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 bank_advance(v, k, v->resn, gsk, v->r);
                 memcpy(gsk, v->r, (size_t)nm * sizeof(double));
                 if (k < N) {
-                    order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np);
-                    order_fields(v, &v->lgrid, k, v->lfld + (size_t)(k - 1) * 30 * nl);
+                    order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np,
+                                 RS_F_ALL & ~RS_F_DDU);
+                    order_fields(v, &v->lgrid, k, v->lfld + (size_t)(k - 1) * 30 * nl, RS_F_U);
                 }
             }
             /* outputs (order-1 accelerations and quasi-static modes with the right limit) */
@@ -392,7 +393,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     if (md->dynamic) v->acc[j] += d;
                     else if (md->omega > 0) v->x[j] += d / (md->omega * md->omega);
                 }
-            for (int k = 1; k <= N; k++) order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no);
+            for (int k = 1; k <= N; k++)
+                order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, RS_F_ALL);
             outputs(v, v->ybuf);
             if (Fout != Fb) /* back to the left limit for the next step's state */
                 for (int j = 0; j < nm; j++) {
