@@ -225,6 +225,63 @@ START_TEST(volterra_convergence_indicator)
 }
 END_TEST
 
+/* The quasi-static modes matter (DESIGN §6, residual flexibility): at 16 kHz (internal 48 kHz)
+ * the axial modes above 21.6 kHz are quasi-static; dropping them (synth.quasistatic = off) must
+ * break the agreement of the order-2 axial force with the reference, keeping them must not. */
+static double axial_error(int qs_on)
+{
+    reissner_scene s = base("0.3", 2);
+    set(&s, "synth.sample_rate", "16000");
+    if (!qs_on) set(&s, "synth.quasistatic", "off");
+    enum { N16 = 320 }; /* 20 ms */
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    int nqs = 0;
+    for (int j = 0; j < reissner_model_modal(m)->n; j++)
+        nqs += reissner_model_modal(m)->modes[j].family == REISSNER_FAM_AXIAL &&
+               !reissner_model_modal(m)->modes[j].dynamic;
+    ck_assert_int_gt(nqs, 5);
+    static double in[N16], y[2][N16], zin[3 * N16], z[2][3 * N16], ref[2][N16];
+    static int have_ref = 0; /* the reference is the same for both calls */
+    double *yo[2] = {y[0], y[1]}, *zo[2] = {z[0], z[1]};
+    reissner_scene_excitation(&s, 16000, 0, N16, in);
+    reissner_synth_process(sy, in, yo, N16);
+    if (!have_ref) {
+    reissner_scene sr = s;
+    set(&sr, "synth.quasistatic", "on");
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&sr, &r, err) == 0, "%s", err);
+    for (int t = 0; t < 3 * N16; t++) zin[t] = in[t / 3];
+    reissner_reference_process(r, zin, zo, 3 * N16);
+    reissner_decimator *d;
+    ck_assert_int_eq(reissner_decimator_create(3, 2, 16000, reissner_model_cutoff(m), 120, &d, NULL), 0);
+    for (int t = 0, k = 0; t < 3 * N16; t++) {
+        double xy[2] = {z[0][t], z[1][t]}, yy[2];
+        if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
+    }
+    reissner_decimator_free(d);
+    reissner_reference_free(r);
+    have_ref = 1;
+    }
+    double e = 0, sref = 0;
+    for (int t = 0; t < N16; t++) e += pow(y[1][t] - ref[1][t], 2), sref += ref[1][t] * ref[1][t];
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+    return 10 * log10(e / sref);
+}
+
+START_TEST(volterra_quasistatic_modes_matter)
+{
+    double on = axial_error(1), off = axial_error(0);
+    if (verbose()) printf("quasi-static axial modes: kept %.1f dB, dropped %.1f dB\n", on, off);
+    ck_assert_msg(on < -40, "with the quasi-static modes: %.1f dB", on);
+    ck_assert_msg(off > on + 20, "dropping them must break the agreement: %.1f vs %.1f dB", off, on);
+}
+END_TEST
+
 Suite *volterra_suite(void)
 {
     Suite *s = suite_create("volterra");
@@ -233,7 +290,10 @@ Suite *volterra_suite(void)
     tcase_add_test(tc, volterra_homogeneity);
     tcase_add_test(tc, volterra_planar_strike);
     tcase_add_test(tc, volterra_convergence_indicator);
-    if (!tu_quick()) tcase_add_test(tc, volterra_against_reference);
+    if (!tu_quick()) {
+        tcase_add_test(tc, volterra_against_reference);
+        tcase_add_test(tc, volterra_quasistatic_modes_matter);
+    }
     suite_add_tcase(s, tc);
     return s;
 }

@@ -238,7 +238,7 @@ enum {
     K_EX_DURATION, K_EX_WIDTH, K_EX_TIME, K_EX_HOLD, K_EX_FILE,
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
-    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES,
+    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
     K_COUNT
 };
@@ -269,6 +269,7 @@ static const char *const nm_hold[] = {"zoh", "foh", NULL};
 static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
+static const char *const nm_onoff[] = {"on", "off", NULL};
 
 #define OFF(f) offsetof(reissner_scene, f)
 #define AREA_MIN (RS_PI * REISSNER_RADIUS_MIN * REISSNER_RADIUS_MIN)
@@ -349,6 +350,8 @@ static const keydef keys[K_COUNT] = {
     {K_SY_ENGINE, S_SYNTH, "engine", T_ENUM, 0, 0, 0, 0, nm_engine, "", NULL},
     {K_SY_STRATEGY, S_SYNTH, "strategy", T_ENUM, 0, 0, 0, 0, nm_strategy, "", NULL},
     {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL},
+    {K_SY_QUASISTATIC, S_SYNTH, "quasistatic", T_ENUM, 0, 0, 0, 0, nm_onoff, "",
+     "off drops the quasi-static modes (tests only)"},
 
     {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL},
     {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default"},
@@ -385,6 +388,7 @@ static int enum_get(const reissner_scene *s, int id)
     case K_SY_ENGINE: return (int)s->engine;
     case K_SY_STRATEGY: return (int)s->strategy;
     case K_SY_FAMILIES: return s->all_families;
+    case K_SY_QUASISTATIC: return s->no_quasistatic;
     }
     return -1;
 }
@@ -401,6 +405,7 @@ static void enum_set(reissner_scene *s, int id, int v)
     case K_SY_ENGINE: s->engine = (reissner_engine)v; break;
     case K_SY_STRATEGY: s->strategy = (reissner_strategy)v; break;
     case K_SY_FAMILIES: s->all_families = v; break;
+    case K_SY_QUASISTATIC: s->no_quasistatic = v; break;
     }
 }
 
@@ -522,6 +527,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->engine = REISSNER_ENGINE_VOLTERRA;
     s->strategy = REISSNER_STRATEGY_AUTO;
     s->all_families = 0;
+    s->no_quasistatic = 0;
 
     s->ref_order = 3;
     s->ref_cap = 0;

@@ -274,7 +274,7 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
             for (int o = 0; o < s->n_out; o++) {
                 const reissner_output *ou = &m->scene.outputs[o];
                 int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
-                if (d == 0 && md->omega > 0)
+                if (d == 0 && md->omega > 0 && !m->scene.no_quasistatic)
                     s->dfeed[o] += m->outc[(size_t)o * m->modal.n + j] * pj / (md->omega * md->omega);
             }
             continue;

@@ -271,8 +271,8 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
         if (md->dynamic) {
             reissner_resonator_step(&res[j], &x[j], &xd[j], g0[j], g1[j]);
             xa[j] = g1[j] - 2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
-        } else { /* quasi-static: η = g/ω² */
-            x[j] = md->omega > 0 ? g1[j] / (md->omega * md->omega) : 0.0;
+        } else { /* quasi-static: η = g/ω² (or dropped, synth.quasistatic = off) */
+            x[j] = md->omega > 0 && !v->sc->no_quasistatic ? g1[j] / (md->omega * md->omega) : 0.0;
             xd[j] = xa[j] = 0.0;
         }
     }
@@ -391,7 +391,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     const reissner_mode *md = &v->mb->modes[j];
                     double d = v->proj[j] * (Fout - Fb);
                     if (md->dynamic) v->acc[j] += d;
-                    else if (md->omega > 0) v->x[j] += d / (md->omega * md->omega);
+                    else if (md->omega > 0 && !v->sc->no_quasistatic)
+                        v->x[j] += d / (md->omega * md->omega);
                 }
             for (int k = 1; k <= N; k++)
                 order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, RS_F_ALL);
@@ -401,7 +402,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     const reissner_mode *md = &v->mb->modes[j];
                     double d = v->proj[j] * (Fout - Fb);
                     if (md->dynamic) v->acc[j] -= d;
-                    else if (md->omega > 0) v->x[j] -= d / (md->omega * md->omega);
+                    else if (md->omega > 0 && !v->sc->no_quasistatic)
+                        v->x[j] -= d / (md->omega * md->omega);
                 }
             if (reissner_decimator_push(v->dec, v->ybuf, v->ydec)) {
                 for (int o = 0; o < v->n_out; o++) {

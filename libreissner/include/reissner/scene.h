@@ -85,6 +85,7 @@ typedef struct {
     reissner_engine engine;
     reissner_strategy strategy;
     int all_families;     /* 1: simulate every family even if unreachable (tests) */
+    int no_quasistatic;   /* 1 (synth.quasistatic = off): drop the quasi-static modes (tests) */
 
     /* [reference] */
     int ref_order;        /* families reached up to this order set the reference mode set */
