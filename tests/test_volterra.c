@@ -250,21 +250,21 @@ static double axial_error(int qs_on)
     reissner_scene_excitation(&s, 16000, 0, N16, in);
     reissner_synth_process(sy, in, yo, N16);
     if (!have_ref) {
-    reissner_scene sr = s;
-    set(&sr, "synth.quasistatic", "on");
-    reissner_reference *r;
-    ck_assert_msg(reissner_reference_create(&sr, &r, err) == 0, "%s", err);
-    for (int t = 0; t < 3 * N16; t++) zin[t] = in[t / 3];
-    reissner_reference_process(r, zin, zo, 3 * N16);
-    reissner_decimator *d;
-    ck_assert_int_eq(reissner_decimator_create(3, 2, 16000, reissner_model_cutoff(m), 120, &d, NULL), 0);
-    for (int t = 0, k = 0; t < 3 * N16; t++) {
-        double xy[2] = {z[0][t], z[1][t]}, yy[2];
-        if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
-    }
-    reissner_decimator_free(d);
-    reissner_reference_free(r);
-    have_ref = 1;
+        reissner_scene sr = s;
+        set(&sr, "synth.quasistatic", "on");
+        reissner_reference *r;
+        ck_assert_msg(reissner_reference_create(&sr, &r, err) == 0, "%s", err);
+        for (int t = 0; t < 3 * N16; t++) zin[t] = in[t / 3];
+        reissner_reference_process(r, zin, zo, 3 * N16);
+        reissner_decimator *d;
+        ck_assert_int_eq(reissner_decimator_create(3, 2, 16000, reissner_model_cutoff(m), 120, &d, NULL), 0);
+        for (int t = 0, k = 0; t < 3 * N16; t++) {
+            double xy[2] = {z[0][t], z[1][t]}, yy[2];
+            if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
+        }
+        reissner_decimator_free(d);
+        reissner_reference_free(r);
+        have_ref = 1;
     }
     double e = 0, sref = 0;
     for (int t = 0; t < N16; t++) e += pow(y[1][t] - ref[1][t], 2), sref += ref[1][t] * ref[1][t];
