@@ -48,6 +48,29 @@ static void usage(FILE *f)
                "  --quiet         print nothing but errors\n");
 }
 
+/* The reference at M times the output rate: the held input replicated (ZOH) or interpolated
+ * (FOH) at the internal rate, outputs decimated by the synth's filter.  Output t is the decimated
+ * frame at internal index t·M (the decimator is aligned to index 0). */
+static reissner_status reference_oversampled(reissner_reference *ref, reissner_decimator *dec,
+                                             int M, reissner_hold hold, const double *force,
+                                             size_t pos, size_t n, int nch, double **outp)
+{
+    reissner_status st = REISSNER_OK;
+    double y[REISSNER_MAX_OUTPUTS], frame[REISSNER_MAX_OUTPUTS], *fp[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < nch; o++) fp[o] = &frame[o];
+    for (size_t i = 0; i < n; i++) {
+        size_t t = pos + i;
+        for (int sub = 0; sub < M; sub++) {
+            double f = force[t];
+            if (hold == REISSNER_HOLD_FOH) f += (force[t + 1] - force[t]) * sub / M;
+            if (reissner_reference_process(ref, &f, fp, 1) != REISSNER_OK) st = REISSNER_ENUM;
+            if (reissner_decimator_push(dec, frame, y))
+                for (int o = 0; o < nch; o++) outp[o][i] = y[o];
+        }
+    }
+    return st;
+}
+
 static int fail(const char *msg)
 {
     fprintf(stderr, "reissner-render: %s\n", msg);
@@ -181,14 +204,22 @@ int main(int argc, char **argv)
     reissner_model *model = NULL;
     reissner_synth *syn = NULL;
     reissner_reference *ref = NULL;
+    reissner_decimator *ref_dec = NULL;
+    int ref_over = 1;
     double t0 = now();
     if (reissner_scene_validate(&scene, err)) return fail(err);
     const int use_ref = scene.engine == REISSNER_ENGINE_REFERENCE;
     if (use_ref) {
         if (reissner_reference_create(&scene, &ref, err)) return fail(err);
-        if (reissner_reference_sample_rate(ref) != scene.sample_rate)
-            return fail("synth.engine = reference: oversampled runs need the decimator of the "
-                        "Volterra runtime, not available yet (use synth.oversample = 1)");
+        ref_over = (int)llround(reissner_reference_sample_rate(ref) / scene.sample_rate);
+        if (ref_over > 1) {
+            /* the reference runs at the synth's internal rate; its outputs come back through
+             * the same linear-phase decimator as the synth's (DESIGN §6) */
+            double pass = fmin(reissner_scene_effective_cutoff(&scene), 0.45 * scene.sample_rate);
+            if (reissner_decimator_create(ref_over, scene.n_outputs, scene.sample_rate, pass,
+                                          120.0, &ref_dec, err))
+                return fail(err);
+        }
     } else {
         if (reissner_model_create(&scene, &model, err)) return fail(err);
         if (reissner_synth_create(model, &syn, err)) return fail(err);
@@ -210,20 +241,27 @@ int main(int argc, char **argv)
     for (int o = 0; o < nch; o++) outp[o] = outbuf[o];
     if (!interleaved || !data) return fail("out of memory for the output");
 
+    /* the whole force signal (one sample of look-ahead for the reference's FOH) */
+    double *force = calloc(total + 2, sizeof *force);
+    if (!force) return fail("out of memory for the input");
+    if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
+        for (size_t i = 0; i < total; i++)
+            force[i] = (force_file && (sf_count_t)i < force_frames)
+                           ? sc->excite_amplitude * force_file[i]
+                           : 0.0;
+    } else {
+        reissner_scene_excitation(sc, fs, 0, total + 1, force);
+    }
     double t1 = now(), last = t1;
     int shown = 0, rc = 0;
     for (size_t pos = 0; pos < total; pos += BLOCK) {
         size_t n = total - pos < BLOCK ? total - pos : BLOCK;
-        if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
-            for (size_t i = 0; i < n; i++) {
-                sf_count_t t = (sf_count_t)(pos + i);
-                inbuf[i] = (force_file && t < force_frames) ? sc->excite_amplitude * force_file[t]
-                                                            : 0.0;
-            }
-        } else {
-            reissner_scene_excitation(sc, fs, pos, n, inbuf);
-        }
-        reissner_status pst = use_ref ? reissner_reference_process(ref, inbuf, outp, n)
+        memcpy(inbuf, force + pos, n * sizeof *inbuf);
+        reissner_status pst = use_ref && ref_dec
+                                  ? reference_oversampled(ref, ref_dec, ref_over,
+                                                          sc->excite_hold, force, pos, n, nch,
+                                                          outp)
+                              : use_ref ? reissner_reference_process(ref, inbuf, outp, n)
                           : per_order ? reissner_synth_process_orders(syn, inbuf, outp, n)
                                       : reissner_synth_process(syn, inbuf, outp, n);
         if (pst != REISSNER_OK) {
@@ -313,6 +351,10 @@ int main(int argc, char **argv)
                            mb->set.first_order[f]);
             printf("  fixed point: %.2f iterations per step, %lu steps unconverged\n",
                    rs.steps ? (double)rs.iterations / rs.steps : 0.0, rs.failures);
+            if (ref_dec)
+                printf("latency: %d samples (run at %dx the output rate, decimated by the synth's "
+                       "linear-phase filter)\n",
+                       reissner_decimator_delay(ref_dec), ref_over);
         }
         printf("excite: %s %s %s at %.4g of the length, direction (%.3g, %.3g, %.3g), %s "
                "%g%s\n",
@@ -372,5 +414,7 @@ int main(int argc, char **argv)
     reissner_synth_free(syn);
     reissner_model_free(model);
     reissner_reference_free(ref);
+    reissner_decimator_free(ref_dec);
+    free(force);
     return rc;
 }
