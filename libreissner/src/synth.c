@@ -20,18 +20,20 @@ struct reissner_model {
     double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
 };
 
-/* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state (x, v over the model's modes). */
-static double kc_ratio(const reissner_model *m, const double *x, const double *v)
+/* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
+ * idx[i] (idx = NULL: mode i, the model's order). */
+static double kc_ratio(const reissner_model *m, const double *x, const double *v, const int *idx,
+                       int count)
 {
     double S = 0;
-    for (int j = 0; j < m->modal.n; j++) {
+    for (int i = 0; i < count; i++) {
+        int j = idx ? idx[i] : i;
         const reissner_mode *md = &m->modal.modes[j];
         if (m->kc_w[j] == 0 || md->omega <= 0) continue;
-        double a = v[j] / md->omega;
-        S += m->kc_w[j] * (x[j] * x[j] + a * a);
+        double a = v[i] / md->omega;
+        S += m->kc_w[j] * (x[i] * x[i] + a * a);
     }
-    if (S == 0) return 0.0;
-    return m->kc_c * S;
+    return S == 0 ? 0.0 : m->kc_c * S;
 }
 
 struct reissner_synth {
@@ -432,20 +434,12 @@ static double bank_step_any(const reissner_synth *s, double f0, double f1, int f
 static void update_kc(reissner_synth *s)
 {
     const reissner_model *m = s->m;
-    double S = 0;
     if (s->vol) {
         const double *x, *v;
         rs_volterra_order1(s->vol, &x, &v);
-        s->status.kc_ratio = kc_ratio(m, x, v);
+        s->status.kc_ratio = kc_ratio(m, x, v, NULL, m->modal.n);
     } else {
-        for (int i = 0; i < s->nd; i++) {
-            int j = s->idx[i];
-            const reissner_mode *md = &m->modal.modes[j];
-            if (m->kc_w[j] == 0 || md->omega <= 0) continue;
-            double a = s->v[i] / md->omega;
-            S += m->kc_w[j] * (s->x[i] * s->x[i] + a * a);
-        }
-        s->status.kc_ratio = S == 0 ? 0.0 : m->kc_c * S;
+        s->status.kc_ratio = kc_ratio(m, s->x, s->v, s->idx, s->nd);
     }
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
