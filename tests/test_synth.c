@@ -967,6 +967,67 @@ START_TEST(long_silence)
 }
 END_TEST
 
+/* ------------------------------------------------------------------------------------------ */
+/* 10. State transfer: get_state after k samples, set_state on a fresh synth of the same model,  */
+/*     then free decay: identical to the uninterrupted run.  Order 1 (fast bank, bit-exact: the  */
+/*     same operations on the same state) and the oversampled runtime (order 1, M = 2: the      */
+/*     decimator's history is not carried, so only samples past its length are compared, and    */
+/*     to rounding).  Bad arguments are refused and leave the state unchanged.                  */
+
+static void state_transfer_case(int oversample)
+{
+    reissner_scene sc = scene_base();
+    listen(&sc, "0.3, 0", "b2, support.f2");
+    sset(&sc, "synth.modes", "12");
+    if (oversample > 1) sset_d(&sc, "synth.oversample", oversample);
+    const size_t k = 300, n = 2000;
+    double *in = calloc(n, sizeof *in);
+    for (size_t i = 0; i < 40; i++) in[i] = reissner_strike_force(i / 48000.0, 1.0, 40 / 48000.0);
+    double **ref = render(&sc, in, n);
+    rig a = rig_make(&sc), b = rig_make(&sc);
+    double **oa = outs_alloc(a.nout, n), **ob = outs_alloc(b.nout, n);
+    ck_assert_int_eq(reissner_synth_process(a.s, in, oa, k), REISSNER_OK);
+    const int nm = a.mb->n;
+    double *eta = calloc((size_t)nm, sizeof *eta), *etad = calloc((size_t)nm, sizeof *etad);
+    ck_assert_int_eq(reissner_synth_get_state(a.s, 1, eta, etad), REISSNER_OK);
+    ck_assert_int_eq(reissner_synth_set_state(b.s, 2, eta, etad), REISSNER_EINVAL);
+    ck_assert_int_eq(reissner_synth_set_state(b.s, 1, NULL, etad), REISSNER_EINVAL);
+    ck_assert_int_eq(reissner_synth_set_state(NULL, 1, eta, etad), REISSNER_EINVAL);
+    double keep = eta[0];
+    eta[0] = NAN;
+    ck_assert_int_eq(reissner_synth_set_state(b.s, 1, eta, etad), REISSNER_EINVAL);
+    eta[0] = keep;
+    ck_assert_int_eq(reissner_synth_set_state(b.s, 1, eta, etad), REISSNER_OK);
+    double *e2 = calloc((size_t)nm, sizeof *e2), *ed2 = calloc((size_t)nm, sizeof *ed2);
+    ck_assert_int_eq(reissner_synth_get_state(b.s, 1, e2, ed2), REISSNER_OK);
+    for (int j = 0; j < nm; j++) ck_assert(e2[j] == eta[j] && ed2[j] == etad[j]);
+    ck_assert_int_eq(reissner_synth_process(b.s, in + k, ob, n - k), REISSNER_OK);
+    const size_t skip = oversample > 1 ? 200 : 0; /* decimator history (latency 2D/M < 200) */
+    double peak = maxabs(ref[1], n), err = 0;
+    for (int o = 0; o < b.nout; o++)
+        for (size_t i = skip; i < n - k; i++) {
+            if (oversample <= 1) ck_assert(ob[o][i] == ref[o][k + i]);
+            err = fmax(err, fabs(ob[o][i] - ref[o][k + i]));
+        }
+    REPORT("state transfer M=%d: max error %.3g (peak %.3g)\n", oversample, err, peak);
+    ck_assert(err <= 1e-12 * peak);
+    free(in);
+    free(eta);
+    free(etad);
+    free(e2);
+    free(ed2);
+    outs_free(ref, a.nout);
+    outs_free(oa, a.nout);
+    outs_free(ob, b.nout);
+    rig_free(&a);
+    rig_free(&b);
+}
+
+START_TEST(state_transfer) { state_transfer_case(1); }
+END_TEST
+START_TEST(state_transfer_oversampled) { state_transfer_case(2); }
+END_TEST
+
 Suite *synth_suite(void)
 {
     Suite *s = suite_create("synth");
@@ -984,6 +1045,8 @@ Suite *synth_suite(void)
     tcase_add_test(tc, sample_rate_independence);
     tcase_add_test(tc, api_bad_arguments);
     tcase_add_test(tc, long_silence);
+    tcase_add_test(tc, state_transfer);
+    tcase_add_test(tc, state_transfer_oversampled);
     suite_add_tcase(s, tc);
     return s;
 }

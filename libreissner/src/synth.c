@@ -328,13 +328,41 @@ void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *s
 reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
                                          double *etadot)
 {
-    if (!s || order != 1) return REISSNER_EINVAL;
+    if (!s || order < 1 || order > s->m->scene.order) return REISSNER_EINVAL;
     int n = s->m->modal.n;
+    if (s->vol) { /* the runtime keeps every order over all modes (quasi-static: η = g/ω²) */
+        const double *x, *v;
+        rs_volterra_order1(s->vol, &x, &v);
+        for (int j = 0; j < n; j++) {
+            const int dyn = s->m->modal.modes[j].dynamic;
+            if (eta) eta[j] = dyn ? x[(size_t)(order - 1) * n + j] : 0.0;
+            if (etadot) etadot[j] = dyn ? v[(size_t)(order - 1) * n + j] : 0.0;
+        }
+        return REISSNER_OK;
+    }
     if (eta) memset(eta, 0, (size_t)n * sizeof(double));
     if (etadot) memset(etadot, 0, (size_t)n * sizeof(double));
     for (int i = 0; i < s->nd; i++) {
         if (eta) eta[s->idx[i]] = s->x[i];
         if (etadot) etadot[s->idx[i]] = s->v[i];
+    }
+    return REISSNER_OK;
+}
+
+reissner_status reissner_synth_set_state(reissner_synth *s, int order, const double *eta,
+                                         const double *etadot)
+{
+    if (!s || order != 1 || !eta || !etadot) return REISSNER_EINVAL;
+    const int n = s->m->modal.n;
+    for (int j = 0; j < n; j++)
+        if (!isfinite(eta[j]) || !isfinite(etadot[j])) return REISSNER_EINVAL;
+    if (s->vol) {
+        rs_volterra_set_order1(s->vol, eta, etadot);
+    } else {
+        for (int i = 0; i < s->nd; i++) {
+            s->x[i] = eta[s->idx[i]];
+            s->v[i] = etadot[s->idx[i]];
+        }
     }
     return REISSNER_OK;
 }

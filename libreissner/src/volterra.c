@@ -103,6 +103,22 @@ void rs_volterra_order1(const rs_volterra *v, const double **x, const double **x
     *xd = v->v;
 }
 
+void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
+{
+    size_t nn = (size_t)v->N * v->n;
+    memset(v->x, 0, nn * sizeof(double));
+    memset(v->v, 0, nn * sizeof(double));
+    memset(v->acc, 0, nn * sizeof(double));
+    memset(v->gs, 0, nn * sizeof(double));
+    for (int j = 0; j < v->n; j++) {
+        const reissner_mode *md = &v->mb->modes[j];
+        if (!md->dynamic) continue;
+        v->x[j] = x[j];
+        v->v[j] = xd[j];
+        v->acc[j] = -2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
+    }
+}
+
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err)
 {
     reissner_status st;

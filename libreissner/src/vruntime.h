@@ -18,6 +18,9 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
 int rs_volterra_latency(const rs_volterra *v);
 /* ρ31 = √(⟨E3⟩/⟨E1⟩) of the leaky-averaged modal energy norms (0 if N < 3 or at rest). */
 double rs_volterra_rho31(const rs_volterra *v);
-/* The order-1 state (η, η̇ over the model's modes). */
+/* The states: N × n arrays (order k at (k − 1)·n), the order-1 state first. */
 void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd);
+/* Set the order-1 state of the dynamic modes (η, η̇ over the model's modes; quasi-static entries
+ * ignored) and zero orders ≥ 2 (their sources restart from the new order-1 state). */
+void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd);
 #endif

@@ -89,10 +89,17 @@ typedef struct {
 } reissner_synth_status;
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
-/* Modal state of order `order` (1-based; only 1 at present): η_j, η̇_j of the dynamic modes in
- * model order (quasi-static modes report 0).  Arrays of reissner_modal.n entries. */
+/* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
+ * (quasi-static modes report 0).  Arrays of reissner_modal.n entries; either may be NULL. */
 reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
                                          double *etadot);
+
+/* Set the order-1 modal state (η_j, η̇_j over the model's modes, as reissner_synth_get_state
+ * reports it; entries of quasi-static modes are ignored) and zero orders ≥ 2, whose sources
+ * restart from it.  For carrying a ringing state into a re-planned model.  Real-time safe.
+ * EINVAL for order ≠ 1, NULL arrays or non-finite entries (the state is then left unchanged). */
+reissner_status reissner_synth_set_state(reissner_synth *s, int order, const double *eta,
+                                         const double *etadot);
 
 /* The raised-cosine strike pulse (DESIGN §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
 double reissner_strike_force(double t, double amplitude, double duration);
