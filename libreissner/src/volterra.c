@@ -19,6 +19,7 @@
 #include "reissner/jets.h"
 #include "reissner/resonator.h"
 #include "vruntime.h"
+#include "wpoly.h"
 
 struct rs_volterra {
     const reissner_model *m;
@@ -41,6 +42,7 @@ struct rs_volterra {
     double fprev;
     reissner_jetload unit;
     double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
+    rs_wpoly wp[4];         /* compiled order-n weak vectors (n = 2, 3) */
 };
 
 reissner_status rs_volterra_check(const reissner_scene *s, char *err)
@@ -71,6 +73,7 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->lgrid);
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
+    for (int k = 0; k < 4; k++) rs_wpoly_free(&v->wp[k]);
     void *p[] = {v->res1, v->resn, v->proj, v->x,  v->v,  v->acc,  v->gs,   v->amp, v->fld,
                  v->lfld, v->ofld, v->PQ,   v->Rk, v->r,  v->ybuf, v->ydec, v->outc};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
@@ -191,6 +194,28 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
                                             &v->resn[j], err)))
             goto fail;
     }
+    {
+        /* parity classes reached at each order (DESIGN §5): S_1 = the input's, S_n = S_{n−1} ⊕ S_1;
+         * a component may be nonzero at order m only if its family is present and reached */
+        unsigned s1 = 0, reach[4] = {0, 0, 0, 0};
+        unsigned fam_in = reissner_input_families(s->load_type, s->excite_direction);
+        for (int f = 0; f < REISSNER_NFAM; f++)
+            if (fam_in & (1u << f)) s1 |= 1u << reissner_family_parity((reissner_family)f);
+        reach[1] = s1;
+        for (int k = 2; k <= 3; k++)
+            for (int a = 0; a < 4; a++)
+                if (reach[k - 1] & (1u << a))
+                    for (int c = 0; c < 4; c++)
+                        if (s1 & (1u << c)) reach[k] |= 1u << (a ^ c);
+        int comps[4][6];
+        memset(comps, 0, sizeof comps);
+        for (int k = 1; k <= 3; k++)
+            for (int c = 0; c < 6; c++)
+                comps[k][c] = v->grid.comp_used[c] &&
+                              (reach[k] >> reissner_family_parity(reissner_component_family(c)) & 1u);
+        for (int k = 2; k <= N; k++)
+            if ((st = rs_wpoly_build(&v->wp[k], &v->beam, k, comps, comps[k], err))) goto fail;
+    }
     double cut = reissner_model_cutoff(m), pass = fmin(cut, 0.45 * s->sample_rate);
     if ((st = reissner_decimator_create(v->M, (v->n_out > 0 ? v->n_out : 1) * N, s->sample_rate,
                                         pass, 120.0, &v->dec, err)))
@@ -240,16 +265,7 @@ static void jet_at(const double *fld, size_t np, size_t p, int upto, reissner_je
 static void source(rs_volterra *v, int nord, double F)
 {
     const size_t np = (size_t)v->grid.np, nl = (size_t)v->lgrid.np;
-    for (size_t p = 0; p < np; p++) {
-        reissner_jetpoint jp;
-        reissner_jet6 P, Q;
-        jet_at(v->fld, np, p, nord - 1, &jp);
-        reissner_jet_weak_vectors(&v->beam, nord, &jp, NULL, &P, &Q);
-        for (int c = 0; c < 6; c++) {
-            v->PQ[c * np + p] = v->grid.w[p] * P.c[nord][c];
-            v->PQ[(6 + c) * np + p] = v->grid.w[p] * Q.c[nord][c];
-        }
-    }
+    rs_wpoly_eval(&v->wp[nord], v->fld, np, np, v->grid.w, v->PQ);
     rs_grid_project(&v->grid, v->PQ, v->PQ + 6 * np, v->Rk);
     rs_grid_modal(&v->grid, v->mb, v->Rk, v->r);
     if (F != 0) {
