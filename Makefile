@@ -27,7 +27,7 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 OPT      := -O1 -g
 endif
 CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CFLAGS) $(SANFLAGS)
-LDLIBS  := $(PKG_LIBS) -lm
+LDLIBS  := $(PKG_LIBS) -lm -pthread
 LDFLAGS += $(SANFLAGS)
 # tools only: cairo (reissner-bench --plot) and the flags the bench prints
 TOOL_CFLAGS = $(shell pkg-config --cflags cairo 2>/dev/null) -DREISSNER_BUILD_FLAGS='"$(CC) $(filter-out -I%,$(CFLAGS))"'

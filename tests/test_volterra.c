@@ -6,6 +6,7 @@
 #include "reissner/decimator.h"
 #include "reissner/reference.h"
 #include "reissner/volterra.h"
+#include "vruntime.h"
 
 static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
 
@@ -282,6 +283,83 @@ START_TEST(volterra_quasistatic_modes_matter)
 }
 END_TEST
 
+/* The evaluation strategies agree (DESIGN §6: "all exact for the truncated modal system and
+ * required to agree to ~1e-12"): Gauss–Legendre quadrature against the r2r transforms on the
+ * uniform grid, per order, on point loads: a planar strike (string.twist = fixed: the torsion
+ * family is absent, so the transforms are exact) and, with twist = free, an oblique force and a
+ * torque that reach every family.  Tolerance 1e-12 of each order's peak: both rules integrate
+ * the same trigonometric integrand exactly, so they differ by rounding of sums of ~150–300
+ * terms.  Measured: 1e-15 … 1e-13 of each channel's peak (up to 1e-11 of an order-3 part that is
+ * 200× smaller than the channel).  The scale is the channel's largest order: an order that is
+ * physically ~1e-16 of it (e.g. twist at order 2 from an oblique force) is pure rounding. */
+static void strategy_case(const char *const (*kv)[2], int nkv, const char *quantities,
+                          const char *positions, const char *second)
+{
+    enum { NT = 240 };
+    static double y[2][8 * 3][NT];
+    int N = 0, nout = 0;
+    for (int strat = 0; strat < 2; strat++) {
+        reissner_scene s = base("1", 3);
+        for (int i = 0; i < nkv; i++) set(&s, kv[i][0], kv[i][1]);
+        set(&s, "listen.quantity", quantities);
+        set(&s, "listen.position", positions);
+        set(&s, "synth.strategy", strat ? second : "quadrature");
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        reissner_synth *sy;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+        int npts;
+        ck_assert_int_eq(rs_volterra_strategy(m, &npts),
+                         strat ? REISSNER_STRATEGY_FFT : REISSNER_STRATEGY_QUADRATURE);
+        N = s.order;
+        nout = reissner_model_n_outputs(m);
+        ck_assert(nout * N <= 24);
+        double *o[24];
+        for (int i = 0; i < nout * N; i++) o[i] = y[strat][i];
+        static double in[NT];
+        reissner_scene_excitation(&s, s.sample_rate, 0, NT, in);
+        ck_assert_int_eq(reissner_synth_process_orders(sy, in, o, NT), REISSNER_OK);
+        reissner_synth_free(sy);
+        reissner_model_free(m);
+    }
+    for (int o = 0; o < nout; o++) {
+        double pk = 0; /* the channel's scale: its largest order's peak */
+        for (int i = o * N; i < (o + 1) * N; i++)
+            for (int t = 0; t < NT; t++) pk = fmax(pk, fabs(y[0][i][t]));
+        for (int i = o * N; i < (o + 1) * N; i++) {
+            double d = 0, pki = 0;
+            for (int t = 0; t < NT; t++) {
+                pki = fmax(pki, fabs(y[0][i][t]));
+                d = fmax(d, fabs(y[0][i][t] - y[1][i][t]));
+            }
+            if (verbose())
+                printf("strategies %s: output %d order %d: peak %.3e, |quadrature - fft| %.3e "
+                       "(%.2e of the order, %.2e of the channel)\n",
+                       quantities, o, i % N + 1, pki, d, pki > 0 ? d / pki : 0.0,
+                       pk > 0 ? d / pk : 0.0);
+            ck_assert_msg(d <= 1e-12 * pk, "output %d order %d: difference %g, channel peak %g", o,
+                          i % N + 1, d, pk);
+        }
+    }
+}
+
+START_TEST(volterra_strategies_agree)
+{
+    static const char *const planar[][2] = {{"string.twist", "fixed"}};
+    strategy_case(planar, 1, "support.f2,support.f1,b1,b2,x2,support.m3", "0,0,0.3,0.3,0.41,0", "auto");
+    static const char *const oblique[][2] = {{"string.twist", "free"},
+                                             {"excite.direction", "0, 1, 0.6"},
+                                             {"synth.modes", "5"}};
+    strategy_case(oblique, 3, "support.f1,support.f2,support.f3,b1,b3,support.m2",
+                  "0,0,0,0.3,0.3,0", "fft");
+    static const char *const torque[][2] = {{"string.twist", "free"},  {"excite.type", "torque"},
+                                            {"excite.direction", "1, 0.5, 0"},
+                                            {"excite.amplitude", "0.01"}, {"synth.modes", "5"}};
+    strategy_case(torque, 5, "support.f1,support.m1,a1,b2,b3", "0,0,0.3,0.3,0.3", "fft");
+}
+END_TEST
+
 Suite *volterra_suite(void)
 {
     Suite *s = suite_create("volterra");
@@ -289,6 +367,7 @@ Suite *volterra_suite(void)
     tcase_set_timeout(tc, 300);
     tcase_add_test(tc, volterra_homogeneity);
     tcase_add_test(tc, volterra_planar_strike);
+    tcase_add_test(tc, volterra_strategies_agree);
     tcase_add_test(tc, volterra_convergence_indicator);
     if (!tu_quick()) {
         tcase_add_test(tc, volterra_against_reference);

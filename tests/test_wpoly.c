@@ -10,6 +10,7 @@
 #include "reissner/jets.h"
 #include "reissner/modal.h"
 #include "reissner/scene.h"
+#include "internal.h"
 #include "wpoly.h"
 
 static void check_beam(const char *preset, int planar)
@@ -49,7 +50,10 @@ static void check_beam(const char *preset, int planar)
                         double val = comps[m][c] ? sc5[f] * tu_rand(&seed, -1, 1) : 0.0;
                         fld[(size_t)(m - 1) * 30 * NP + (size_t)(f * 6 + c) * NP + p] = val;
                     }
-        rs_wpoly_eval(&w, fld, NP, NP, wt, PQ);
+        static double fle[3 * 30 * NP]; /* the u′ rows as strains ε1 */
+        memcpy(fle, fld, sizeof fld);
+        for (int m = 1; m < n; m++) rs_wpoly_strain(fle + (size_t)(m - 1) * 30 * NP, NP, NP, b.lambda);
+        rs_wpoly_eval(&w, fle, NP, NP, wt, PQ);
         for (int p = 0; p < NP; p++) {
             reissner_jetpoint jp;
             memset(&jp, 0, sizeof jp);
@@ -103,12 +107,54 @@ START_TEST(wpoly_bad_order)
 }
 END_TEST
 
+/* rs_gauss_legendre (common.c): Σ w_i x_i^k = ∫ x^k on [0, 1] = 1/(k + 1) for k < 2n (exact
+ * moments, long-double sums), and ∫ cos(pπx) = 0 for 0 < p below the rule's reach, at sizes GSL
+ * does and does not tabulate.  Tolerance 1e-15 (the weights sum to 1 within a few ulps; GSL's
+ * computed tables are off by 1.3e-10 at n = 258, the reason for this rule). */
+START_TEST(gauss_legendre_rule)
+{
+    static const int ns[] = {1, 2, 3, 7, 22, 64, 137, 258, 581, 1200};
+    for (size_t a = 0; a < sizeof ns / sizeof ns[0]; a++) {
+        int n = ns[a];
+        double *x = malloc((size_t)n * sizeof *x), *w = malloc((size_t)n * sizeof *w);
+        ck_assert_int_eq(rs_gauss_legendre(n, 0.0, 1.0, x, w), 0);
+        long double sw = 0;
+        for (int i = 0; i < n; i++) {
+            sw += w[i];
+            ck_assert(w[i] > 0 && x[i] > 0 && x[i] < 1);
+            if (i) ck_assert(x[i] > x[i - 1]);
+        }
+        ck_assert_msg(fabsl(sw - 1) < 1e-15, "n %d: sum of weights - 1 = %Lg", n, sw - 1);
+        for (int k = 1; k < 2 * n && k < 24; k++) {
+            long double m = 0;
+            for (int i = 0; i < n; i++) m += w[i] * powl(x[i], k);
+            ck_assert_msg(fabsl(m - 1.0L / (k + 1)) < 1e-15, "n %d moment %d: %Lg", n, k,
+                          m - 1.0L / (k + 1));
+        }
+        /* trigonometric reach: about (4/π)(n − 9 n^{1/3})… use p ≤ n (degree 2n − 1 ≫ p) */
+        for (int p = 1; p <= n && n >= 22; p++) {
+            long double c = 0;
+            for (int i = 0; i < n; i++) c += w[i] * cosl(3.14159265358979323846L * p * x[i]);
+            if (p < n / 2) ck_assert_msg(fabsl(c) < 1e-14, "n %d: cos %d -> %Lg", n, p, c);
+        }
+        free(x);
+        free(w);
+    }
+    double x1[1], w1[1];
+    ck_assert_int_eq(rs_gauss_legendre(0, 0, 1, x1, w1), -1);
+    ck_assert_int_eq(rs_gauss_legendre(1, 0, 1, NULL, w1), -1);
+    ck_assert_int_eq(rs_gauss_legendre(1, 2, 4, x1, w1), 0);
+    ck_assert(x1[0] == 3 && w1[0] == 2);
+}
+END_TEST
+
 Suite *wpoly_suite(void)
 {
     Suite *s = suite_create("wpoly");
     TCase *tc = tcase_create("wpoly");
     tcase_add_test(tc, wpoly_vs_jets);
     tcase_add_test(tc, wpoly_bad_order);
+    tcase_add_test(tc, gauss_legendre_rule);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -1,4 +1,5 @@
 /* libreissner — version, status strings and error helpers. */
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include "internal.h"
@@ -36,4 +37,42 @@ reissner_status rs_check_range(char *err, const char *what, double v, double lo,
         return rs_error(err, REISSNER_EINVAL, "%s = %g is out of range (accepted: %g to %g)", what,
                         v, lo, hi);
     return REISSNER_OK;
+}
+
+int rs_gauss_legendre(int n, double a, double b, double *x, double *w)
+{
+    if (n < 1 || !x || !w) return -1;
+    const long double pi = 3.141592653589793238462643383279502884L;
+    const long double half = 0.5L * ((long double)b - a), mid = 0.5L * ((long double)b + a);
+    for (int i = 0; i < (n + 1) / 2; i++) {
+        /* root i of P_n from the top, Tricomi's initial guess, then Newton */
+        long double t = cosl(pi * (i + 0.75L) / (n + 0.5L)), dp = 1;
+        for (int it = 0; it < 100; it++) {
+            long double p0 = 1, p1 = t;
+            for (int k = 2; k <= n; k++) {
+                long double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
+                p0 = p1;
+                p1 = p2;
+            }
+            dp = n * (t * p1 - p0) / (t * t - 1); /* P_n′ */
+            long double dt = p1 / dp;
+            t -= dt;
+            if (fabsl(dt) <= 4 * LDBL_EPSILON * fabsl(t) + LDBL_MIN) {
+                /* one more evaluation for P_n′ at the converged root */
+                p0 = 1, p1 = t;
+                for (int k = 2; k <= n; k++) {
+                    long double p2 = ((2 * k - 1) * t * p1 - (k - 1) * p0) / k;
+                    p0 = p1;
+                    p1 = p2;
+                }
+                    dp = n * (t * p1 - p0) / (t * t - 1);
+                break;
+            }
+        }
+        long double wt = 2.0L / ((1 - t * t) * dp * dp);
+        x[n - 1 - i] = (double)(mid + half * t);
+        x[i] = (double)(mid - half * t);
+        w[i] = w[n - 1 - i] = (double)(half * wt);
+    }
+    return 0;
 }

@@ -1,8 +1,8 @@
 /* libreissner — internal: modal fields on point sets (fieldgrid.h). */
 #include <math.h>
+#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
-#include <gsl/gsl_integration.h>
 #include "fieldgrid.h"
 #include "internal.h"
 
@@ -33,14 +33,7 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
         memcpy(g->X, X, (size_t)np * sizeof(double));
         if (w) memcpy(g->w, w, (size_t)np * sizeof(double));
     } else {
-        gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc((size_t)np);
-        if (!gl) {
-            rs_grid_free(g);
-            return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (quadrature)");
-        }
-        for (int p = 0; p < np; p++)
-            gsl_integration_glfixed_point(0.0, g->L, (size_t)p, &g->X[p], &g->w[p], gl);
-        gsl_integration_glfixed_table_free(gl);
+        rs_gauss_legendre(np, 0.0, g->L, g->X, g->w);
     }
     for (size_t k = 0; k < g->K1; k++)
         for (int p = 0; p < np; p++) {
@@ -60,32 +53,98 @@ reissner_status rs_grid_init_load(rs_grid *g, const reissner_modal *mb, double p
     double L = mb->beam.L, Xe = position * L;
     int nl = width <= 0 ? 1 : 32 + (int)(2.0 * kmax * width);
     double *Xl = calloc((size_t)nl, sizeof(double)), *wl = calloc((size_t)nl, sizeof(double));
-    gsl_integration_glfixed_table *t = nl > 1 ? gsl_integration_glfixed_table_alloc((size_t)nl)
-                                              : NULL;
+    double *xg = calloc((size_t)nl, sizeof(double)), *wg = calloc((size_t)nl, sizeof(double));
     reissner_status st;
-    if (!Xl || !wl || (nl > 1 && !t)) {
+    if (!Xl || !wl || !xg || !wg) {
         st = rs_error(err, REISSNER_ENOMEM, "fields: out of memory (load nodes)");
     } else {
         if (nl == 1) Xl[0] = Xe, wl[0] = 1.0;
         else {
             double W = width * L;
+            rs_gauss_legendre(nl, -0.5 * W, 0.5 * W, xg, wg);
             for (int i = 0; i < nl; i++) {
-                double xi, wi;
-                gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, (size_t)i, &xi, &wi, t);
+                double xi = xg[i], wi = wg[i];
                 Xl[i] = Xe + xi;
                 wl[i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
             }
         }
         st = rs_grid_init(g, mb, nl, Xl, wl, err);
     }
-    if (t) gsl_integration_glfixed_table_free(t);
+    free(xg);
+    free(wg);
     free(Xl);
     free(wl);
     return st;
 }
 
+/* FFTW's planner is not thread-safe: every plan made or destroyed by the library goes through it */
+static pthread_mutex_t fftw_lock = PTHREAD_MUTEX_INITIALIZER;
+
+int rs_fft_size(int n)
+{
+    for (int m = n > 1 ? n : 1;; m++) {
+        int r = m;
+        static const int pr[4] = {2, 3, 5, 7};
+        for (int i = 0; i < 4; i++)
+            while (r % pr[i] == 0) r /= pr[i];
+        if (r == 1) return m;
+    }
+}
+
+reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int nint, char *err)
+{
+    int kmax = 0;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
+    if (nint < 2 || nint <= kmax)
+        return rs_error(err, REISSNER_EINVAL,
+                        "fields: a uniform grid of %d intervals cannot carry wavenumber %d", nint,
+                        kmax);
+    const int np = nint + 1;
+    double L = mb->beam.L, h = L / nint;
+    double *X = calloc((size_t)np, sizeof(double)), *w = calloc((size_t)np, sizeof(double));
+    if (!X || !w) {
+        free(X);
+        free(w);
+        return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (%d points)", np);
+    }
+    for (int i = 0; i < np; i++) {
+        X[i] = i * h;
+        w[i] = (i == 0 || i == nint) ? 0.5 * h : h;
+    }
+    reissner_status st = rs_grid_init(g, mb, np, X, w, err);
+    free(X);
+    free(w);
+    if (st) return st;
+    g->nint = nint;
+    g->tin = fftw_malloc((size_t)np * sizeof(double));
+    g->tout = fftw_malloc((size_t)np * sizeof(double));
+    if (!g->tin || !g->tout) {
+        rs_grid_free(g);
+        return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
+    }
+    pthread_mutex_lock(&fftw_lock);
+    g->dct = fftw_plan_r2r_1d(np, g->tin, g->tout, FFTW_REDFT00, FFTW_ESTIMATE);
+    g->dst = fftw_plan_r2r_1d(nint - 1, g->tin, g->tout, FFTW_RODFT00, FFTW_ESTIMATE);
+    pthread_mutex_unlock(&fftw_lock);
+    if (!g->dct || !g->dst) {
+        rs_grid_free(g);
+        return rs_error(err, REISSNER_ENUM, "fields: FFTW could not plan r2r transforms of %d points",
+                        np);
+    }
+    return REISSNER_OK;
+}
+
 void rs_grid_free(rs_grid *g)
 {
+    if (g->dct || g->dst) {
+        pthread_mutex_lock(&fftw_lock);
+        if (g->dct) fftw_destroy_plan(g->dct);
+        if (g->dst) fftw_destroy_plan(g->dst);
+        pthread_mutex_unlock(&fftw_lock);
+    }
+    if (g->tin) fftw_free(g->tin);
+    if (g->tout) fftw_free(g->tout);
     free(g->X);
     free(g->w);
     free(g->S);
@@ -110,9 +169,76 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
     rs_grid_fields_some(g, a0, a1, a2, fld, RS_F_ALL);
 }
 
+/* One field row by a transform: dst[i] = Σ_k mult_k a[k] trig(q_k X_i), trig = cos (DCT-I) or
+ * sin (DST-I), mult_k = s2 q_k² if s2 ≠ 0, else s1 q_k if s1 ≠ 0, else 1; the row is zeroed
+ * when every a[k] is 0. */
+static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, double s2,
+                    double *dst)
+{
+    const int N = g->nint, kmax = g->kmax;
+    const double dq = RS_PI / g->L;
+    int any = 0;
+    for (int k = 0; k <= kmax && !any; k++) any = a[k] != 0;
+    if (!any) {
+        memset(dst, 0, (size_t)g->np * sizeof(double));
+        return;
+    }
+    double *in = g->tin;
+    if (cosine) {
+        for (int k = 0; k <= kmax; k++) {
+            double q = k * dq, m = s2 != 0 ? s2 * q * q : s1 != 0 ? s1 * q : 1.0;
+            in[k] = (k == 0 ? 1.0 : 0.5) * m * a[k];
+        }
+        for (int k = kmax + 1; k <= N; k++) in[k] = 0;
+        fftw_execute_r2r(g->dct, in, g->tout); /* (dst rows need not have FFTW's alignment) */
+        memcpy(dst, g->tout, (size_t)(N + 1) * sizeof(double));
+    } else {
+        for (int k = 1; k <= kmax; k++) {
+            double q = k * dq, m = s2 != 0 ? s2 * q * q : s1 != 0 ? s1 * q : 1.0;
+            in[k - 1] = 0.5 * m * a[k];
+        }
+        for (int k = kmax; k < N - 1; k++) in[k] = 0;
+        fftw_execute_r2r(g->dst, in, g->tout);
+        dst[0] = dst[N] = 0;
+        memcpy(dst + 1, g->tout, (size_t)(N - 1) * sizeof(double));
+    }
+}
+
+static void fields_fft(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                       double *fld, int want)
+{
+    const size_t np = (size_t)g->np, K1 = g->K1;
+    for (int c = 0; c < 6; c++) {
+        double *row[5];
+        for (int f = 0; f < 5; f++) row[f] = &fld[(size_t)(f * 6 + c) * np];
+        if (!g->comp_used[c]) {
+            for (int f = 0; f < 5; f++)
+                if (want & (1 << f)) memset(row[f], 0, np * sizeof(double));
+            continue;
+        }
+        const int isc = reissner_component_is_cos(g->twist, c);
+        const double *b0 = a0 + c * K1;
+        if (want & RS_F_U) fft_row(g, b0, isc, 0, 0, row[0]);
+        if (want & RS_F_DU) fft_row(g, b0, !isc, isc ? -1.0 : 1.0, 0, row[1]);
+        if (want & RS_F_DDU) fft_row(g, b0, isc, 0, -1.0, row[2]);
+        if (want & RS_F_UT) {
+            if (a1) fft_row(g, a1 + c * K1, isc, 0, 0, row[3]);
+            else memset(row[3], 0, np * sizeof(double));
+        }
+        if (want & RS_F_UTT) {
+            if (a2) fft_row(g, a2 + c * K1, isc, 0, 0, row[4]);
+            else memset(row[4], 0, np * sizeof(double));
+        }
+    }
+}
+
 void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, const double *a2,
                          double *fld, int want)
 {
+    if (g->nint) {
+        fields_fft(g, a0, a1, a2, fld, want);
+        return;
+    }
     const size_t np = (size_t)g->np, K1 = g->K1;
     for (int f = 0; f < 5; f++)
         if (want & (1 << f)) memset(fld + (size_t)f * 6 * np, 0, 6 * np * sizeof(double));
@@ -146,10 +272,49 @@ void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, c
     }
 }
 
+/* Transposed transforms: cs[k] = Σ_i cos(q_k X_i) y_i (all points), or sn[k] = Σ_i sin(q_k X_i) y_i
+ * (interior points), k = 0..kmax, added times `scale` into dst (scale(k) = s0 or s1·q_k). */
+static void fft_proj(const rs_grid *g, const double *y, int cosine, double s0, double s1,
+                     double *dst)
+{
+    const int N = g->nint, kmax = g->kmax;
+    const double dq = RS_PI / g->L;
+    double *in = g->tin, *out = g->tout;
+    if (cosine) {
+        in[0] = y[0];
+        in[N] = y[N];
+        for (int i = 1; i < N; i++) in[i] = 0.5 * y[i];
+        fftw_execute_r2r(g->dct, in, out);
+        for (int k = 0; k <= kmax; k++) dst[k] += (s1 != 0 ? s1 * k * dq : s0) * out[k];
+    } else {
+        for (int i = 1; i < N; i++) in[i - 1] = 0.5 * y[i];
+        fftw_execute_r2r(g->dst, in, out);
+        for (int k = 1; k <= kmax; k++) dst[k] += (s1 != 0 ? s1 * k * dq : s0) * out[k - 1];
+    }
+}
+
+static int row_zero(const double *y, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (y[i] != 0.0) return 0;
+    return 1;
+}
+
 void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double *Rk)
 {
     const size_t np = (size_t)g->np, K1 = g->K1;
     memset(Rk, 0, 6 * K1 * sizeof(double));
+    if (g->nint) {
+        for (int c = 0; c < 6; c++) {
+            if (!g->comp_used[c]) continue;
+            const int isc = reissner_component_is_cos(g->twist, c);
+            const double *Pc = &P[c * np], *Qc = Q ? &Q[c * np] : NULL;
+            /* Rk = Σ trig P + ∂X trig · Q:  cos: Σ cos P − q Σ sin Q;  sin: Σ sin P + q Σ cos Q */
+            if (!row_zero(Pc, np)) fft_proj(g, Pc, isc, 1.0, 0, Rk + c * K1);
+            if (Qc && !row_zero(Qc, np)) fft_proj(g, Qc, !isc, 0, isc ? -1.0 : 1.0, Rk + c * K1);
+        }
+        return;
+    }
     for (int c = 0; c < 6; c++) {
         if (!g->comp_used[c]) continue;
         int isc = reissner_component_is_cos(g->twist, c);

@@ -7,6 +7,7 @@
  * transpose (weights folded into P and Q by the caller). */
 #ifndef REISSNER_FIELDGRID_H
 #define REISSNER_FIELDGRID_H
+#include <fftw3.h>
 #include "reissner/modal.h"
 
 typedef struct {
@@ -17,12 +18,28 @@ typedef struct {
     double *X, *w;             /* points and weights (w may be all zero for output points) */
     double *S, *C;             /* K1 × np: sin(q_k X_p), cos(q_k X_p) */
     int comp_used[6];          /* components some mode uses */
+    /* uniform grid (rs_grid_init_uniform): fields and projections by FFTW r2r transforms */
+    int nint;                  /* intervals (0: not uniform); np = nint + 1 points X_i = i L/nint */
+    fftw_plan dct, dst;        /* REDFT00 of nint + 1, RODFT00 of nint − 1 points */
+    double *tin, *tout;        /* nint + 1 each (fftw_malloc) */
 } rs_grid;
 
 /* Points: Gauss–Legendre with np nodes on [0, L] (X = NULL), or the given nodes and weights. */
 reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const double *X,
                              const double *w, char *err);
 void rs_grid_free(rs_grid *g);
+
+/* The uniform grid X_i = i L/nint, i = 0..nint, trapezoid weights (L/nint, halved at the ends),
+ * with FFTW r2r plans (DESIGN §6 strategy b): fields by DCT-I (cos series) and DST-I (sin series,
+ * zero at the ends), projections by their transposes.  The trapezoid rule integrates
+ * cos(pπX/L) exactly for p < 2·nint (p not a nonzero multiple of 2 nint), so it is exact for an
+ * integrand that is a cosine series of degree P < 2·nint: every product term keeps the sin/cos
+ * parity, which holds for twist = free and whenever the torsion family is absent.  Requires
+ * kmax < nint.  FFTW planning is serialised by a library-wide lock (FFTW_ESTIMATE plans: the
+ * same arithmetic on every run). */
+reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int nint, char *err);
+/* The smallest 2^a 3^b 5^c 7^d ≥ n (FFTW's fast sizes). */
+int rs_fft_size(int n);
 
 /* The load's nodes: one node of weight 1 at the excitation point (a point load), or
  * Gauss–Legendre on the raised-cosine window's support with the window folded into the weights

@@ -16,4 +16,11 @@ reissner_status rs_error(char *err, reissner_status st, const char *fmt, ...)
 
 /* Check lo <= v <= hi and finite; on failure write "<what> = <v> is out of range [lo, hi]". */
 reissner_status rs_check_range(char *err, const char *what, double v, double lo, double hi);
+
+/* Gauss–Legendre rule of n ≥ 1 points on [a, b]: nodes x (ascending) and weights w, by Newton's
+ * iteration on the three-term recurrence of P_n in long double, w_i = 2/((1 − t_i²) P_n′(t_i)²)
+ * scaled by (b − a)/2.  Accurate to a few ulps at any n (GSL's glfixed tables, outside their
+ * stored sizes, carry weight errors near 1e-10: Σ w − (b − a) = 1.3e-10 at n = 258).
+ * Returns 0, or −1 when x or w is NULL or n < 1. */
+int rs_gauss_legendre(int n, double a, double b, double *x, double *w);
 #endif

@@ -335,17 +335,22 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
      * Gauss–Legendre on its support, with enough points for the oscillation of φ_j. */
     double W = w * L;
     size_t npts = 32 + (size_t)(2.0 * mb->modes[j].q * W / RS_PI);
-    gsl_integration_glfixed_table *t = gsl_integration_glfixed_table_alloc(npts);
-    if (!t) return NAN;
+    double *xg = malloc(npts * sizeof(double)), *wg = malloc(npts * sizeof(double));
+    if (!xg || !wg) {
+        free(xg);
+        free(wg);
+        return NAN;
+    }
+    rs_gauss_legendre((int)npts, -0.5 * W, 0.5 * W, xg, wg);
     double sum = 0;
     for (size_t i = 0; i < npts; i++) {
-        double xi, wi;
-        gsl_integration_glfixed_point(-0.5 * W, 0.5 * W, i, &xi, &wi, t);
+        double xi = xg[i], wi = wg[i];
         reissner_mode_eval(mb, j, Xe + xi, phi, NULL, NULL);
         double win = (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
         sum += wi * win * (phi[off] * d[0] + phi[off + 1] * d[1] + phi[off + 2] * d[2]);
     }
-    gsl_integration_glfixed_table_free(t);
+    free(xg);
+    free(wg);
     return sum;
 }
 

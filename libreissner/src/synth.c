@@ -213,6 +213,12 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
                     cnt - dyn, fmin, fmax, mb->set.first_order[fam]);
         }
     }
+    if (m->scene.order > 1) {
+        int np;
+        reissner_strategy st = rs_volterra_strategy(m, &np);
+        fprintf(f, "strategy: %s (%d points%s)\n", st == REISSNER_STRATEGY_FFT ? "fft" : "quadrature",
+                np, st == REISSNER_STRATEGY_FFT ? ", uniform grid, DCT-I/DST-I" : ", Gauss-Legendre");
+    }
 }
 
 /* ---------------------------------------------------------------------------------------------

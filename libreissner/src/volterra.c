@@ -9,7 +9,9 @@
  * and end values).  Quasi-static modes (above the cutoff): η = g/ω², rates 0 (residual
  * flexibility, §6).  Outputs are jet-expanded (u components linear; world displacement V(a) b
  * and support wrench R(0) Λ(0) − Λ0 to order N) and decimated per order by the linear-phase
- * decimator.  Evaluation strategy: Gauss–Legendre quadrature (any twist BC). */
+ * decimator.  Evaluation strategies (rs_volterra_strategy): Gauss–Legendre quadrature (any twist
+ * BC) or FFTW r2r transforms on a uniform grid (exact when the sin/cos parity holds); either way
+ * the pointwise algebra is the compiled polynomial of wpoly.h. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -50,10 +52,10 @@ reissner_status rs_volterra_check(const reissner_scene *s, char *err)
     if (s->order > 3)
         return rs_error(err, REISSNER_EUNSUP, "synth.order = %d is out of range (accepted: 1 to 3)",
                         s->order);
-    if (s->strategy == REISSNER_STRATEGY_FFT || s->strategy == REISSNER_STRATEGY_TENSOR)
+    if (s->strategy == REISSNER_STRATEGY_TENSOR)
         return rs_error(err, REISSNER_EUNSUP,
-                        "synth.strategy = %s is not available yet (accepted: auto, quadrature)",
-                        s->strategy == REISSNER_STRATEGY_FFT ? "fft" : "tensor");
+                        "synth.strategy = tensor is not available (accepted: auto, quadrature, "
+                        "fft)");
     for (int o = 0; o < s->n_outputs; o++)
         if (s->order > 1 && s->outputs[o].kind == REISSNER_OUT_X && s->outputs[o].deriv > 0) {
             char name[32];
@@ -122,6 +124,34 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
     }
 }
 
+reissner_strategy rs_volterra_strategy(const reissner_model *m, int *npoints)
+{
+    const reissner_modal *mb = reissner_model_modal(m);
+    const reissner_scene *s = reissner_model_scene(m);
+    int kmax = 0, K = mb->set.K, torsion = 0;
+    for (int j = 0; j < mb->n; j++) {
+        if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
+        torsion |= mb->modes[j].family == REISSNER_FAM_TORSION;
+    }
+    /* the integrand's wavenumber reach: factors of an order-n source reach n K, the test
+     * function kmax (§6) */
+    int P = s->order * (K > 0 ? K : 1) + kmax;
+    reissner_strategy st = s->strategy;
+    if (st == REISSNER_STRATEGY_AUTO)
+        st = (mb->beam.twist == REISSNER_TWIST_FREE || !torsion) ? REISSNER_STRATEGY_FFT
+                                                                  : REISSNER_STRATEGY_QUADRATURE;
+    if (st == REISSNER_STRATEGY_FFT) {
+        /* trapezoid on nint intervals: exact for cosine series of degree < 2 nint */
+        *npoints = rs_fft_size(P / 2 + 1) + 1;
+    } else {
+        /* Gauss–Legendre: about πP/4 + 9 P^{1/3} points for ~1e-13 (§6) */
+        int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt((double)P));
+        *npoints = np < 16 ? 16 : np;
+        st = REISSNER_STRATEGY_QUADRATURE;
+    }
+    return st;
+}
+
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err)
 {
     reissner_status st;
@@ -140,14 +170,12 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->fsi = s->sample_rate * v->M;
     v->hi = 1.0 / v->fsi;
     const int n = v->n, N = v->N;
-    int kmax = 0, K = v->mb->set.K;
-    for (int j = 0; j < n; j++)
-        if (v->mb->modes[j].k > kmax) kmax = v->mb->modes[j].k;
-    /* quadrature: factors of an order-n source reach n K, the test function kmax (§6) */
-    double P = N * (K > 0 ? K : 1) + kmax;
-    int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
-    if (np < 16) np = 16;
-    if ((st = rs_grid_init(&v->grid, v->mb, np, NULL, NULL, err))) goto fail;
+    int np;
+    if (rs_volterra_strategy(m, &np) == REISSNER_STRATEGY_FFT)
+        st = rs_grid_init_uniform(&v->grid, v->mb, np - 1, err);
+    else
+        st = rs_grid_init(&v->grid, v->mb, np, NULL, NULL, err);
+    if (st) goto fail;
     v->K1 = v->grid.K1;
     if ((st = rs_grid_init_load(&v->lgrid, v->mb, s->excite_position, s->excite_width, err)))
         goto fail;
@@ -404,6 +432,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             bank_advance(v, 1, v->res1, gs1, g1);
             order_fields(v, &v->grid, 1, v->fld, RS_F_ALL & ~RS_F_DDU);
+            rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
             order_fields(v, &v->lgrid, 1, v->lfld, RS_F_U);
             /* orders 2..N */
             for (int k = 2; k <= N; k++) {
@@ -414,6 +443,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 if (k < N) {
                     order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np,
                                  RS_F_ALL & ~RS_F_DDU);
+                    rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
                     order_fields(v, &v->lgrid, k, v->lfld + (size_t)(k - 1) * 30 * nl, RS_F_U);
                 }
             }

@@ -8,6 +8,10 @@ typedef struct rs_volterra rs_volterra;
 
 /* Check at plan time that the scene is supported by the runtime (outputs, orders). */
 reissner_status rs_volterra_check(const reissner_scene *s, char *err);
+/* The evaluation strategy the runtime uses for a model (DESIGN §6): synth.strategy, or for auto
+ * the r2r transforms (REISSNER_STRATEGY_FFT) whenever they are exact (twist = free, or no
+ * torsion family), else Gauss–Legendre quadrature; *npoints receives the grid's point count. */
+reissner_strategy rs_volterra_strategy(const reissner_model *m, int *npoints);
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err);
 void rs_volterra_free(rs_volterra *v);
 void rs_volterra_reset(rs_volterra *v);

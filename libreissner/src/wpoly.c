@@ -18,10 +18,15 @@ static void peval(const reissner_beam *b, int n, const wvar *v, const int *idx, 
 {
     reissner_jetpoint jp;
     memset(&jp, 0, sizeof jp);
+    const double lam = b->lambda;
     for (int i = 0; i < cnt; i++) {
         const wvar *x = &v[idx[i]];
         reissner_jet6 *J = x->f == 0 ? &jp.u : x->f == 1 ? &jp.du : x->f == 3 ? &jp.ut : &jp.utt;
         J->c[x->m][x->c] += val[i];
+        /* the variable of field 1 is the strain ε1 = u′ + ad_ξ0 u, ad_ξ0 u = (0, λ e1 × a):
+         * u′ = ε1 − (0, 0, 0, 0, −λ a3, λ a2) */
+        if (x->f == 0 && x->c == 2) jp.du.c[x->m][4] += lam * val[i];
+        if (x->f == 0 && x->c == 1) jp.du.c[x->m][5] -= lam * val[i];
     }
     reissner_jet6 P, Q;
     reissner_jet_weak_vectors(b, n, &jp, NULL, &P, &Q);
@@ -232,4 +237,14 @@ void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, c
             double *o = PQ + (size_t)r * np;
             for (size_t p = 0; p < np; p++) o[p] *= wt[p];
         }
+}
+
+void rs_wpoly_strain(double *fld, size_t ld, size_t np, double lambda)
+{
+    const double *a2 = fld + (size_t)(0 * 6 + 1) * ld, *a3 = fld + (size_t)(0 * 6 + 2) * ld;
+    double *e2 = fld + (size_t)(1 * 6 + 4) * ld, *e3 = fld + (size_t)(1 * 6 + 5) * ld;
+    for (size_t p = 0; p < np; p++) {
+        e2[p] -= lambda * a3[p];
+        e3[p] += lambda * a2[p];
+    }
 }

@@ -12,6 +12,9 @@
  *   c_ii = p(e_i),  c_ij = p(e_i + e_j) − p(e_i) − p(e_j),
  *   cubic: c_iii = p(e_i), c_iij, c_ijj from p(±e_i + e_j), c_ijk by inclusion–exclusion over
  *   {i, j, k}, and d_il = p(e_i + f_l) − p(e_i)  (no pure-z2 term has weight 3).
+ * The variables of field 1 are the linear strains ε1 = u′ + ad_ξ0 u (D3) rather than u′: the
+ * large shear stiffness κs G A then multiplies the small shear strains b2′ − λ a3, b3′ + λ a2
+ * formed once per point, instead of monomials in u′ and u that would cancel to ~ε·κs G A.
  * Extraction noise (cancellation of large diagonal values) is dropped below 16 ε times the
  * magnitudes it was computed from.  Only the variables of families reachable at order m (parity
  * classes, DESIGN §5) and the outputs reachable at order n are kept: the others are exactly zero.
@@ -41,7 +44,11 @@ void rs_wpoly_free(rs_wpoly *w);
 
 /* PQ[row][p] = w[p] · (the polynomial's row at point p), rows 0..11 (P then Q), p < np, from the
  * per-order fields fld (order m at fld + (m − 1)·30·ld, row r at + r·ld, ld ≥ np the leading
- * dimension).  Rows no term writes are zeroed. */
+ * dimension; the u′ rows holding ε1, rs_wpoly_strain).  Rows no term writes are zeroed. */
+/* Turn the u′ rows of one order's fields (layout as above, rows f·6 + c) into ε1 = u′ + ad_ξ0 u:
+ * b2′ − λ a3 and b3′ + λ a2 (the other components of ad_ξ0 u vanish). */
+void rs_wpoly_strain(double *fld, size_t ld, size_t np, double lambda);
+
 void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, const double *wt,
                    double *PQ);
 #endif
