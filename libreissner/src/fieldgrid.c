@@ -25,7 +25,23 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
     g->w = calloc((size_t)np, sizeof(double));
     g->S = calloc(g->K1 * (size_t)np, sizeof(double));
     g->C = calloc(g->K1 * (size_t)np, sizeof(double));
-    if (!g->X || !g->w || !g->S || !g->C) {
+    int ne = 0;
+    for (int j = 0; j < mb->n; j++)
+        for (int c = 0; c < 6; c++) ne += mb->modes[j].coef[c] != 0;
+    g->ej = calloc((size_t)(ne > 0 ? ne : 1), sizeof(int));
+    g->eidx = calloc((size_t)(ne > 0 ? ne : 1), sizeof(int));
+    g->ecoef = calloc((size_t)(ne > 0 ? ne : 1), sizeof(double));
+    if (g->ej && g->eidx && g->ecoef) {
+        for (int j = 0; j < mb->n; j++)
+            for (int c = 0; c < 6; c++)
+                if (mb->modes[j].coef[c] != 0) {
+                    g->ej[g->ne] = j;
+                    g->eidx[g->ne] = c * (int)g->K1 + mb->modes[j].k;
+                    g->ecoef[g->ne] = mb->modes[j].coef[c];
+                    g->ne++;
+                }
+    }
+    if (!g->X || !g->w || !g->S || !g->C || !g->ej || !g->eidx || !g->ecoef) {
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (%d points)", np);
     }
@@ -149,18 +165,18 @@ void rs_grid_free(rs_grid *g)
     free(g->w);
     free(g->S);
     free(g->C);
+    free(g->ej);
+    free(g->eidx);
+    free(g->ecoef);
     memset(g, 0, sizeof *g);
 }
 
 void rs_grid_amp(const rs_grid *g, const reissner_modal *mb, const double *x, double *amp)
 {
-    memset(amp, 0, 6 * g->K1 * sizeof(double));
-    for (int j = 0; j < mb->n; j++) {
-        const reissner_mode *m = &mb->modes[j];
-        if (x[j] == 0) continue;
-        for (int c = 0; c < 6; c++)
-            if (m->coef[c] != 0) amp[c * g->K1 + m->k] += m->coef[c] * x[j];
-    }
+    (void)mb; /* the grid's sparse list was built from it */
+    for (int c = 0; c < 6; c++)
+        if (g->comp_used[c]) memset(amp + c * g->K1, 0, g->K1 * sizeof(double));
+    for (int e = 0; e < g->ne; e++) amp[g->eidx[e]] += g->ecoef[e] * x[g->ej[e]];
 }
 
 void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const double *a2,
@@ -205,7 +221,7 @@ static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, do
 }
 
 static void fields_fft(const rs_grid *g, const double *a0, const double *a1, const double *a2,
-                       double *fld, int want)
+                       double *fld, unsigned long rows)
 {
     const size_t np = (size_t)g->np, K1 = g->K1;
     for (int c = 0; c < 6; c++) {
@@ -213,19 +229,19 @@ static void fields_fft(const rs_grid *g, const double *a0, const double *a1, con
         for (int f = 0; f < 5; f++) row[f] = &fld[(size_t)(f * 6 + c) * np];
         if (!g->comp_used[c]) {
             for (int f = 0; f < 5; f++)
-                if (want & (1 << f)) memset(row[f], 0, np * sizeof(double));
+                if (rows & RS_ROW(f, c)) memset(row[f], 0, np * sizeof(double));
             continue;
         }
         const int isc = reissner_component_is_cos(g->twist, c);
         const double *b0 = a0 + c * K1;
-        if (want & RS_F_U) fft_row(g, b0, isc, 0, 0, row[0]);
-        if (want & RS_F_DU) fft_row(g, b0, !isc, isc ? -1.0 : 1.0, 0, row[1]);
-        if (want & RS_F_DDU) fft_row(g, b0, isc, 0, -1.0, row[2]);
-        if (want & RS_F_UT) {
+        if (rows & RS_ROW(0, c)) fft_row(g, b0, isc, 0, 0, row[0]);
+        if (rows & RS_ROW(1, c)) fft_row(g, b0, !isc, isc ? -1.0 : 1.0, 0, row[1]);
+        if (rows & RS_ROW(2, c)) fft_row(g, b0, isc, 0, -1.0, row[2]);
+        if (rows & RS_ROW(3, c)) {
             if (a1) fft_row(g, a1 + c * K1, isc, 0, 0, row[3]);
             else memset(row[3], 0, np * sizeof(double));
         }
-        if (want & RS_F_UTT) {
+        if (rows & RS_ROW(4, c)) {
             if (a2) fft_row(g, a2 + c * K1, isc, 0, 0, row[4]);
             else memset(row[4], 0, np * sizeof(double));
         }
@@ -235,24 +251,66 @@ static void fields_fft(const rs_grid *g, const double *a0, const double *a1, con
 void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, const double *a2,
                          double *fld, int want)
 {
+    unsigned long rows = 0;
+    for (int f = 0; f < 5; f++)
+        if (want & (1 << f)) rows |= RS_ROWS_FIELD(f);
+    rs_grid_fields_rows(g, a0, a1, a2, fld, rows);
+}
+
+void rs_grid_fields_rows(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                         double *fld, unsigned long rows)
+{
     if (g->nint) {
-        fields_fft(g, a0, a1, a2, fld, want);
+        fields_fft(g, a0, a1, a2, fld, rows);
         return;
     }
     const size_t np = (size_t)g->np, K1 = g->K1;
-    for (int f = 0; f < 5; f++)
-        if (want & (1 << f)) memset(fld + (size_t)f * 6 * np, 0, 6 * np * sizeof(double));
-    if (!(want & (RS_F_UT))) a1 = NULL;
-    if (!(want & (RS_F_UTT))) a2 = NULL;
-    const int wu = want & RS_F_U, wdu = want & RS_F_DU, wddu = want & RS_F_DDU;
+    for (int r = 0; r < 30; r++)
+        if (rows & (1ul << r)) memset(fld + (size_t)r * np, 0, np * sizeof(double));
+    if (np <= 4) { /* a few points (outputs, a point load): dot products over k */
+        const double dqk = RS_PI / g->L;
+        for (int c = 0; c < 6; c++) {
+            if (!g->comp_used[c]) continue;
+            const int isc = reissner_component_is_cos(g->twist, c);
+            for (int f = 0; f < 5; f++) {
+                if (!(rows & RS_ROW(f, c))) continue;
+                const double *a = f == 3 ? a1 : f == 4 ? a2 : a0;
+                if (!a) continue;
+                a += c * K1;
+                /* trig of the row: u, u″, u̇, ü the basis; u′ the other one, times ∓q */
+                const double *T = (f == 1) != isc ? g->C : g->S;
+                double *dst = &fld[(size_t)(f * 6 + c) * np];
+                for (size_t p = 0; p < np; p++) {
+                    double sum = 0;
+                    if (f == 1)
+                        for (size_t k = 0; k < K1; k++) sum += (double)k * a[k] * T[k * np + p];
+                    else if (f == 2)
+                        for (size_t k = 0; k < K1; k++)
+                            sum += (double)(k * k) * a[k] * T[k * np + p];
+                    else
+                        for (size_t k = 0; k < K1; k++) sum += a[k] * T[k * np + p];
+                    dst[p] = f == 1   ? (isc ? -dqk : dqk) * sum
+                             : f == 2 ? -dqk * dqk * sum
+                                      : sum;
+                }
+            }
+        }
+        return;
+    }
     for (int c = 0; c < 6; c++) {
         if (!g->comp_used[c]) continue;
+        const double *a1c = (rows & RS_ROW(3, c)) ? a1 : NULL,
+                     *a2c = (rows & RS_ROW(4, c)) ? a2 : NULL;
+        const int wu = (rows & RS_ROW(0, c)) != 0, wdu = (rows & RS_ROW(1, c)) != 0,
+                  wddu = (rows & RS_ROW(2, c)) != 0;
+        if (!wu && !wdu && !wddu && !a1c && !a2c) continue;
         int isc = reissner_component_is_cos(g->twist, c);
         double *u = &fld[(0 * 6 + c) * np], *du = &fld[(1 * 6 + c) * np],
                *ddu = &fld[(2 * 6 + c) * np], *ut = &fld[(3 * 6 + c) * np],
                *utt = &fld[(4 * 6 + c) * np];
         for (size_t k = 0; k < K1; k++) {
-            double b0 = a0[c * K1 + k], b1 = a1 ? a1[c * K1 + k] : 0, b2 = a2 ? a2[c * K1 + k] : 0;
+            double b0 = (wu || wdu || wddu) ? a0[c * K1 + k] : 0, b1 = a1c ? a1c[c * K1 + k] : 0,
+                   b2 = a2c ? a2c[c * K1 + k] : 0;
             if (b0 == 0 && b1 == 0 && b2 == 0) continue;
             double q = (double)k * RS_PI / g->L;
             const double *T = isc ? &g->C[k * np] : &g->S[k * np]; /* the basis */
@@ -340,11 +398,6 @@ void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double 
 
 void rs_grid_modal(const rs_grid *g, const reissner_modal *mb, const double *Rk, double *r)
 {
-    for (int j = 0; j < mb->n; j++) {
-        const reissner_mode *m = &mb->modes[j];
-        double a = 0;
-        for (int c = 0; c < 6; c++)
-            if (m->coef[c] != 0) a += m->coef[c] * Rk[c * g->K1 + m->k];
-        r[j] = a;
-    }
+    memset(r, 0, (size_t)mb->n * sizeof(double));
+    for (int e = 0; e < g->ne; e++) r[g->ej[e]] += g->ecoef[e] * Rk[g->eidx[e]];
 }

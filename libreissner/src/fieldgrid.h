@@ -18,6 +18,10 @@ typedef struct {
     double *X, *w;             /* points and weights (w may be all zero for output points) */
     double *S, *C;             /* K1 × np: sin(q_k X_p), cos(q_k X_p) */
     int comp_used[6];          /* components some mode uses */
+    /* the basis as a sparse list, ordered by mode: entry e is mode ej[e], index eidx[e] =
+     * c·K1 + k of its component c at wavenumber k, coefficient ecoef[e] */
+    int ne, *ej, *eidx;
+    double *ecoef;
     /* uniform grid (rs_grid_init_uniform): fields and projections by FFTW r2r transforms */
     int nint;                  /* intervals (0: not uniform); np = nint + 1 points X_i = i L/nint */
     fftw_plan dct, dst;        /* REDFT00 of nint + 1, RODFT00 of nint − 1 points */
@@ -64,6 +68,12 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
 #define RS_F_ALL 31
 void rs_grid_fields_some(const rs_grid *g, const double *a0, const double *a1, const double *a2,
                          double *fld, int want);
+/* The same for a set of rows: bit f·6 + c of `rows` selects field f of component c (others are
+ * left as they are).  Rows of components no mode uses are zeroed. */
+#define RS_ROW(f, c) (1ul << ((f) * 6 + (c)))
+#define RS_ROWS_FIELD(f) (0x3Ful << ((f) * 6))
+void rs_grid_fields_rows(const rs_grid *g, const double *a0, const double *a1, const double *a2,
+                         double *fld, unsigned long rows);
 
 /* Projection: Rk[c][k] = Σ_p trig_c(k, p) P[c][p] + ∂X trig_c(k, p) Q[c][p]  (Q may be NULL).
  * Components whose P and Q vanish at every point are skipped (parity zeros cost nothing). */

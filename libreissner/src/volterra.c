@@ -45,6 +45,9 @@ struct rs_volterra {
     reissner_jetload unit;
     double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
     rs_wpoly wp[4];         /* compiled order-n weak vectors (n = 2, 3) */
+    unsigned long rows[4];  /* per order: the field rows the quadrature grid needs */
+    unsigned long orows;    /* the rows the output points need (u, u′ for x and support) */
+    unsigned long lrows;    /* the rows the load nodes need (u) */
 };
 
 reissner_status rs_volterra_check(const reissner_scene *s, char *err)
@@ -195,7 +198,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->v = calloc(nn, sizeof(double));
     v->acc = calloc(nn, sizeof(double));
     v->gs = calloc(nn, sizeof(double));
-    v->amp = calloc(3 * 6 * v->K1, sizeof(double));
+    v->amp = calloc((size_t)N * 3 * 6 * v->K1, sizeof(double));
     v->fld = calloc((size_t)N * 30 * npz, sizeof(double));
     v->lfld = calloc((size_t)N * 30 * nlz, sizeof(double));
     v->ofld = calloc((size_t)N * 30 * (size_t)v->ogrid.np, sizeof(double));
@@ -243,6 +246,18 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
                               (reach[k] >> reissner_family_parity(reissner_component_family(c)) & 1u);
         for (int k = 2; k <= N; k++)
             if ((st = rs_wpoly_build(&v->wp[k], &v->beam, k, comps, comps[k], err))) goto fail;
+        /* fields computed per step: what the polynomials read (u of a2/a3 too where the strains
+         * b3′ + λ a2, b2′ − λ a3 are read), the load nodes' u, the output points' u and u′ */
+        for (int k = 2; k <= N; k++)
+            for (int mm = 1; mm < k; mm++) v->rows[mm] |= v->wp[k].rows[mm];
+        for (int mm = 1; mm <= 3; mm++) {
+            if (v->rows[mm] & RS_ROW(1, 4)) v->rows[mm] |= RS_ROW(0, 2);
+            if (v->rows[mm] & RS_ROW(1, 5)) v->rows[mm] |= RS_ROW(0, 1);
+        }
+        v->lrows = RS_ROWS_FIELD(0);
+        for (int o = 0; o < v->n_out; o++)
+            if (s->outputs[o].kind != REISSNER_OUT_U)
+                v->orows = RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1);
     }
     double cut = reissner_model_cutoff(m), pass = fmin(cut, 0.45 * s->sample_rate);
     if ((st = reissner_decimator_create(v->M, (v->n_out > 0 ? v->n_out : 1) * N, s->sample_rate,
@@ -261,16 +276,26 @@ fail:
     return st;
 }
 
-/* Fields of order k (1-based) on grid g into dst: the `want` subset of (u, u′, u″, u̇, ü). */
-static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst, int want)
+/* The per-wavenumber amplitudes of order k's η, η̇, η̈ (every grid shares them: same basis), as
+ * far as the field rows `rows` read them (η for u, u′, u″; η̇ for u̇; η̈ for ü). */
+static void order_amp(rs_volterra *v, int k, unsigned long rows)
 {
     const size_t K1 = v->K1;
     const double *x = v->x + (size_t)(k - 1) * v->n, *xd = v->v + (size_t)(k - 1) * v->n,
                  *xa = v->acc + (size_t)(k - 1) * v->n;
-    rs_grid_amp(g, v->mb, x, v->amp);
-    rs_grid_amp(g, v->mb, xd, v->amp + 6 * K1);
-    rs_grid_amp(g, v->mb, xa, v->amp + 12 * K1);
-    rs_grid_fields_some(g, v->amp, v->amp + 6 * K1, v->amp + 12 * K1, dst, want);
+    double *a = v->amp + (size_t)(k - 1) * 18 * K1;
+    if (rows & (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(2)))
+        rs_grid_amp(&v->grid, v->mb, x, a);
+    if (rows & RS_ROWS_FIELD(3)) rs_grid_amp(&v->grid, v->mb, xd, a + 6 * K1);
+    if (rows & RS_ROWS_FIELD(4)) rs_grid_amp(&v->grid, v->mb, xa, a + 12 * K1);
+}
+
+/* Fields of order k (1-based) on grid g into dst from the current amplitudes: the given rows. */
+static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst, unsigned long rows)
+{
+    const size_t K1 = v->K1;
+    const double *a = v->amp + (size_t)(k - 1) * 18 * K1;
+    if (rows) rs_grid_fields_rows(g, a, a + 6 * K1, a + 12 * K1, dst, rows);
 }
 
 /* The jet point at node p of a grid from the per-order fields (orders 1..upto). */
@@ -298,6 +323,8 @@ static void source(rs_volterra *v, int nord, double F)
     rs_grid_modal(&v->grid, v->mb, v->Rk, v->r);
     if (F != 0) {
         /* load term: −∫ φ·(dexp_{-u}ᵀ W)_n on the load nodes, W of the order-1 load F (τ, f) */
+        for (int k = 1; k < nord; k++)
+            order_fields(v, &v->lgrid, k, v->lfld + (size_t)(k - 1) * 30 * nl, v->lrows);
         reissner_jetload ld = v->unit;
         const reissner_scene *s = v->sc;
         for (int i = 0; i < 3; i++) {
@@ -409,7 +436,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                                     double *const *out_orders, size_t n, unsigned long *faults)
 {
     const int N = v->N, M = v->M, nm = v->n;
-    const size_t np = (size_t)v->grid.np, nl = (size_t)v->lgrid.np, no = (size_t)v->ogrid.np;
+    const size_t np = (size_t)v->grid.np, no = (size_t)v->ogrid.np;
     reissner_status st = REISSNER_OK;
     double *g1 = v->r; /* order-1 end source lives in r while order 1 advances */
     for (size_t t = 0; t < n; t++) {
@@ -431,9 +458,11 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double *gs1 = v->gs;
             for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             bank_advance(v, 1, v->res1, gs1, g1);
-            order_fields(v, &v->grid, 1, v->fld, RS_F_ALL & ~RS_F_DDU);
-            rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
-            order_fields(v, &v->lgrid, 1, v->lfld, RS_F_U);
+            order_amp(v, 1, v->rows[1] | v->lrows | v->orows);
+            if (N > 1) {
+                order_fields(v, &v->grid, 1, v->fld, v->rows[1]);
+                rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
+            }
             /* orders 2..N */
             for (int k = 2; k <= N; k++) {
                 source(v, k, Fb);
@@ -441,10 +470,9 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 bank_advance(v, k, v->resn, gsk, v->r);
                 memcpy(gsk, v->r, (size_t)nm * sizeof(double));
                 if (k < N) {
-                    order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np,
-                                 RS_F_ALL & ~RS_F_DDU);
+                    order_amp(v, k, v->rows[k] | v->lrows | v->orows);
+                    order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np, v->rows[k]);
                     rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
-                    order_fields(v, &v->lgrid, k, v->lfld + (size_t)(k - 1) * 30 * nl, RS_F_U);
                 }
             }
             /* outputs (order-1 accelerations and quasi-static modes with the right limit) */
@@ -456,8 +484,12 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     else if (md->omega > 0 && !v->sc->no_quasistatic)
                         v->x[j] += d / (md->omega * md->omega);
                 }
-            for (int k = 1; k <= N; k++)
-                order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, RS_F_ALL);
+            if (v->orows) {
+                if (N > 1) order_amp(v, N, v->orows);
+                if (Fout != Fb) order_amp(v, 1, v->orows); /* the right limit, set above */
+                for (int k = 1; k <= N; k++)
+                    order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, v->orows);
+            }
             outputs(v, v->ybuf);
             if (Fout != Fb) /* back to the left limit for the next step's state */
                 for (int j = 0; j < nm; j++) {

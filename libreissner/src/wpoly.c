@@ -193,7 +193,11 @@ reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int c
     w->coef = t.coef;
     w->fm = t.fm;
     w->frow = t.frow;
-    for (int i = 0; i < t.cnt; i++) w->outs[t.out[i]] = 1;
+    for (int i = 0; i < t.cnt; i++) {
+        w->outs[t.out[i]] = 1;
+        for (int k = 0; k < 3; k++)
+            if (t.fm[i][k] > 0) w->rows[t.fm[i][k]] |= 1ul << t.frow[i][k];
+    }
     return REISSNER_OK;
 nomem:
     free(s1);

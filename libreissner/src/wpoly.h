@@ -34,6 +34,7 @@ typedef struct {
     double *coef;
     int (*fm)[3], (*frow)[3];
     int outs[12];   /* rows written by some term */
+    unsigned long rows[4]; /* per order m: the field rows (bit f·6 + c) some term reads */
 } rs_wpoly;
 
 /* Build the order-n polynomial (n = 2 or 3) for a beam.  comps[m][c] (m = 1..n−1) is 1 when
