@@ -1,6 +1,7 @@
 /* reissner-bench — cost of the order-1 synth (DESIGN §8).
  *
  *   reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]
+ *   reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]   (common_vbench.c)
  *
  * (a)  ns per output sample of the order-1 synth against the number of modes, beside the floor:
  *      a bare bank of two-pole resonators of the same size, y_j[n] = a1_j y_j[n-1] +
@@ -509,19 +510,25 @@ static void usage(FILE *f)
 {
     fprintf(f,
             "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]\n"
+            "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
             "  --quick       fewer and shorter repetitions (a rough figure in a few seconds)\n"
             "  --csv FILE    also write the table as CSV\n"
             "  --plot FILE   draw ns/sample against modes (log-log) to a PNG file\n"
+            "  --orders      cost of Volterra orders 1-3 per strategy and mode cap, with the time\n"
+            "                split (resonators, fields, sources, outputs, decimation)\n"
+            "  --preset NAME the scene of --orders (default steel-e2)\n"
             "  --help        this text\n");
 }
 
+int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c */
+
 int main(int argc, char **argv)
 {
-    const char *csv = NULL, *plot = NULL;
-    int quick = 0;
+    const char *csv = NULL, *plot = NULL, *preset = "steel-e2";
+    int quick = 0, orders = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -530,6 +537,11 @@ int main(int argc, char **argv)
             return 0;
         } else if (!strcmp(a, "--quick")) {
             quick = 1;
+        } else if (!strcmp(a, "--orders")) {
+            orders = 1;
+        } else if (!strcmp(a, "--preset")) {
+            if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --preset needs a name");
+            preset = argv[++i];
         } else if (!strcmp(a, "--csv") || !strcmp(a, "--plot")) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 snprintf(msg, sizeof msg, "option %s needs a file name (see --help)", a);
@@ -555,6 +567,11 @@ int main(int argc, char **argv)
     if (csv && !(csvf = fopen(csv, "w"))) {
         snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
         return fail(msg);
+    }
+    if (orders) {
+        int rc = vbench_orders(preset, quick, csvf);
+        if (csvf && fclose(csvf) != 0) rc = fail("--csv: write failed");
+        return rc;
     }
 
     const int reps = quick ? 5 : 15;          /* repetitions per contender (odd: a true median) */

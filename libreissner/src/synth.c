@@ -355,6 +355,35 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
     return REISSNER_OK;
 }
 
+reissner_status reissner_synth_set_profiling(reissner_synth *s, int on)
+{
+    if (!s || (on != 0 && on != 1)) return REISSNER_EINVAL;
+    if (s->vol) rs_volterra_profile(s->vol, on, NULL, NULL);
+    return REISSNER_OK;
+}
+
+reissner_status reissner_synth_get_profile(const reissner_synth *s, reissner_synth_profile *p)
+{
+    if (!s || !p) return REISSNER_EINVAL;
+    memset(p, 0, sizeof *p);
+    if (!s->vol) return REISSNER_OK;
+    double ns[RS_PROF_N];
+    rs_volterra_profile(s->vol, -1, ns, &p->steps);
+    p->resonators_ns = ns[RS_PROF_RESONATORS];
+    p->fields_ns = ns[RS_PROF_FIELDS];
+    p->sources_ns = ns[RS_PROF_SOURCES];
+    p->outputs_ns = ns[RS_PROF_OUTPUTS];
+    p->decimation_ns = ns[RS_PROF_DECIMATION];
+    double ops[RS_PROF_N];
+    rs_volterra_opcount(s->vol, ops);
+    p->resonators_ops = ops[RS_PROF_RESONATORS];
+    p->fields_ops = ops[RS_PROF_FIELDS];
+    p->sources_ops = ops[RS_PROF_SOURCES];
+    p->outputs_ops = ops[RS_PROF_OUTPUTS];
+    p->decimation_ops = ops[RS_PROF_DECIMATION];
+    return REISSNER_OK;
+}
+
 reissner_status reissner_synth_set_state(reissner_synth *s, int order, const double *eta,
                                          const double *etadot)
 {

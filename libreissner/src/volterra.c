@@ -12,9 +12,11 @@
  * decimator.  Evaluation strategies (rs_volterra_strategy): Gauss–Legendre quadrature (any twist
  * BC) or FFTW r2r transforms on a uniform grid (exact when the sin/cos parity holds); either way
  * the pointwise algebra is the compiled polynomial of wpoly.h. */
+#define _POSIX_C_SOURCE 199309L /* clock_gettime (profiling only) */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 #include "fieldgrid.h"
 #include "internal.h"
 #include "reissner/decimator.h"
@@ -48,7 +50,77 @@ struct rs_volterra {
     unsigned long rows[4];  /* per order: the field rows the quadrature grid needs */
     unsigned long orows;    /* the rows the output points need (u, u′ for x and support) */
     unsigned long lrows;    /* the rows the load nodes need (u) */
+    int prof;               /* profiling on: time the sections of each internal step */
+    double prof_ns[RS_PROF_N];
+    unsigned long prof_steps;
 };
+
+/* Monotonic time in ns (profiling only; clock_gettime is a vDSO call: no lock, no allocation). */
+static double prof_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return 1e9 * (double)ts.tv_sec + (double)ts.tv_nsec;
+}
+#define PROF_MARK(sec)                                                                             \
+    do {                                                                                           \
+        if (v->prof) {                                                                             \
+            double t_ = prof_now();                                                                \
+            v->prof_ns[sec] += t_ - prof_t;                                                        \
+            prof_t = t_;                                                                           \
+        }                                                                                          \
+    } while (0)
+
+void rs_volterra_opcount(const rs_volterra *v, double *ops)
+{
+    const int N = v->N;
+    const rs_grid *g = &v->grid;
+    const double np = g->np;
+    /* a real transform of the doubled (even/odd extended) sequence: ~2.5 n log2 n flops */
+    const double n2 = 2.0 * (g->nint > 0 ? g->nint : 1), tf = 2.5 * n2 * log2(n2);
+    int ndyn = 0;
+    for (int j = 0; j < v->n; j++) ndyn += v->mb->modes[j].dynamic;
+    for (int i = 0; i < RS_PROF_N; i++) ops[i] = 0;
+    /* resonators: 4 state coefficients + 4 input coefficients + the acceleration (D8) */
+    ops[RS_PROF_RESONATORS] = N * (20.0 * ndyn + 2.0 * (v->n - ndyn));
+    for (int m = 1; m <= N; m++) {
+        unsigned long r = v->rows[m];
+        int nrows = 0;
+        for (int b = 0; b < 30; b++) nrows += (r >> b) & 1u;
+        if (m < N) {
+            int arrays = ((r & (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1))) != 0) +
+                         ((r & RS_ROWS_FIELD(3)) != 0) + ((r & RS_ROWS_FIELD(4)) != 0);
+            ops[RS_PROF_FIELDS] += 2.0 * g->ne * arrays +
+                                   nrows * (g->nint > 0 ? tf : 2.0 * (double)g->K1 * np);
+        }
+        if (m >= 2) {
+            const rs_wpoly *w = &v->wp[m];
+            double pw = 0;
+            int prow = 0;
+            for (int t = 0; t < w->nterm; t++) pw += w->fm[t][2] ? 4 : 3;
+            for (int o = 0; o < 12; o++) prow += w->outs[o];
+            ops[RS_PROF_SOURCES] += np * (pw + prow) +
+                                    prow * (g->nint > 0 ? tf : 4.0 * (double)g->K1 * np) +
+                                    2.0 * g->ne;
+        }
+    }
+    int orows = 0;
+    for (int b = 0; b < 30; b++) orows += (v->orows >> b) & 1u;
+    ops[RS_PROF_OUTPUTS] = N * (2.0 * orows * (double)g->K1 * v->ogrid.np + 2.0 * v->n * v->n_out);
+    ops[RS_PROF_DECIMATION] =
+        2.0 * reissner_decimator_length(v->dec) * (v->n_out > 0 ? v->n_out : 1) * N / v->M;
+}
+
+void rs_volterra_profile(rs_volterra *v, int on, double *ns, unsigned long *steps)
+{
+    if (on >= 0) {
+        v->prof = on;
+        memset(v->prof_ns, 0, sizeof v->prof_ns);
+        v->prof_steps = 0;
+    }
+    if (ns) memcpy(ns, v->prof_ns, sizeof v->prof_ns);
+    if (steps) *steps = v->prof_steps;
+}
 
 reissner_status rs_volterra_check(const reissner_scene *s, char *err)
 {
@@ -450,6 +522,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
         const double f0 = v->fprev;
         const int foh = v->sc->excite_hold == REISSNER_HOLD_FOH;
         for (int sub = 1; sub <= M; sub++) {
+            double prof_t = v->prof ? prof_now() : 0.0;
             double ta = (double)(sub - 1) / M, tb = (double)sub / M;
             double Fa = foh ? f0 + (f - f0) * ta : f0, Fb = foh ? f0 + (f - f0) * tb : f0;
             /* right limit at the sample instant for the outputs (ZOH jumps to f there) */
@@ -458,21 +531,26 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double *gs1 = v->gs;
             for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             bank_advance(v, 1, v->res1, gs1, g1);
+            PROF_MARK(RS_PROF_RESONATORS);
             order_amp(v, 1, v->rows[1] | v->lrows | v->orows);
             if (N > 1) {
                 order_fields(v, &v->grid, 1, v->fld, v->rows[1]);
                 rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
             }
+            PROF_MARK(RS_PROF_FIELDS);
             /* orders 2..N */
             for (int k = 2; k <= N; k++) {
                 source(v, k, Fb);
+                PROF_MARK(RS_PROF_SOURCES);
                 double *gsk = v->gs + (size_t)(k - 1) * nm;
                 bank_advance(v, k, v->resn, gsk, v->r);
                 memcpy(gsk, v->r, (size_t)nm * sizeof(double));
+                PROF_MARK(RS_PROF_RESONATORS);
                 if (k < N) {
                     order_amp(v, k, v->rows[k] | v->lrows | v->orows);
                     order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np, v->rows[k]);
                     rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
+                    PROF_MARK(RS_PROF_FIELDS);
                 }
             }
             /* outputs (order-1 accelerations and quasi-static modes with the right limit) */
@@ -499,6 +577,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     else if (md->omega > 0 && !v->sc->no_quasistatic)
                         v->x[j] -= d / (md->omega * md->omega);
                 }
+            PROF_MARK(RS_PROF_OUTPUTS);
             if (reissner_decimator_push(v->dec, v->ybuf, v->ydec)) {
                 for (int o = 0; o < v->n_out; o++) {
                     double sum = 0;
@@ -510,6 +589,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     if (out) out[o][t] = sum;
                 }
             }
+            PROF_MARK(RS_PROF_DECIMATION);
+            v->prof_steps++;
         }
         v->fprev = f;
         /* the modal energy norm of each order, leaky-averaged (convergence margin, §5) */

@@ -6,6 +6,17 @@
 
 typedef struct rs_volterra rs_volterra;
 
+/* Profile sections (the order of reissner_synth_profile's fields). */
+enum { RS_PROF_RESONATORS, RS_PROF_FIELDS, RS_PROF_SOURCES, RS_PROF_OUTPUTS, RS_PROF_DECIMATION,
+       RS_PROF_N };
+/* on = 1/0: switch profiling and clear the counters; on = −1: leave it.  ns (RS_PROF_N) and
+ * steps (internal steps timed) receive the cumulative figures (either may be NULL). */
+void rs_volterra_profile(rs_volterra *v, int on, double *ns, unsigned long *steps);
+/* Estimated floating-point operations per internal step and section, from the plan: resonator
+ * steps, amplitude gathers and transforms (or table sums) per field row, polynomial terms per
+ * point, projections, output fields, decimator taps. */
+void rs_volterra_opcount(const rs_volterra *v, double *ops);
+
 /* Check at plan time that the scene is supported by the runtime (outputs, orders). */
 reissner_status rs_volterra_check(const reissner_scene *s, char *err);
 /* The evaluation strategy the runtime uses for a model (DESIGN §6): synth.strategy, or for auto

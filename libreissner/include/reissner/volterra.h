@@ -94,6 +94,24 @@ void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *s
 reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
                                          double *etadot);
 
+/* Where the time goes (for benchmarks): cumulative wall-clock ns per section of the Volterra
+ * runtime's internal steps since profiling was switched on.  resonators: the exact modal steps
+ * of every order (D8) and the quasi-static modes; fields: modal amplitudes and the fields of the
+ * lower orders on the quadrature or uniform grid; sources: the compiled pointwise polynomials,
+ * projection and modal gather (D11), load term; outputs: jet-expanded outputs (D3); decimation:
+ * the linear-phase decimator.  Only runs through the Volterra runtime (order ≥ 2 or
+ * oversampled) are profiled; the order-1 bank reports steps = 0. */
+typedef struct {
+    double resonators_ns, fields_ns, sources_ns, outputs_ns, decimation_ns;
+    unsigned long steps; /* internal steps timed */
+    /* the plan's estimated floating-point operations per internal step, same sections */
+    double resonators_ops, fields_ops, sources_ops, outputs_ops, decimation_ops;
+} reissner_synth_profile;
+/* Switch profiling on (1) or off (0); either clears the counters.  The timer costs two clock
+ * reads per section (about 0.1 µs per internal step). */
+reissner_status reissner_synth_set_profiling(reissner_synth *s, int on);
+reissner_status reissner_synth_get_profile(const reissner_synth *s, reissner_synth_profile *p);
+
 /* Set the order-1 modal state (η_j, η̇_j over the model's modes, as reissner_synth_get_state
  * reports it; entries of quasi-static modes are ignored) and zero orders ≥ 2, whose sources
  * restart from it.  For carrying a ringing state into a re-planned model.  Real-time safe.

@@ -1,0 +1,176 @@
+/* reissner-bench --orders: the cost of Volterra orders 1, 2, 3 (DESIGN §5, §6, §8).
+ *
+ * For a scene (default: the default scene, steel-e2 at 48 kHz, its built-in strike), each order
+ * N = 1, 2, 3 with every evaluation strategy it accepts (quadrature; fft where exact) and a sweep
+ * of mode caps (synth.modes = 8, 16, 32 and the full cutoff set), rendered from rest through
+ * reissner_synth_process in blocks of 256 samples: ns per output sample (median of the
+ * repetitions), the real-time factor, and the time split that the synth's profiler measures
+ * (resonators, fields, sources, outputs, decimation: ns per output sample, from a separate
+ * profiled run) with the plan's estimated operation count per output sample.
+ * Shared machines are noisy: compare rows of one run, not figures across runs. */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include "reissner/reissner.h"
+
+int vbench_orders(const char *preset, int quick, FILE *csv);
+
+static double vb_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int vb_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+typedef struct {
+    double ns, rt, split[5], ops[5];
+    int modes, dyn, points, latency;
+    char strategy[16];
+} vb_row;
+
+/* Render `len` samples of the scene's strike from rest; seconds of wall time, or < 0. */
+static double vb_render(reissner_synth *sy, const reissner_scene *sc, int nout, size_t len,
+                        double *sink)
+{
+    enum { B = 256 };
+    double in[B], buf[8][B], *out[8];
+    for (int o = 0; o < nout && o < 8; o++) out[o] = buf[o];
+    reissner_synth_reset(sy);
+    double t0 = vb_now();
+    for (size_t pos = 0; pos < len; pos += B) {
+        size_t n = len - pos < B ? len - pos : B;
+        reissner_scene_excitation(sc, sc->sample_rate, pos, n, in);
+        if (reissner_synth_process(sy, in, out, n) != REISSNER_OK) return -1;
+        *sink += out[0][n - 1];
+    }
+    return vb_now() - t0;
+}
+
+static int vb_case(const reissner_scene *base, int order, const char *strategy, int modes,
+                   int reps, double dur, vb_row *r, char *err)
+{
+    reissner_scene sc = *base;
+    char v[32];
+    snprintf(v, sizeof v, "%d", order);
+    if (reissner_scene_set(&sc, "synth.order", v, err) ||
+        reissner_scene_set(&sc, "synth.strategy", strategy, err))
+        return -1;
+    snprintf(v, sizeof v, "%d", modes);
+    if (reissner_scene_set(&sc, "synth.modes", v, err)) return -1;
+    reissner_model *m;
+    reissner_synth *sy;
+    if (reissner_model_create(&sc, &m, err)) return 1; /* not accepted: skip */
+    if (reissner_synth_create(m, &sy, err)) {
+        reissner_model_free(m);
+        return 1;
+    }
+    const reissner_modal *mb = reissner_model_modal(m);
+    const int nout = reissner_model_n_outputs(m);
+    const size_t len = (size_t)(dur * sc.sample_rate);
+    double sink = 0, *t = malloc((size_t)reps * sizeof *t);
+    if (!t || nout > 8) {
+        free(t);
+        reissner_synth_free(sy);
+        reissner_model_free(m);
+        snprintf(err, REISSNER_ERRLEN, "bench: out of memory or more than 8 outputs");
+        return -1;
+    }
+    for (int i = 0; i < reps; i++) t[i] = vb_render(sy, &sc, nout, len, &sink);
+    qsort(t, (size_t)reps, sizeof *t, vb_cmp);
+    double med = t[reps / 2];
+    free(t);
+    memset(r, 0, sizeof *r);
+    r->ns = 1e9 * med / (double)len;
+    r->rt = (double)len / sc.sample_rate / med;
+    r->modes = mb->n;
+    r->dyn = mb->n_dynamic;
+    r->latency = reissner_synth_latency(sy);
+    snprintf(r->strategy, sizeof r->strategy, "%s", order == 1 && sc.oversample <= 1 ? "bank" : strategy);
+    /* the split, from one more (profiled) run */
+    reissner_synth_set_profiling(sy, 1);
+    vb_render(sy, &sc, nout, len, &sink);
+    reissner_synth_profile p;
+    reissner_synth_get_profile(sy, &p);
+    double M = p.steps > 0 ? (double)p.steps / (double)len : 1.0; /* internal steps per sample */
+    double sp[5] = {p.resonators_ns, p.fields_ns, p.sources_ns, p.outputs_ns, p.decimation_ns};
+    double op[5] = {p.resonators_ops, p.fields_ops, p.sources_ops, p.outputs_ops,
+                    p.decimation_ops};
+    for (int k = 0; k < 5; k++) {
+        r->split[k] = p.steps > 0 ? sp[k] / (double)len : (k == 0 ? r->ns : 0.0);
+        r->ops[k] = op[k] * M;
+    }
+    r->points = 0;
+    if (sink == 12345.678) fprintf(stderr, " "); /* keep the outputs alive */
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+    return 0;
+}
+
+int vbench_orders(const char *preset, int quick, FILE *csv)
+{
+    char err[REISSNER_ERRLEN];
+    reissner_scene base;
+    if (reissner_scene_preset(&base, preset, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    const int reps = quick ? 3 : 5;
+    const double dur = quick ? 0.02 : 0.05;
+    static const int caps[] = {8, 16, 32, 0};
+    static const char *const strategies[] = {"quadrature", "fft"};
+    printf("Volterra orders: preset %s, %g Hz, its strike from rest, %.0f ms, median of %d runs\n",
+           preset, base.sample_rate, 1e3 * dur, reps);
+    printf("ns/sample split: resonators / fields / sources / outputs / decimation (a profiled run); "
+           "ops: the plan's estimated flops per output sample\n\n");
+    printf("%-5s %-10s %5s %6s %5s %11s %9s  %-42s %10s\n", "order", "strategy", "cap", "modes",
+           "dyn", "ns/sample", "x realtime", "split [ns/sample]", "ops/sample");
+    if (csv)
+        fprintf(csv, "scene,order,strategy,modes_cap,modes,dynamic,ns_per_sample,rt_factor,"
+                     "resonators_ns,fields_ns,sources_ns,outputs_ns,decimation_ns,ops_per_sample,"
+                     "latency\n");
+    for (int order = 1; order <= 3; order++)
+        for (int si = 0; si < 2; si++) {
+            if (order == 1 && si == 1) continue;
+            for (size_t ci = 0; ci < sizeof caps / sizeof caps[0]; ci++) {
+                vb_row r;
+                int rc = vb_case(&base, order, order == 1 ? "auto" : strategies[si], caps[ci],
+                                 reps, dur, &r, err);
+                if (rc < 0) {
+                    fprintf(stderr, "reissner-bench: %s\n", err);
+                    return 1;
+                }
+                if (rc > 0) {
+                    printf("%-5d %-10s %5d  (not available: %s)\n", order, strategies[si],
+                           caps[ci], err);
+                    break;
+                }
+                double ops = 0;
+                for (int k = 0; k < 5; k++) ops += r.ops[k];
+                char split[96], cap[16];
+                snprintf(split, sizeof split, "%.0f / %.0f / %.0f / %.0f / %.0f", r.split[0],
+                         r.split[1], r.split[2], r.split[3], r.split[4]);
+                snprintf(cap, sizeof cap, "%s", caps[ci] ? "" : "full");
+                if (caps[ci]) snprintf(cap, sizeof cap, "%d", caps[ci]);
+                printf("%-5d %-10s %5s %6d %5d %11.0f %9.3g  %-42s %10.3g\n", order, r.strategy,
+                       cap, r.modes, r.dyn, r.ns, r.rt, split, ops);
+                if (csv)
+                    fprintf(csv, "%s,%d,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
+                            preset, order, r.strategy, caps[ci], r.modes, r.dyn, r.ns, r.rt,
+                            r.split[0], r.split[1], r.split[2], r.split[3], r.split[4], ops,
+                            r.latency);
+                fflush(stdout);
+            }
+        }
+    printf("\ntargets (issue #5, default scene, 48 kHz, one core): order 2 >= 5x real time, "
+           "order 3 >= 1x\n");
+    return 0;
+}
