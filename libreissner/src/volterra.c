@@ -419,6 +419,23 @@ static void source(rs_volterra *v, int nord, double F)
     for (int j = 0; j < v->n; j++) v->r[j] = -v->r[j];
 }
 
+void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
+                           const double *xa, double F, double *g)
+{
+    const size_t nm = (size_t)v->n, np = (size_t)v->grid.np;
+    memcpy(v->x, x, (size_t)(nord - 1) * nm * sizeof(double));
+    memcpy(v->v, xd, (size_t)(nord - 1) * nm * sizeof(double));
+    memcpy(v->acc, xa, (size_t)(nord - 1) * nm * sizeof(double));
+    for (int k = 1; k < nord; k++) {
+        order_amp(v, k, v->rows[k] | v->lrows);
+        order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np, v->rows[k]);
+        rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
+    }
+    source(v, nord, F);
+    memcpy(g, v->r, nm * sizeof(double));
+    rs_volterra_reset(v);
+}
+
 /* Advance order k's bank over one internal step with sources g0 (start) and g1 (end). */
 static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, const double *g0,
                          const double *g1)

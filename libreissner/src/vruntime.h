@@ -6,6 +6,12 @@
 
 typedef struct rs_volterra rs_volterra;
 
+/* The order-nord source g (n entries, D11) that the runtime computes from given lower-order
+ * states (x, xd, xa: N × n arrays, orders 1..nord−1 read) and input F, through the same fields,
+ * polynomials and projections as a step (for tests); the runtime is left at rest. */
+void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
+                           const double *xa, double F, double *g);
+
 /* Profile sections (the order of reissner_synth_profile's fields). */
 enum { RS_PROF_RESONATORS, RS_PROF_FIELDS, RS_PROF_SOURCES, RS_PROF_OUTPUTS, RS_PROF_DECIMATION,
        RS_PROF_N };
