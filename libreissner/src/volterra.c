@@ -570,8 +570,13 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     PROF_MARK(RS_PROF_FIELDS);
                 }
             }
-            /* outputs (order-1 accelerations and quasi-static modes with the right limit) */
-            if (Fout != Fb)
+            /* A held (ZOH) input jumps from Fb to Fout at the sample instant: η̈ and the
+             * quasi-static modes of order 1 jump with it, and so do the sources of the higher
+             * orders (they contain f and ü, §6).  Move every order to its right limit: the
+             * outputs are those at t_n after F[n], and the next step starts from it, its
+             * internal sources from their right limits (the FOH of g_n joins the right limit at
+             * the step's start to the left limit at its end). */
+            if (Fout != Fb) {
                 for (int j = 0; j < nm; j++) {
                     const reissner_mode *md = &v->mb->modes[j];
                     double d = v->proj[j] * (Fout - Fb);
@@ -579,21 +584,42 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     else if (md->omega > 0 && !v->sc->no_quasistatic)
                         v->x[j] += d / (md->omega * md->omega);
                 }
+                if (N > 1) {
+                    order_amp(v, 1, v->rows[1] | v->lrows);
+                    order_fields(v, &v->grid, 1, v->fld, v->rows[1]);
+                    rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
+                }
+                for (int k = 2; k <= N; k++) {
+                    source(v, k, Fout);
+                    double *gsk = v->gs + (size_t)(k - 1) * nm, *x = v->x + (size_t)(k - 1) * nm,
+                           *xd = v->v + (size_t)(k - 1) * nm, *xa = v->acc + (size_t)(k - 1) * nm;
+                    for (int j = 0; j < nm; j++) {
+                        const reissner_mode *md = &v->mb->modes[j];
+                        gsk[j] = v->r[j];
+                        if (md->dynamic)
+                            xa[j] = v->r[j] - 2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
+                        else
+                            x[j] = md->omega > 0 && !v->sc->no_quasistatic
+                                       ? v->r[j] / (md->omega * md->omega)
+                                       : 0.0;
+                    }
+                    if (k < N) {
+                        order_amp(v, k, v->rows[k] | v->lrows);
+                        order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np,
+                                     v->rows[k]);
+                        rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np,
+                                        v->beam.lambda);
+                    }
+                }
+                PROF_MARK(RS_PROF_SOURCES);
+            }
             if (v->orows) {
-                if (N > 1) order_amp(v, N, v->orows);
-                if (Fout != Fb) order_amp(v, 1, v->orows); /* the right limit, set above */
-                for (int k = 1; k <= N; k++)
+                for (int k = 1; k <= N; k++) {
+                    order_amp(v, k, v->orows);
                     order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, v->orows);
+                }
             }
             outputs(v, v->ybuf);
-            if (Fout != Fb) /* back to the left limit for the next step's state */
-                for (int j = 0; j < nm; j++) {
-                    const reissner_mode *md = &v->mb->modes[j];
-                    double d = v->proj[j] * (Fout - Fb);
-                    if (md->dynamic) v->acc[j] -= d;
-                    else if (md->omega > 0 && !v->sc->no_quasistatic)
-                        v->x[j] -= d / (md->omega * md->omega);
-                }
             PROF_MARK(RS_PROF_OUTPUTS);
             if (reissner_decimator_push(v->dec, v->ybuf, v->ydec)) {
                 for (int o = 0; o < v->n_out; o++) {
