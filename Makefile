@@ -5,6 +5,7 @@
 #   make valgrind   the suite under valgrind (no fork)
 #   make demo       install missing packages, build, render the default scene
 #   make bench      benchmarks
+#   make pd         the Pure Data external pd_external/reissner~.pd_linux
 #   make install PREFIX=/usr/local
 #   make clean
 
@@ -47,7 +48,7 @@ TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
 TEST_BIN := $(BUILD)/tests/run_tests
 SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
-.PHONY: all lib tools check run-check sanitize valgrind demo bench install clean deps
+.PHONY: all lib tools check run-check sanitize valgrind demo bench install clean deps pd
 
 all: lib tools
 
@@ -76,6 +77,13 @@ $(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
 
+# --- the Pure Data external (pd-lib-builder, linked against the static library) ---------------
+# Not under SAN=1: a sanitized external cannot load into the uninstrumented pd (tests/test_pd.c
+# skips there and says so).
+PD_EXT := pd_external/reissner~.pd_linux
+pd: $(LIB_A)
+	$(MAKE) -C pd_external LIBREISSNER=$(abspath $(LIB_A)) REISSNER_INCLUDE=$(abspath libreissner/include)
+
 # --- tests -------------------------------------------------------------------------------------
 $(BUILD)/tests/suites.inc: $(TEST_SRC)
 	@mkdir -p $(dir $@)
@@ -97,14 +105,19 @@ $(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(LIB_A)
 check: deps
 	@$(MAKE) --no-print-directory run-check
 
-run-check: $(TEST_BIN) $(TOOLS)
-	REISSNER_BIN=$(BUILD)/bin $(TEST_BIN)
+ifeq ($(SAN),1)
+PD_FOR_TESTS :=
+else
+PD_FOR_TESTS := pd
+endif
+run-check: $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
+	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
 
 sanitize:
 	$(MAKE) BUILD=build/san SAN=1 check
 
 valgrind: $(TEST_BIN) $(TOOLS)
-	CK_FORK=no REISSNER_BIN=$(BUILD)/bin REISSNER_QUICK=1 valgrind --error-exitcode=1 --leak-check=full \
+	CK_FORK=no REISSNER_VALGRIND=1 REISSNER_BIN=$(BUILD)/bin REISSNER_QUICK=1 valgrind --error-exitcode=1 --leak-check=full \
 	  --errors-for-leak-kinds=definite $(TEST_BIN)
 
 # --- user-facing ------------------------------------------------------------------------------
@@ -129,3 +142,4 @@ install: all
 
 clean:
 	rm -rf build out
+	-$(MAKE) -C pd_external clean

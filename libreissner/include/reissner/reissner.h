@@ -11,5 +11,6 @@
 #include "resonator.h"
 #include "decimator.h"
 #include "volterra.h"
+#include "transfer.h"
 #include "reference.h"
 #endif
