@@ -246,23 +246,27 @@ static void warn_trimmed(t_reissner *x, int had)
              had, x->nouts, x->nouts);
 }
 
-/* Ask the worker for a plan of the accepted scene (latest wins). */
-static void request_plan(t_reissner *x)
+/* Validate a scene for planning; on success *r is a request for it (allocated). */
+static reissner_status make_request(t_reissner *x, const reissner_scene *sc, rreq **r, char *err)
 {
-    char err[REISSNER_ERRLEN];
     int trimmed;
-    rreq *r = malloc(sizeof *r);
-    if (!r) {
-        pd_error(x, "reissner~: out of memory for a plan request");
-        return;
+    *r = malloc(sizeof **r);
+    if (!*r) {
+        snprintf(err, REISSNER_ERRLEN, "out of memory for a plan request");
+        return REISSNER_ENOMEM;
     }
-    if (prepare(x, &x->scene, &r->scene, &trimmed, err)) {
-        pd_error(x, "reissner~: %s (kept, but not planned until the scene is valid; the current "
-                    "plan keeps running)", err);
-        free(r);
-        return;
+    if (prepare(x, sc, &(*r)->scene, &trimmed, err)) {
+        free(*r);
+        *r = NULL;
+        return REISSNER_EINVAL;
     }
     warn_trimmed(x, trimmed);
+    return REISSNER_OK;
+}
+
+/* Hand a request to the worker (latest wins: a request it has not taken yet is dropped). */
+static void submit(t_reissner *x, rreq *r)
+{
     r->gen = ++x->gen;
     rreq *old = atomic_exchange(&x->req, r);
     if (old) {
@@ -384,7 +388,13 @@ static void reissner_dsp(t_reissner *x, t_signal **sp)
         x->sr = sr;
         x->scene.sample_rate = sr;
         x->xf_len = (long)(XFADE_S * sr + 0.5);
-        request_plan(x);
+        char err[REISSNER_ERRLEN];
+        rreq *r;
+        if (make_request(x, &x->scene, &r, err))
+            pd_error(x, "reissner~: at Pd's sample rate %g Hz: %s (the current plan keeps "
+                        "running)", sr, err);
+        else
+            submit(x, r);
     }
     dsp_add(reissner_perform, 2, x, (t_int)sp[0]->s_n);
 }
@@ -548,8 +558,14 @@ static void reissner_message(t_reissner *x, t_symbol *s, int argc, t_atom *argv)
             return;
         }
         sc.sample_rate = x->sr;
+        rreq *r = NULL;
+        if (replan && make_request(x, &sc, &r, err)) {
+            /* refused as a whole: the scene and the plan stay as they were */
+            pd_error(x, "reissner~: %s (refused; the current plan keeps running)", err);
+            return;
+        }
         x->scene = sc;
-        if (replan) request_plan(x);
+        if (r) submit(x, r);
         return;
     }
     }
