@@ -94,6 +94,9 @@ $(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -c $< -o $@
 
+# test_pdmsg.c compiles the external's message parser (no Pd dependency) into the suite
+$(BUILD)/tests/test_pdmsg.o: pd_external/reissner_msg.c pd_external/reissner_msg.h
+
 $(BUILD)/tests/main.o: tests/main.c $(BUILD)/tests/suites.inc tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -I$(BUILD)/tests -c $< -o $@

@@ -10,7 +10,7 @@
 const char *const rmsg_selectors =
     "strike set preset order cutoff excite listen reset info";
 
-static reissner_status fail(char *err, const char *fmt, ...)
+static reissner_status rmsg_fail(char *err, const char *fmt, ...)
 {
     if (err) {
         va_list ap;
@@ -55,7 +55,7 @@ static reissner_status one_float(const char *sel, const char *key, const char *w
     char t[64];
     if (argc != 1 || !argv[0].is_float) {
         if (argc >= 1) atom_text(&argv[0], t, sizeof t);
-        return fail(err, "%s: %s%s%s%s needs one number, %s (accepted: %s)", sel, what,
+        return rmsg_fail(err, "%s: %s%s%s%s needs one number, %s (accepted: %s)", sel, what,
                     argc ? " '" : "", argc ? t : "", argc ? "'" : "",
                     argc == 0 ? "got nothing" : argc > 1 ? "got more than one atom"
                                                          : "got a symbol",
@@ -72,25 +72,25 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
                            char *err)
 {
     char t[128];
-    if (!a) return fail(err, "internal: NULL action");
+    if (!a) return rmsg_fail(err, "internal: NULL action");
     memset(a, 0, sizeof *a);
-    if (!sel || !*sel) return fail(err, "empty message (accepted: %s)", rmsg_selectors);
+    if (!sel || !*sel) return rmsg_fail(err, "empty message (accepted: %s)", rmsg_selectors);
     if (argc < 0 || (argc > 0 && !argv) || argc > RMSG_MAXATOMS)
-        return fail(err, "%s: %d atoms (accepted: at most %d)", sel, argc, RMSG_MAXATOMS);
+        return rmsg_fail(err, "%s: %d atoms (accepted: at most %d)", sel, argc, RMSG_MAXATOMS);
     for (int i = 0; i < argc; i++)
-        if (!argv[i].is_float && !argv[i].s) return fail(err, "%s: atom %d is empty", sel, i + 1);
+        if (!argv[i].is_float && !argv[i].s) return rmsg_fail(err, "%s: atom %d is empty", sel, i + 1);
 
     if (!strcmp(sel, "strike")) {
         a->kind = RMSG_STRIKE;
-        if (argc > 2) return fail(err, "strike: %d arguments (accepted: strike [amplitude N "
+        if (argc > 2) return rmsg_fail(err, "strike: %d arguments (accepted: strike [amplitude N "
                                        "[duration s]])", argc);
         if (argc >= 1) {
             atom_text(&argv[0], t, sizeof t);
             if (!argv[0].is_float)
-                return fail(err, "strike: amplitude '%s' is not a number (accepted: -1e+06 to "
+                return rmsg_fail(err, "strike: amplitude '%s' is not a number (accepted: -1e+06 to "
                                  "1e+06 N, or N*m for a torque)", t);
             if (!(argv[0].f >= -1e6 && argv[0].f <= 1e6))
-                return fail(err, "strike: amplitude %s is out of range (accepted: -1e+06 to "
+                return rmsg_fail(err, "strike: amplitude %s is out of range (accepted: -1e+06 to "
                                  "1e+06 N, or N*m for a torque)", t);
             a->has_amp = 1;
             a->amp = argv[0].f;
@@ -98,10 +98,10 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
         if (argc == 2) {
             atom_text(&argv[1], t, sizeof t);
             if (!argv[1].is_float)
-                return fail(err, "strike: duration '%s' is not a number (accepted: (0, 10] s)",
+                return rmsg_fail(err, "strike: duration '%s' is not a number (accepted: (0, 10] s)",
                             t);
             if (!(argv[1].f > 0 && argv[1].f <= 10))
-                return fail(err, "strike: duration %s s is out of range (accepted: (0, 10] s)",
+                return rmsg_fail(err, "strike: duration %s s is out of range (accepted: (0, 10] s)",
                             t);
             a->has_dur = 1;
             a->dur = argv[1].f;
@@ -110,16 +110,16 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
     }
     if (!strcmp(sel, "set")) {
         if (argc < 2)
-            return fail(err, "set: %s (accepted: set section.key value..., e.g. set "
+            return rmsg_fail(err, "set: %s (accepted: set section.key value..., e.g. set "
                              "string.tension 72)",
                         argc == 0 ? "no key and no value" : "no value");
         if (argv[0].is_float) {
             atom_text(&argv[0], t, sizeof t);
-            return fail(err, "set: the key '%s' is a number (accepted: a symbol section.key, "
+            return rmsg_fail(err, "set: the key '%s' is a number (accepted: a symbol section.key, "
                              "e.g. string.tension)", t);
         }
         if (strlen(argv[0].s) >= RMSG_KEYLEN)
-            return fail(err, "set: key '%.60s...' is too long (accepted: section.key, at most "
+            return rmsg_fail(err, "set: key '%.60s...' is too long (accepted: section.key, at most "
                              "%d characters)", argv[0].s, RMSG_KEYLEN - 1);
         a->kind = RMSG_SET;
         a->npairs = 1;
@@ -129,7 +129,7 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
             atom_text(&argv[i], t, sizeof t);
             size_t l = strlen(t);
             if (len + l + 2 > RMSG_VALLEN)
-                return fail(err, "set %s: value too long (accepted: at most %d characters)",
+                return rmsg_fail(err, "set %s: value too long (accepted: at most %d characters)",
                             a->key[0], RMSG_VALLEN - 1);
             if (i > 1) a->value[0][len++] = ' ';
             memcpy(a->value[0] + len, t, l + 1);
@@ -140,14 +140,14 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
     if (!strcmp(sel, "preset")) {
         if (argc != 1 || argv[0].is_float) {
             if (argc >= 1) atom_text(&argv[0], t, sizeof t);
-            return fail(err, "preset: %s%s%s (accepted: one preset name: steel-e2 steel-e4 "
+            return rmsg_fail(err, "preset: %s%s%s (accepted: one preset name: steel-e2 steel-e4 "
                              "piano-c4 nylon-g3 steel-bar rubber-bar)",
                         argc == 0 ? "no name" : argc > 1 ? "more than one name" : "'",
                         argc == 1 ? t : "", argc == 1 ? "' is a number" : "");
         }
         reissner_scene tmp;
         char e2[REISSNER_ERRLEN];
-        if (reissner_scene_preset(&tmp, argv[0].s, e2)) return fail(err, "preset: %s", e2);
+        if (reissner_scene_preset(&tmp, argv[0].s, e2)) return rmsg_fail(err, "preset: %s", e2);
         a->kind = RMSG_PRESET;
         snprintf(a->preset, sizeof a->preset, "%s", argv[0].s);
         return REISSNER_OK;
@@ -165,12 +165,12 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
     if (!strcmp(sel, "listen")) {
         if (argc < 1 || !argv[0].is_float) {
             if (argc >= 1) atom_text(&argv[0], t, sizeof t);
-            return fail(err, "listen: position %s%s%s (accepted: listen X [quantity ...], X a "
+            return rmsg_fail(err, "listen: position %s%s%s (accepted: listen X [quantity ...], X a "
                              "fraction of the length in 0 to 1)",
                         argc ? "'" : "missing", argc ? t : "", argc ? "' is not a number" : "");
         }
         if (argc - 1 > REISSNER_MAX_OUTPUTS)
-            return fail(err, "listen: %d quantities (accepted: 1 to %d)", argc - 1,
+            return rmsg_fail(err, "listen: %d quantities (accepted: 1 to %d)", argc - 1,
                         REISSNER_MAX_OUTPUTS);
         a->kind = RMSG_SET;
         int p = 0;
@@ -180,12 +180,12 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
             for (int i = 1; i < argc; i++) {
                 atom_text(&argv[i], t, sizeof t);
                 if (argv[i].is_float)
-                    return fail(err, "listen: quantity %d '%s' is a number (accepted: a1 a2 a3 "
+                    return rmsg_fail(err, "listen: quantity %d '%s' is a number (accepted: a1 a2 a3 "
                                      "b1 b2 b3 x1 x2 x3 [.vel|.acc], support.f1 f2 f3 m1 m2 m3)",
                                 i, t);
                 size_t l = strlen(t);
                 if (len + l + 2 > RMSG_VALLEN)
-                    return fail(err, "listen: quantities too long (accepted: at most %d "
+                    return rmsg_fail(err, "listen: quantities too long (accepted: at most %d "
                                      "characters)", RMSG_VALLEN - 1);
                 if (i > 1) a->value[p][len++] = ' ';
                 memcpy(a->value[p] + len, t, l + 1);
@@ -199,11 +199,11 @@ reissner_status rmsg_parse(const char *sel, int argc, const rmsg_atom *argv, rms
         return REISSNER_OK;
     }
     if (!strcmp(sel, "reset") || !strcmp(sel, "info")) {
-        if (argc) return fail(err, "%s: takes no arguments, got %d", sel, argc);
+        if (argc) return rmsg_fail(err, "%s: takes no arguments, got %d", sel, argc);
         a->kind = sel[0] == 'r' ? RMSG_RESET : RMSG_INFO;
         return REISSNER_OK;
     }
-    return fail(err, "unknown message '%.64s' (accepted: %s)", sel, rmsg_selectors);
+    return rmsg_fail(err, "unknown message '%.64s' (accepted: %s)", sel, rmsg_selectors);
 }
 
 int rmsg_key_is_light(const char *key)
@@ -221,7 +221,7 @@ int rmsg_key_is_light(const char *key)
 reissner_status rmsg_apply(const rmsg_action *a, reissner_scene *scene, int *replan, char *err)
 {
     if (replan) *replan = 0;
-    if (!a || !scene) return fail(err, "internal: NULL argument");
+    if (!a || !scene) return rmsg_fail(err, "internal: NULL argument");
     if (a->kind == RMSG_PRESET) {
         reissner_scene tmp;
         if (reissner_scene_preset(&tmp, a->preset, err)) return REISSNER_EINVAL;
@@ -237,12 +237,12 @@ reissner_status rmsg_apply(const rmsg_action *a, reissner_scene *scene, int *rep
         lower(a->key[i], k, sizeof k);
         lower(a->value[i], v, sizeof v);
         if (!strcmp(k, "synth.sample_rate"))
-            return fail(err, "set synth.sample_rate %s: reissner~ runs at Pd's sample rate (%g Hz "
+            return rmsg_fail(err, "set synth.sample_rate %s: reissner~ runs at Pd's sample rate (%g Hz "
                              "now; accepted: no value, change Pd's rate instead)",
                         a->value[i], scene->sample_rate);
         if (!strcmp(k, "synth.engine") &&
             !strncmp(v, "reference", 9))
-            return fail(err, "set synth.engine %s: the exact reference solver is far from real "
+            return rmsg_fail(err, "set synth.engine %s: the exact reference solver is far from real "
                              "time (accepted in reissner~: volterra; render the reference with "
                              "reissner-render)", a->value[i]);
         if (reissner_scene_set(&tmp, a->key[i], a->value[i], err)) return REISSNER_EINVAL;
