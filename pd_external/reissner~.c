@@ -94,7 +94,9 @@ typedef struct {
 
     /* events for the clock callback */
     t_clock *clk;
-    int ev_swap, ev_fault, ev_kc;
+    int ev_swap, ev_fault, ev_kc, ev_load, load_warned;
+    double load;              /* perform time / block duration, smoothed over ~1 s */
+    double load_last;
     rslot *errslot;
     reissner_transfer_info tinfo;
     int tinfo_valid;
@@ -298,6 +300,7 @@ static void take_ready(t_reissner *x)
         x->xf_pos = 0;
     }
     x->cur = n;
+    x->load_warned = 0;
     x->last_faults = 0;
     x->kc_over = 0;
     x->ev_swap = 1;
@@ -322,6 +325,8 @@ static t_int *reissner_perform(t_int *w)
 {
     t_reissner *x = (t_reissner *)(w[1]);
     const int n = (int)(w[2]);
+    struct timespec t0, t1; /* CLOCK_MONOTONIC is read through the vDSO: no system call */
+    clock_gettime(CLOCK_MONOTONIC, &t0);
     if (!x->old) take_ready(x);
     rslot *cur = x->cur, *old = x->old;
     double *o0[REISSNER_MAX_OUTPUTS], *o1[REISSNER_MAX_OUTPUTS];
@@ -375,6 +380,16 @@ static t_int *reissner_perform(t_int *w)
             clock_delay(x->clk, 0);
         }
         x->kc_over = over;
+    }
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    double dt = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
+    double r = dt * x->sr / n, a = fmin(1.0, (double)n / x->sr); /* ~1 s time constant */
+    x->load_last = r;
+    x->load += a * (r - x->load);
+    if (x->load > 1.0 && !x->load_warned) {
+        x->load_warned = 1;
+        x->ev_load = 1;
+        clock_delay(x->clk, 0);
     }
     return w + 3;
 }
@@ -443,6 +458,15 @@ static void reissner_tick(t_reissner *x)
         double v[1] = {(double)x->faults_total};
         out_status(x, "fault", 1, v);
     }
+    if (x->ev_load) {
+        x->ev_load = 0;
+        post("reissner~: warning: the synth needs %.0f%% of real time (order %d, %d modes): "
+             "Pd's audio will drop out (lower order, synth.modes or cutoff)",
+             100 * x->load, x->cur ? reissner_model_scene(x->cur->model)->order : 0,
+             x->cur ? x->cur->n_dyn : 0);
+        double v[1] = {x->load};
+        out_status(x, "load", 1, v);
+    }
     if (x->ev_kc) {
         x->ev_kc = 0;
         post("reissner~: warning: convergence: Kirchhoff-Carrier pitch-glide ratio %g > 1: the "
@@ -483,6 +507,8 @@ static void print_info(t_reissner *x)
          "Kirchhoff-Carrier ratio %g (max %g, %lu blocks above 1), rho31 %g",
          x->nouts, x->cur->latency, x->cur->plan_ms, x->faults_total, st.kc_ratio,
          st.kc_ratio_max, st.kc_warnings, st.rho31);
+    post("reissner~: cost: %.2f%% of real time (smoothed over about 1 s; last block %.2f%%)",
+         100 * x->load, 100 * x->load_last);
     post("reissner~: plans: %lu made, %lu coalesced (superseded), %lu failed; %ld alive; "
          "request pending: %s, crossfading: %s",
          (unsigned long)atomic_load(&x->n_planned), (unsigned long)atomic_load(&x->n_coalesced),

@@ -332,6 +332,13 @@ START_TEST(pd_cost)
     snprintf(extra, sizeof extra, "-send \"bench-seconds %g\"", sec);
     double t = pd_run(&r, "bench.pd", 1, extra);
     double rate = sec / fmax(t - t0, 1e-6);
+    char *log = slurp(r.log);
+    const char *c = strstr(log, "reissner~: cost: ");
+    double pct = -1;
+    ck_assert_msg(c && sscanf(c, "reissner~: cost: %lf%%", &pct) == 1, "no cost line:\n%s", log);
+    free(log);
+    fprintf(stderr, "test_pd: cost measured inside the perform routine: %.3f%% of real time "
+                    "(%.0fx real time)\n", pct, pct > 0 ? 100 / pct : 0.0);
     fprintf(stderr, "test_pd: cost: steel-e2, order 1, 64 modes, 2 outlets, %d Hz, batch mode: "
                     "%g s of sound in %.3f s (start-up %.3f s): %.0f audio seconds per wall "
                     "second\n", PD_SR, sec, t - t0, t0, rate);
