@@ -89,7 +89,8 @@ typedef struct {
     rstrike strikes[MAXSTRIKES];
     double fin[CHUNK];
     double obuf[2][REISSNER_MAX_OUTPUTS][CHUNK];
-    unsigned long last_faults, faults_total;
+    unsigned long last_faults, faults_total, faults_reported;
+    long fault_hold;          /* samples before the next fault report (at most one a second) */
     int kc_over;
 
     /* events for the clock callback */
@@ -370,8 +371,6 @@ static t_int *reissner_perform(t_int *w)
         if (st.faults != x->last_faults) {
             x->faults_total += st.faults - x->last_faults;
             x->last_faults = st.faults;
-            x->ev_fault = 1;
-            clock_delay(x->clk, 0);
         }
         int over = st.kc_ratio > 1.0;
         if (over && !x->kc_over) {
@@ -380,6 +379,13 @@ static t_int *reissner_perform(t_int *w)
             clock_delay(x->clk, 0);
         }
         x->kc_over = over;
+    }
+    x->fault_hold -= n;
+    if (x->faults_total != x->faults_reported && x->fault_hold <= 0) {
+        x->faults_reported = x->faults_total;
+        x->fault_hold = (long)x->sr;
+        x->ev_fault = 1;
+        clock_delay(x->clk, 0);
     }
     clock_gettime(CLOCK_MONOTONIC, &t1);
     double dt = (t1.tv_sec - t0.tv_sec) + 1e-9 * (t1.tv_nsec - t0.tv_nsec);
@@ -454,8 +460,9 @@ static void reissner_tick(t_reissner *x)
     if (x->ev_fault) {
         x->ev_fault = 0;
         pd_error(x, "reissner~: a non-finite input or state was met: reset to silence (%lu "
-                    "recovered faults so far)", x->faults_total);
-        double v[1] = {(double)x->faults_total};
+                    "recovered faults so far; reported at most once a second)",
+                 x->faults_reported);
+        double v[1] = {(double)x->faults_reported};
         out_status(x, "fault", 1, v);
     }
     if (x->ev_load) {

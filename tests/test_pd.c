@@ -241,6 +241,9 @@ START_TEST(pd_bad_messages)
         "error: reissner~: unknown message 'bogus' (accepted: strike set preset order",
         "error: reissner~: string.tension = 70 N is out of range (accepted: 0 to 0.628319 N",
         "error: reissner~: listen.quantity = 'b2 b3 b1",
+        /* a NaN force before the strike: reset to silence, counted, reported */
+        "error: reissner~: a non-finite input or state was met: reset to silence (",
+        "status: fault ",
         NULL};
     for (int i = 0; expect[i]; i++)
         ck_assert_msg(strstr(log, expect[i]) != NULL, "missing in pd's output: %s\n--- log:\n%s",
@@ -252,7 +255,7 @@ START_TEST(pd_bad_messages)
     /* ... and the object plays on, unchanged: the strike after the errors equals the render */
     render(&r, "--preset steel-e2", "ref.wav");
     wav a = wav_read(r.dir, "pd_errors.wav"), ra = wav_read(r.dir, "ref.wav");
-    ck_assert_msg(compare(&a, &ra, 22000, "after 18 bad messages") <= PD_TOL, "pd != render");
+    ck_assert_msg(compare(&a, &ra, 22000, "after 18 bad messages and a NaN input") <= PD_TOL, "pd != render");
     free(a.x), free(ra.x);
 }
 END_TEST
