@@ -322,6 +322,44 @@ START_TEST(pd_storm)
 }
 END_TEST
 
+START_TEST(pd_messages)
+{
+    if (pd_skip("pd_messages")) return;
+    static const char *const files[] = {"messages.pd", "messages.txt", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "messages.pd", 0, NULL); /* real time, 0.9 s: the plans swap in within ms */
+    char *log = slurp(r.log);
+    ck_assert_msg(!strstr(log, "error:"), "an error:\n%s", log);
+    /* preset, cutoff and listen were planned and swapped in (modes: 52 for piano-c4 at 44.1
+     * kHz, 26 below 8 kHz); info shows the last plan */
+    ck_assert_msg(strstr(log, "status: modes 52 105 0"), "no piano-c4 plan:\n%s", log);
+    ck_assert_msg(strstr(log, "status: modes 26 53 0"), "no 8 kHz plan:\n%s", log);
+    ck_assert_msg(strstr(log, "reissner~: scene: preset piano-c4, order 1, 44100 Hz (internal "
+                              "44100 Hz), cutoff 8000 Hz"), "info:\n%s", log);
+    free(log);
+    wav w = wav_read(r.dir, "pd_messages.wav");
+    ck_assert_int_eq(w.ch, 2);
+    ck_assert_msg(w.n >= (sf_count_t)(0.79 * PD_SR), "only %ld frames", (long)w.n);
+    for (int c = 0; c < 2; c++) {
+        /* `reset` at 500 ms: exact silence until the strike at 600 ms, sound after it */
+        double quiet = 0, after = 0;
+        for (sf_count_t i = 0; i < w.n; i++) {
+            double y = w.x[i * 2 + c];
+            ck_assert(isfinite(y));
+            if (i >= (sf_count_t)(0.505 * PD_SR) && i < (sf_count_t)(0.595 * PD_SR))
+                quiet = fmax(quiet, fabs(y));
+            if (i >= (sf_count_t)(0.61 * PD_SR)) after = fmax(after, fabs(y));
+        }
+        fprintf(stderr, "test_pd: messages: channel %d: max %.3g after reset, %.3g after the "
+                        "next strike\n", c + 1, quiet, after);
+        ck_assert_msg(quiet == 0.0, "channel %d not silent after reset: %g", c + 1, quiet);
+        ck_assert_msg(after > 0.0, "channel %d silent after the strike", c + 1);
+    }
+    free(w.x);
+}
+END_TEST
+
 START_TEST(pd_cost)
 {
     if (pd_skip("pd_cost")) return;
@@ -357,6 +395,7 @@ Suite *pd_suite(void)
     tcase_add_test(tc, pd_strike_equals_render);
     tcase_add_test(tc, pd_bad_messages);
     tcase_add_test(tc, pd_storm);
+    tcase_add_test(tc, pd_messages);
     tcase_add_test(tc, pd_cost);
     suite_add_tcase(s, tc);
     return s;
