@@ -7,6 +7,17 @@
 #include "testutil.h"
 #include "../pd_external/reissner_msg.c"
 
+/* Print measured values (REISSNER_VERBOSE=1). */
+static int verbose_(void)
+{
+    const char *v = getenv("REISSNER_VERBOSE");
+    return v && *v && *v != '0';
+}
+#define REPORT(...) \
+    do { \
+        if (verbose_()) fprintf(stderr, __VA_ARGS__); \
+    } while (0)
+
 static rmsg_atom F(double f) { rmsg_atom a = {1, f, NULL}; return a; }
 static rmsg_atom S(const char *s) { rmsg_atom a = {0, 0.0, s}; return a; }
 
@@ -251,7 +262,7 @@ START_TEST(pdmsg_random)
         reissner_scene u = t;
         if (reissner_scene_validate(&u, err) == REISSNER_OK) sc = t, ok++;
     }
-    fprintf(stderr, "pdmsg random: %d of %d messages accepted and valid\n", ok, n);
+    REPORT("pdmsg random: %d of %d messages accepted and valid\n", ok, n);
     ck_assert(ok > 0);
 }
 END_TEST

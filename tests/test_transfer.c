@@ -9,6 +9,17 @@
  * dropped energy is reported). */
 #include <string.h>
 #include "testutil.h"
+
+/* Print measured values (REISSNER_VERBOSE=1). */
+static int verbose_(void)
+{
+    const char *v = getenv("REISSNER_VERBOSE");
+    return v && *v && *v != '0';
+}
+#define REPORT(...) \
+    do { \
+        if (verbose_()) fprintf(stderr, __VA_ARGS__); \
+    } while (0)
 #include "reissner/reissner.h"
 
 typedef struct {
@@ -93,7 +104,7 @@ START_TEST(transfer_identity_cases)
                       "%s", err);
         double scale, d = state_diff(&a, &b, &scale);
         int nd = reissner_model_modal(a.m)->n_dynamic;
-        fprintf(stderr, "transfer %s: carried %d of %d, max |eta' - eta| = %.3g (of %.3g)\n",
+        REPORT("transfer %s: carried %d of %d, max |eta' - eta| = %.3g (of %.3g)\n",
                 names[c], info.carried, nd, d, scale);
         ck_assert_msg(scale > 0 && d <= 1e-12 * scale, "%s: %g of %g", names[c], d, scale);
         ck_assert_int_eq(info.dropped, 0);
@@ -115,7 +126,7 @@ START_TEST(transfer_tension_keeps_the_field)
     double ya[2], yb[2], *oa[2] = {&ya[0], &ya[1]}, *ob[2] = {&yb[0], &yb[1]}, z = 0;
     ck_assert(reissner_synth_process(a.s, &z, oa, 1) == REISSNER_OK);
     ck_assert(reissner_synth_process(b.s, &z, ob, 1) == REISSNER_OK);
-    fprintf(stderr, "transfer tension 70 -> 72 N: b2(0.3) %.6g -> %.6g (rel %.3g)\n", ya[0],
+    REPORT("transfer tension 70 -> 72 N: b2(0.3) %.6g -> %.6g (rel %.3g)\n", ya[0],
             yb[0], fabs(yb[0] - ya[0]) / fabs(ya[0]));
     ck_assert(fabs(ya[0]) > 1e-6);
     ck_assert_rel(yb[0], ya[0], 1e-3, 0);
@@ -145,7 +156,7 @@ START_TEST(transfer_cutoff_drops)
     reissner_transfer_info info;
     ck_assert(reissner_synth_transfer_indexed(b.s, ib, a.s, ia, &info) == REISSNER_OK);
     int na = reissner_model_modal(a.m)->n_dynamic, nb = reissner_model_modal(b.m)->n_dynamic;
-    fprintf(stderr, "transfer cutoff 20 k -> 5 kHz: carried %d, dropped %d (of %d), energy "
+    REPORT("transfer cutoff 20 k -> 5 kHz: carried %d, dropped %d (of %d), energy "
                     "dropped %.3g of %.3g\n", info.carried, info.dropped, na, info.e_dropped,
             info.e_src);
     ck_assert_int_eq(info.carried, nb);
