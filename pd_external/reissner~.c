@@ -442,7 +442,13 @@ static void reissner_tick(t_reissner *x)
     if (x->errslot) {
         rslot *e = x->errslot;
         x->errslot = NULL;
-        pd_error(x, "reissner~: plan failed: %s (the current plan keeps running)", e->err);
+        int latest = e->gen == x->gen && x->cur;
+        if (latest) { /* nothing newer is on its way: back to the scene that is playing */
+            x->scene = *reissner_model_scene(x->cur->model);
+            x->scene.sample_rate = x->sr;
+        }
+        pd_error(x, "reissner~: plan failed: %s (the current plan keeps running%s)", e->err,
+                 latest ? "; the scene is back to the one playing" : "");
         t_atom a;
         SETSYMBOL(&a, gensym(e->err));
         outlet_anything(x->ctl, gensym("error"), 1, &a);

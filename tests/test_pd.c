@@ -330,7 +330,15 @@ START_TEST(pd_messages)
     pd_setup(&r, files);
     pd_run(&r, "messages.pd", 0, NULL); /* real time, 0.9 s: the plans swap in within ms */
     char *log = slurp(r.log);
-    ck_assert_msg(!strstr(log, "error:"), "an error:\n%s", log);
+    /* the one error: synth.strategy fft passes the scene's checks but fails on the worker,
+     * reported on the message side and at the control outlet; the old plan plays on */
+    const char *e = strstr(log, "error: reissner~: plan failed: synth.strategy = fft is not "
+                                "available yet (accepted: auto, quadrature) (the current plan "
+                                "keeps running; the scene is back to the one playing)");
+    ck_assert_msg(e != NULL, "no plan failure:\n%s", log);
+    ck_assert_msg(!strstr(e + 1, "error:") && strstr(log, "error:") == e, "another error:\n%s",
+                  log);
+    ck_assert_msg(strstr(log, "status: error synth.strategy"), "no error status:\n%s", log);
     /* preset, cutoff and listen were planned and swapped in (modes: 52 for piano-c4 at 44.1
      * kHz, 26 below 8 kHz); info shows the last plan */
     ck_assert_msg(strstr(log, "status: modes 52 105 0"), "no piano-c4 plan:\n%s", log);
