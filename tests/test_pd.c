@@ -7,6 +7,7 @@
 #include <limits.h>
 #include <sndfile.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <time.h>
 #include <unistd.h>
@@ -288,6 +289,9 @@ START_TEST(pd_storm)
     pdrun r;
     pd_setup(&r, files);
     double wall = pd_run(&r, "storm.pd", 0, NULL); /* real time: 2.35 s of sound */
+    struct rusage ru;
+    ck_assert(getrusage(RUSAGE_CHILDREN, &ru) == 0); /* this test's children: pd is the largest */
+    long rss_kb = ru.ru_maxrss;
     char *log = slurp(r.log);
     const char *p = strstr(log, "reissner~: plans: ");
     ck_assert_msg(p != NULL, "no plans line:\n%s", log);
@@ -304,9 +308,12 @@ START_TEST(pd_storm)
     fprintf(stderr,
             "test_pd: storm (%.2f s wall): %lu plans made, %lu superseded, %lu failed, %ld "
             "alive at the end; stormed: peak %.3g max|dy| %.3g max|d2y| %.3g; calm twin: peak "
-            "%.3g max|dy| %.3g max|d2y| %.3g\n",
+            "%.3g max|dy| %.3g max|d2y| %.3g; pd's peak RSS %ld kB\n",
             wall, made, coalesced, failed, alive, s.peak, s.dmax, s.d2max, c.peak, c.dmax,
-            c.d2max);
+            c.d2max, rss_kb);
+    /* memory: a plan of steel-e2 is tens of kB, so keeping the ~1500 made would take tens of MB;
+     * pd with both objects needs about 10 MB */
+    ck_assert_msg(rss_kb < 32 * 1024, "pd's peak RSS %ld kB", rss_kb);
     /* the changes were planned and swapped in, and every retired plan was freed */
     ck_assert_msg(made >= 50, "only %lu plans made", made);
     ck_assert_int_eq(failed, 0);
