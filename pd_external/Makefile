@@ -11,7 +11,7 @@ REISSNER_INCLUDE ?= ../libreissner/include
 # no -ffast-math (pd-lib-builder's default): the messages' range checks must see NaN and inf
 CFLAGS = -O2 -g -Wall -Wextra -Wshadow
 cflags = -std=c11 -I$(REISSNER_INCLUDE) -Wall -Wextra -Werror -Wno-unused-parameter -Wno-cast-function-type
-ldlibs = $(LIBREISSNER) $(shell pkg-config --libs gsl inih 2>/dev/null) -lm -lpthread
+ldlibs = $(LIBREISSNER) $(shell pkg-config --libs gsl fftw3 inih 2>/dev/null) -lm -lpthread
 
 datafiles = reissner~-help.pd reissner-meta.pd
 

@@ -337,10 +337,11 @@ START_TEST(pd_messages)
     pd_setup(&r, files);
     pd_run(&r, "messages.pd", 0, NULL); /* real time, 0.9 s: the plans swap in within ms */
     char *log = slurp(r.log);
-    /* the one error: synth.strategy fft passes the scene's checks but fails on the worker,
-     * reported on the message side and at the control outlet; the old plan plays on */
-    const char *e = strstr(log, "error: reissner~: plan failed: synth.strategy = fft is not "
-                                "available yet (accepted: auto, quadrature) (the current plan "
+    /* the one error: synth.strategy tensor (with twist free) passes the scene's checks but
+     * fails on the worker, reported on the message side and at the control outlet; the old
+     * plan plays on */
+    const char *e = strstr(log, "error: reissner~: plan failed: synth.strategy = tensor is not "
+                                "available (accepted: auto, quadrature, fft) (the current plan "
                                 "keeps running; the scene is back to the one playing)");
     ck_assert_msg(e != NULL, "no plan failure:\n%s", log);
     ck_assert_msg(!strstr(e + 1, "error:") && strstr(log, "error:") == e, "another error:\n%s",
