@@ -1028,6 +1028,86 @@ END_TEST
 START_TEST(state_transfer_oversampled) { state_transfer_case(2); }
 END_TEST
 
+/* ------------------------------------------------------------------------------------------ */
+/* 11. Light changes in place (reissner_synth_retune): a synth planned for scene 1 and retuned to */
+/*     scene 2 (another strike point, listening points and loss) renders what a synth planned for */
+/*     scene 2 renders: the same resonator designs, projections and output coefficients         */
+/*     (order 1: to 1e-14 of the peak, the same operations; the Volterra runtime at order 2: 1e-12,  */
+/*     its moved load and output points differ from fresh ones by the rounding of X).  A ringing */
+/*     state is kept; heavy changes are refused, naming the key, with nothing changed.            */
+
+static void retune_case(int order)
+{
+    char err[REISSNER_ERRLEN];
+    reissner_scene s1 = scene_base(), s2;
+    listen(&s1, "0.3, 0", "b2, support.f2");
+    sset(&s1, "synth.modes", "10");
+    if (order > 1) {
+        sset_d(&s1, "synth.order", order);
+        listen(&s1, "0.3, 0", "b2.acc, support.f1");
+    }
+    s2 = s1;
+    sset(&s2, "excite.position", "0.23");
+    sset(&s2, "listen.position", "0.41, 0");
+    /* (order 1 reads b2 and support.f2; order 2 b2.acc and the axial support.f1) */
+    sset(&s2, "loss.sigma0", "3.5");
+    sset(&s2, "loss.sigma1", "2e-9");
+    const size_t n = 1500;
+    double *in = calloc(n, sizeof *in);
+    for (size_t i = 0; i < 30; i++) in[i] = reissner_strike_force(i / 48000.0, 0.5, 30 / 48000.0);
+    double **ref = render(&s2, in, n);
+    rig a = rig_make(&s1);
+    ck_assert_msg(reissner_synth_retune(a.s, &s2, err) == REISSNER_OK, "%s", err);
+    ck_assert(reissner_synth_scene(a.s)->excite_position == 0.23);
+    ck_assert_ptr_eq(reissner_synth_model(a.s), a.m);
+    double **o = outs_alloc(a.nout, n);
+    ck_assert_int_eq(reissner_synth_process(a.s, in, o, n), REISSNER_OK);
+    for (int c = 0; c < a.nout; c++) {
+        double pk = maxabs(ref[c], n), e = 0;
+        for (size_t i = 0; i < n; i++) e = fmax(e, fabs(o[c][i] - ref[c][i]));
+        REPORT("retune order %d out %d: max diff %.3g of peak %.3g\n", order, c, e, pk);
+        ck_assert(pk > 0);
+        ck_assert_msg(e <= (order > 1 ? 1e-12 : 1e-14) * pk, "out %d: %g of %g", c, e, pk);
+    }
+    /* ringing: the state is kept across a retune back to scene 1 */
+    const int nm = a.mb->n;
+    double *e1 = calloc((size_t)nm, sizeof *e1), *d1 = calloc((size_t)nm, sizeof *d1),
+           *e2 = calloc((size_t)nm, sizeof *e2), *d2 = calloc((size_t)nm, sizeof *d2);
+    ck_assert_int_eq(reissner_synth_get_state(a.s, 1, e1, d1), REISSNER_OK);
+    ck_assert_int_eq(reissner_synth_retune(a.s, &s1, err), REISSNER_OK);
+    ck_assert_int_eq(reissner_synth_get_state(a.s, 1, e2, d2), REISSNER_OK);
+    for (int j = 0; j < nm; j++) ck_assert(e1[j] == e2[j] && d1[j] == d2[j]);
+    /* heavy changes: refused, naming the key; the light settings stay */
+    reissner_scene h = s2;
+    sset(&h, "string.tension", "71");
+    ck_assert_int_eq(reissner_synth_retune(a.s, &h, err), REISSNER_EUNSUP);
+    ck_assert_msg(strstr(err, "string.tension") != NULL, "%s", err);
+    ck_assert(reissner_synth_scene(a.s)->excite_position == s1.excite_position);
+    h = s2;
+    sset(&h, "listen.quantity", "b3, support.f2");
+    ck_assert_int_eq(reissner_synth_retune(a.s, &h, err), REISSNER_EUNSUP);
+    ck_assert_msg(strstr(err, "listen.quantity") != NULL, "%s", err);
+    h = s2;
+    sset(&h, "synth.cutoff", "9000");
+    ck_assert_int_eq(reissner_synth_retune(a.s, &h, err), REISSNER_EUNSUP);
+    ck_assert_msg(strstr(err, "synth.cutoff") != NULL, "%s", err);
+    ck_assert_int_eq(reissner_synth_retune(NULL, &s2, err), REISSNER_EINVAL);
+    ck_assert_int_eq(reissner_synth_retune(a.s, NULL, err), REISSNER_EINVAL);
+    free(e1);
+    free(d1);
+    free(e2);
+    free(d2);
+    free(in);
+    outs_free(ref, a.nout);
+    outs_free(o, a.nout);
+    rig_free(&a);
+}
+
+START_TEST(retune_light) { retune_case(1); }
+END_TEST
+START_TEST(retune_light_volterra) { retune_case(2); }
+END_TEST
+
 Suite *synth_suite(void)
 {
     Suite *s = suite_create("synth");
@@ -1047,6 +1127,8 @@ Suite *synth_suite(void)
     tcase_add_test(tc, long_silence);
     tcase_add_test(tc, state_transfer);
     tcase_add_test(tc, state_transfer_oversampled);
+    tcase_add_test(tc, retune_light);
+    tcase_add_test(tc, retune_light_volterra);
     suite_add_tcase(s, tc);
     return s;
 }

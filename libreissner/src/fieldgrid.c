@@ -60,6 +60,18 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
     return REISSNER_OK;
 }
 
+void rs_grid_set_points(rs_grid *g, const double *X)
+{
+    const int np = g->np;
+    if (X != g->X) memmove(g->X, X, (size_t)np * sizeof(double));
+    for (size_t k = 0; k < g->K1; k++)
+        for (int p = 0; p < np; p++) {
+            double q = (double)k * RS_PI / g->L;
+            g->S[k * np + p] = sin(q * g->X[p]);
+            g->C[k * np + p] = cos(q * g->X[p]);
+        }
+}
+
 reissner_status rs_grid_init_load(rs_grid *g, const reissner_modal *mb, double position,
                                   double width, char *err)
 {

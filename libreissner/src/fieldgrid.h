@@ -33,6 +33,10 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
                              const double *w, char *err);
 void rs_grid_free(rs_grid *g);
 
+/* Move the points to X (np entries; may be g->X itself), weights unchanged: the trig tables are
+ * recomputed in place (no allocation). */
+void rs_grid_set_points(rs_grid *g, const double *X);
+
 /* The uniform grid X_i = i L/nint, i = 0..nint, trapezoid weights (L/nint, halved at the ends),
  * with FFTW r2r plans (DESIGN §6 strategy b): fields by DCT-I (cos series) and DST-I (sin series,
  * zero at the ends), projections by their transposes.  The trapezoid rule integrates

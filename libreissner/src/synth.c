@@ -22,8 +22,8 @@ struct reissner_model {
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
  * idx[i] (idx = NULL: mode i, the model's order). */
-static double kc_ratio(const reissner_model *m, const double *x, const double *v, const int *idx,
-                       int count)
+static double kc_ratio(const reissner_model *m, double kc_c, const double *x, const double *v,
+                       const int *idx, int count)
 {
     double S = 0;
     for (int i = 0; i < count; i++) {
@@ -33,7 +33,21 @@ static double kc_ratio(const reissner_model *m, const double *x, const double *v
         double a = v[i] / md->omega;
         S += m->kc_w[j] * (x[i] * x[i] + a * a);
     }
-    return S == 0 ? 0.0 : m->kc_c * S;
+    return S == 0 ? 0.0 : kc_c * S;
+}
+
+/* The Kirchhoff–Carrier weight of mode j with decay rate sigma: q²/(2λρA ω σ) · EA/(2λ²L) · L/4
+ * for a dynamic transverse main-branch mode (INF for σ = 0), else 0. */
+static double kc_coef(const reissner_modal *mb, int j, double sigma)
+{
+    const reissner_mode *md = &mb->modes[j];
+    const reissner_beam *b = &mb->beam;
+    if ((md->family != REISSNER_FAM_PLANE2 && md->family != REISSNER_FAM_PLANE3) ||
+        md->branch != REISSNER_BRANCH_MAIN || !md->dynamic || !(md->omega > 0))
+        return 0.0;
+    double c = md->q * md->q / (2.0 * b->lambda * b->J[3] * md->omega) * b->Sigma[3] /
+               (2.0 * b->lambda * b->lambda * b->L) * b->L / 4.0;
+    return sigma > 0 ? c / sigma : INFINITY;
 }
 
 struct reissner_synth {
@@ -50,6 +64,10 @@ struct reissner_synth {
     reissner_synth_status status;
     void *block;                     /* one allocation holding every array */
     rs_volterra *vol;                /* orders >= 2 or oversampled: the Volterra runtime */
+    /* the light settings in force (reissner_synth_retune): per mode p_j, σ_j, output
+     * coefficients (n_out × n), and the Kirchhoff–Carrier coefficient */
+    double *proj, *sig, *outc, kc_c;
+    reissner_scene light;            /* the scene of the light settings */
 };
 
 double reissner_strike_force(double t, double amplitude, double duration)
@@ -154,15 +172,10 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
                                             &m->res[j], err)))
             goto fail;
         if (md->family == REISSNER_FAM_PLANE2 || md->family == REISSNER_FAM_PLANE3) {
-            const reissner_beam *b = &m->modal.beam;
             double cb = md->coef[4] + md->coef[5]; /* one of them is zero */
             m->kc_w[j] = cb * cb * md->q * md->q;
-            if (md->branch == REISSNER_BRANCH_MAIN && md->dynamic && md->omega > 0) {
-                double c = md->q * md->q / (2.0 * b->lambda * b->J[3] * md->omega) *
-                           b->Sigma[3] / (2.0 * b->lambda * b->lambda * b->L) * b->L / 4.0;
-                c = md->sigma > 0 ? c / md->sigma : INFINITY;
-                if (c > m->kc_c) m->kc_c = c;
-            }
+            double c = kc_coef(&m->modal, j, md->sigma);
+            if (c > m->kc_c) m->kc_c = c;
         }
     }
     *out = m;
@@ -229,7 +242,71 @@ void reissner_synth_free(reissner_synth *s)
     if (!s) return;
     rs_volterra_free(s->vol);
     free(s->block);
+    free(s->proj);
+    free(s->sig);
+    free(s->outc);
     free(s);
+}
+
+/* The fast bank's coefficients from resonators res[j] (per model mode, at fs; NULL: designed
+ * here from σ_j) and the synth's light settings (p_j, σ_j, output coefficients): Φ, γ·p, the
+ * output weights on x and v, the direct feed-through. */
+static reissner_status bank_fill(reissner_synth *s, const reissner_resonator *res, char *err)
+{
+    const reissner_model *m = s->m;
+    const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
+    memset(s->dfeed, 0, (size_t)(s->n_out + 1) * sizeof(double));
+    memset(s->cx, 0, (size_t)s->n_out * nn * sizeof(double));
+    memset(s->cv, 0, (size_t)s->n_out * nn * sizeof(double));
+    int i = 0;
+    for (int j = 0; j < m->modal.n; j++) {
+        const reissner_mode *md = &m->modal.modes[j];
+        const reissner_resonator *r = res ? &res[j] : NULL;
+        double pj = s->proj[j];
+        if (!md->dynamic) {
+            /* quasi-static mode (above the cutoff): η_j = p_j F/ω_j², residual flexibility (§6),
+             * a direct feed-through of the input into value outputs.  Its rates (p_j Ḟ/ω_j²)
+             * are left out: they are below the rounding of the dynamic part at audio rates. */
+            for (int o = 0; o < s->n_out; o++) {
+                const reissner_output *ou = &m->scene.outputs[o];
+                int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+                if (d == 0 && md->omega > 0 && !m->scene.no_quasistatic)
+                    s->dfeed[o] += s->outc[(size_t)o * m->modal.n + j] * pj / (md->omega * md->omega);
+            }
+            continue;
+        }
+        reissner_resonator rd;
+        if (!res) {
+            reissner_status st = reissner_resonator_design(md->omega, s->sig[j], 1.0 / m->fs,
+                                                           m->scene.excite_hold, &rd, err);
+            if (st) return st;
+            r = &rd;
+        }
+        s->idx[i] = j;
+        s->p00[i] = r->phi[0];
+        s->p01[i] = r->phi[1];
+        s->p10[i] = r->phi[2];
+        s->p11[i] = r->phi[3];
+        s->a0x[i] = r->g0[0] * pj;
+        s->a0v[i] = r->g0[1] * pj;
+        s->a1x[i] = r->g1[0] * pj;
+        s->a1v[i] = r->g1[1] * pj;
+        for (int o = 0; o < s->n_out; o++) {
+            double c = s->outc[(size_t)o * m->modal.n + j];
+            int d = m->scene.outputs[o].kind == REISSNER_OUT_SUPPORT ? 0
+                                                                      : m->scene.outputs[o].deriv;
+            size_t k = (size_t)o * nn + (size_t)i;
+            if (d == 0) s->cx[k] = c;
+            else if (d == 1) s->cv[k] = c;
+            else { /* η̈ = p F − 2σ η̇ − ω² η */
+                s->cx[k] = -md->omega * md->omega * c;
+                s->cv[k] = -2.0 * s->sig[j] * c;
+                s->dfeed[o] += c * pj;
+            }
+        }
+        i++;
+    }
+    return REISSNER_OK;
 }
 
 reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out, char *err)
@@ -270,47 +347,24 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     s->dfeed = p;
     p += s->n_out + 1;
     s->idx = (int *)p;
-    int i = 0;
-    for (int j = 0; j < m->modal.n; j++) {
-        const reissner_mode *md = &m->modal.modes[j];
-        const reissner_resonator *r = &m->res[j];
-        double pj = m->proj[j];
-        if (!md->dynamic) {
-            /* quasi-static mode (above the cutoff): η_j = p_j F/ω_j², residual flexibility (§6),
-             * a direct feed-through of the input into value outputs.  Its rates (p_j Ḟ/ω_j²)
-             * are left out: they are below the rounding of the dynamic part at audio rates. */
-            for (int o = 0; o < s->n_out; o++) {
-                const reissner_output *ou = &m->scene.outputs[o];
-                int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
-                if (d == 0 && md->omega > 0 && !m->scene.no_quasistatic)
-                    s->dfeed[o] += m->outc[(size_t)o * m->modal.n + j] * pj / (md->omega * md->omega);
-            }
-            continue;
-        }
-        s->idx[i] = j;
-        s->p00[i] = r->phi[0];
-        s->p01[i] = r->phi[1];
-        s->p10[i] = r->phi[2];
-        s->p11[i] = r->phi[3];
-        s->a0x[i] = r->g0[0] * pj;
-        s->a0v[i] = r->g0[1] * pj;
-        s->a1x[i] = r->g1[0] * pj;
-        s->a1v[i] = r->g1[1] * pj;
-        for (int o = 0; o < s->n_out; o++) {
-            double c = m->outc[(size_t)o * m->modal.n + j];
-            int d = m->scene.outputs[o].kind == REISSNER_OUT_SUPPORT ? 0
-                                                                      : m->scene.outputs[o].deriv;
-            size_t k = (size_t)o * nn + (size_t)i;
-            if (d == 0) s->cx[k] = c;
-            else if (d == 1) s->cv[k] = c;
-            else { /* η̈ = p F − 2σ η̇ − ω² η */
-                s->cx[k] = -md->omega * md->omega * c;
-                s->cv[k] = -2.0 * md->sigma * c;
-                s->dfeed[o] += c * pj;
-            }
-        }
-        i++;
+    const int n = m->modal.n;
+    s->proj = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+    s->sig = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+    s->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(s->n_out > 0 ? s->n_out : 1),
+                     sizeof(double));
+    if (!s->proj || !s->sig || !s->outc) {
+        reissner_synth_free(s);
+        return rs_error(err, REISSNER_ENOMEM, "synth: out of memory (%d modes)", n);
     }
+    for (int j = 0; j < n; j++) {
+        s->proj[j] = m->proj[j];
+        s->sig[j] = m->modal.modes[j].sigma;
+        for (int o = 0; o < s->n_out; o++)
+            s->outc[(size_t)o * n + j] = m->outc[(size_t)o * n + j];
+    }
+    s->kc_c = m->kc_c;
+    s->light = m->scene;
+    bank_fill(s, m->res, NULL);
     *out = s;
     return REISSNER_OK;
 }
@@ -354,6 +408,112 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
     }
     return REISSNER_OK;
 }
+
+/* 1 if a and b differ in something other than the light settings (excitation position of a
+ * point load, amplitude, duration, time, kind and file; listening positions; loss; durations,
+ * the reference's settings and the preset name): what reissner_synth_retune refuses.  *what
+ * names the first key that differs. */
+static int heavy_diff(const reissner_scene *a, const reissner_scene *b, const char **what)
+{
+    const reissner_beam_params *p = &a->beam, *q = &b->beam;
+#define HD(cond, key)                                                                              \
+    do {                                                                                           \
+        if (cond) {                                                                                \
+            *what = key;                                                                           \
+            return 1;                                                                              \
+        }                                                                                          \
+    } while (0)
+    HD(p->length != q->length, "string.length");
+    HD(p->radius != q->radius || p->area != q->area || p->inertia != q->inertia ||
+           p->polar != q->polar,
+       "string.radius (or area, inertia, polar)");
+    HD(p->density != q->density, "string.density");
+    HD(p->young != q->young, "string.young");
+    HD(p->shear != q->shear || p->poisson != q->poisson || p->shear_coef != q->shear_coef,
+       "string.shear (or poisson, shear_coef)");
+    HD(p->tension != q->tension, "string.tension");
+    HD(p->twist != q->twist, "string.twist");
+    HD(a->load_type != b->load_type, "excite.type");
+    HD(a->load_frame != b->load_frame, "excite.frame");
+    HD(a->excite_direction[0] != b->excite_direction[0] ||
+           a->excite_direction[1] != b->excite_direction[1] ||
+           a->excite_direction[2] != b->excite_direction[2],
+       "excite.direction");
+    HD(a->excite_width != b->excite_width, "excite.width");
+    HD(a->excite_width > 0 && a->excite_position != b->excite_position,
+       "excite.position (of a windowed load)");
+    HD(a->excite_hold != b->excite_hold, "excite.hold");
+    HD(a->n_outputs != b->n_outputs, "listen.quantity");
+    for (int o = 0; o < a->n_outputs; o++)
+        HD(a->outputs[o].kind != b->outputs[o].kind || a->outputs[o].index != b->outputs[o].index ||
+               a->outputs[o].deriv != b->outputs[o].deriv,
+           "listen.quantity");
+    HD(a->order != b->order, "synth.order");
+    HD(a->cutoff != b->cutoff, "synth.cutoff");
+    HD(a->modes != b->modes, "synth.modes");
+    HD(a->sample_rate != b->sample_rate, "synth.sample_rate");
+    HD(a->oversample != b->oversample, "synth.oversample");
+    HD(a->synth_hold != b->synth_hold, "synth.hold");
+    HD(a->engine != b->engine, "synth.engine");
+    HD(a->strategy != b->strategy, "synth.strategy");
+    HD(a->all_families != b->all_families, "synth.families");
+    HD(a->no_quasistatic != b->no_quasistatic, "synth.quasistatic");
+#undef HD
+    return 0;
+}
+
+reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *scene, char *err)
+{
+    if (!s || !scene) return rs_error(err, REISSNER_EINVAL, "retune: NULL argument");
+    const reissner_model *m = s->m;
+    reissner_scene t = *scene;
+    reissner_status st;
+    if ((st = reissner_scene_validate(&t, err))) return st;
+    const char *what = NULL;
+    if (heavy_diff(&m->scene, &t, &what))
+        return rs_error(err, REISSNER_EUNSUP,
+                        "retune: %s differs from the planned scene (accepted without a new plan: "
+                        "excite.position of a point load, excite.amplitude/duration/time/kind, "
+                        "listen.position, loss.*)",
+                        what);
+    const reissner_modal *mb = &m->modal;
+    const int n = mb->n, no = s->n_out;
+    const double s0 = t.beam.sigma0, s1 = t.beam.sigma1;
+    if (!(s0 >= 0 && s1 >= 0 && isfinite(s0) && isfinite(s1)))
+        return rs_error(err, REISSNER_EINVAL, "retune: loss sigma0 = %g, sigma1 = %g (accepted: "
+                        "finite, >= 0)", s0, s1);
+    /* the light settings of every mode: σ_j = σ0 + σ1 ω_j² (as the basis), p_j, outputs */
+    double kc = 0;
+    for (int j = 0; j < n; j++) {
+        const reissner_mode *md = &mb->modes[j];
+        double sg = s0 + s1 * md->omega * md->omega;
+        /* (a windowed load's projection allocates: it cannot move here, heavy_diff) */
+        double pj = t.excite_position == s->light.excite_position
+                        ? s->proj[j]
+                        : reissner_mode_project_load(mb, j, t.load_type, t.excite_direction,
+                                                     t.excite_position, t.excite_width);
+        if (!isfinite(sg) || !isfinite(pj))
+            return rs_error(err, REISSNER_ENUM, "retune: mode %d: decay rate %g, projection %g",
+                            j, sg, pj);
+        s->sig[j] = sg;
+        s->proj[j] = pj;
+        for (int o = 0; o < no; o++)
+            s->outc[(size_t)o * n + j] = reissner_mode_output_coef(mb, j, &t.outputs[o]);
+        double c = kc_coef(mb, j, sg);
+        if (c > kc) kc = c;
+    }
+    s->kc_c = kc;
+    s->light = t;
+    if (s->vol) return rs_volterra_retune(s->vol, &t, s->proj, s->outc, s->sig, err);
+    return bank_fill(s, NULL, err); /* the fast bank: its resonators at fs, every coefficient */
+}
+
+const reissner_scene *reissner_synth_scene(const reissner_synth *s)
+{
+    return s ? &s->light : NULL;
+}
+
+const reissner_model *reissner_synth_model(const reissner_synth *s) { return s ? s->m : NULL; }
 
 reissner_status reissner_synth_set_profiling(reissner_synth *s, int on)
 {
@@ -500,9 +660,9 @@ static void update_kc(reissner_synth *s)
     if (s->vol) {
         const double *x, *v;
         rs_volterra_order1(s->vol, &x, &v);
-        s->status.kc_ratio = kc_ratio(m, x, v, NULL, m->modal.n);
+        s->status.kc_ratio = kc_ratio(m, s->kc_c, x, v, NULL, m->modal.n);
     } else {
-        s->status.kc_ratio = kc_ratio(m, s->x, s->v, s->idx, s->nd);
+        s->status.kc_ratio = kc_ratio(m, s->kc_c, s->x, s->v, s->idx, s->nd);
     }
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;

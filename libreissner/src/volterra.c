@@ -33,7 +33,7 @@ struct rs_volterra {
     int N, M, n, n_out;
     double fsi, hi;
     reissner_resonator *res1, *resn; /* per mode at hi: input hold (order 1), synth hold */
-    double *proj;
+    double *proj, *sig;             /* p_j, σ_j (the light settings in force) */
     double *x, *v, *acc, *gs;       /* N × n: states, accelerations, source at step start */
     rs_grid grid, lgrid, ogrid;     /* quadrature, load nodes, output points */
     size_t K1;
@@ -44,6 +44,7 @@ struct rs_volterra {
     double *outc;                   /* n_out × n linear output coefficients (U outputs) */
     reissner_decimator *dec;
     double fprev;
+    double xe;                      /* the load's position (fraction of the length) */
     reissner_jetload unit;
     double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
     rs_wpoly wp[4];         /* compiled order-n weak vectors (n = 2, 3) */
@@ -151,7 +152,7 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++) rs_wpoly_free(&v->wp[k]);
-    void *p[] = {v->res1, v->resn, v->proj, v->x,  v->v,  v->acc,  v->gs,   v->amp, v->fld,
+    void *p[] = {v->res1, v->resn, v->proj, v->sig, v->x,  v->v,  v->acc,  v->gs,   v->amp, v->fld,
                  v->lfld, v->ofld, v->PQ,   v->Rk, v->r,  v->ybuf, v->ydec, v->outc};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
@@ -195,7 +196,7 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
         if (!md->dynamic) continue;
         v->x[j] = x[j];
         v->v[j] = xd[j];
-        v->acc[j] = -2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
+        v->acc[j] = -2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
     }
 }
 
@@ -254,6 +255,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->K1 = v->grid.K1;
     if ((st = rs_grid_init_load(&v->lgrid, v->mb, s->excite_position, s->excite_width, err)))
         goto fail;
+    v->xe = s->excite_position;
     {
         double L = v->beam.L;
         double Xo[REISSNER_MAX_OUTPUTS];
@@ -266,6 +268,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->res1 = calloc((size_t)n, sizeof *v->res1);
     v->resn = calloc((size_t)n, sizeof *v->resn);
     v->proj = calloc((size_t)n, sizeof(double));
+    v->sig = calloc((size_t)n, sizeof(double));
     v->x = calloc(nn, sizeof(double));
     v->v = calloc(nn, sizeof(double));
     v->acc = calloc(nn, sizeof(double));
@@ -280,7 +283,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->ybuf = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->ydec = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->outc = calloc((size_t)(v->n_out + 1) * n, sizeof(double));
-    if (!v->res1 || !v->resn || !v->proj || !v->x || !v->v || !v->acc || !v->gs || !v->amp ||
+    if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs || !v->amp ||
         !v->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r || !v->ybuf || !v->ydec ||
         !v->outc) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
@@ -289,6 +292,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &v->mb->modes[j];
         v->proj[j] = reissner_model_projection(m, j);
+        v->sig[j] = md->sigma;
         for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = reissner_model_output_coef(m, o, j);
         if (!md->dynamic) continue;
         if ((st = reissner_resonator_design(md->omega, md->sigma, v->hi, s->excite_hold,
@@ -419,6 +423,38 @@ static void source(rs_volterra *v, int nord, double F)
     for (int j = 0; j < v->n; j++) v->r[j] = -v->r[j];
 }
 
+reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, const double *proj,
+                                   const double *outc, const double *sig, char *err)
+{
+    const int n = v->n;
+    /* σ_j ≥ 0 and finite (checked by the caller): the designs cannot fail */
+    for (int j = 0; j < n; j++) {
+        const reissner_mode *md = &v->mb->modes[j];
+        v->proj[j] = proj[j];
+        v->sig[j] = sig[j];
+        for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = outc[(size_t)o * n + j];
+        if (!md->dynamic) continue;
+        reissner_status st;
+        if ((st = reissner_resonator_design(md->omega, sig[j], v->hi, v->sc->excite_hold,
+                                            &v->res1[j], err)) ||
+            (st = reissner_resonator_design(md->omega, sig[j], v->hi, v->sc->synth_hold,
+                                            &v->resn[j], err)))
+            return st;
+    }
+    /* the load nodes move with the load; the output points with the outputs */
+    const double L = v->beam.L, dX = (s2->excite_position - v->xe) * L;
+    if (dX != 0) {
+        for (int i = 0; i < v->lgrid.np; i++) v->lgrid.X[i] += dX;
+        rs_grid_set_points(&v->lgrid, v->lgrid.X);
+        v->xe = s2->excite_position;
+    }
+    double Xo[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < v->n_out; o++)
+        Xo[o] = s2->outputs[o].kind == REISSNER_OUT_SUPPORT ? 0.0 : s2->outputs[o].position * L;
+    if (v->n_out > 0) rs_grid_set_points(&v->ogrid, Xo);
+    return REISSNER_OK;
+}
+
 void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
                            const double *xa, double F, double *g)
 {
@@ -446,7 +482,7 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
         const reissner_mode *md = &v->mb->modes[j];
         if (md->dynamic) {
             reissner_resonator_step(&res[j], &x[j], &xd[j], g0[j], g1[j]);
-            xa[j] = g1[j] - 2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
+            xa[j] = g1[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
         } else { /* quasi-static: η = g/ω² (or dropped, synth.quasistatic = off) */
             x[j] = md->omega > 0 && !v->sc->no_quasistatic ? g1[j] / (md->omega * md->omega) : 0.0;
             xd[j] = xa[j] = 0.0;
@@ -597,7 +633,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                         const reissner_mode *md = &v->mb->modes[j];
                         gsk[j] = v->r[j];
                         if (md->dynamic)
-                            xa[j] = v->r[j] - 2.0 * md->sigma * xd[j] - md->omega * md->omega * x[j];
+                            xa[j] = v->r[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
                         else
                             x[j] = md->omega > 0 && !v->sc->no_quasistatic
                                        ? v->r[j] / (md->omega * md->omega)

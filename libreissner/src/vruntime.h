@@ -6,6 +6,11 @@
 
 typedef struct rs_volterra rs_volterra;
 
+/* Light changes in place (reissner_synth_retune): new p_j, output coefficients (n_out × n) and
+ * σ_j; the load nodes and output points moved to s2's positions.  No allocation. */
+reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, const double *proj,
+                                   const double *outc, const double *sig, char *err);
+
 /* The order-nord source g (n entries, D11) that the runtime computes from given lower-order
  * states (x, xd, xa: N × n arrays, orders 1..nord−1 read) and input F, through the same fields,
  * polynomials and projections as a step (for tests); the runtime is left at rest. */

@@ -94,6 +94,23 @@ void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *s
 reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
                                          double *etadot);
 
+/* Light changes without a new plan, applied from the next sample on with the ringing state kept:
+ * the differences between `scene` and the planned scene may only be in the excitation position
+ * (of a point load: excite.width = 0), the built-in excitation's amplitude, duration, time, kind
+ * and file, the listening positions (the same quantities), the loss (σ_j = σ0 + σ1 ω_j² anew: the
+ * resonators are redesigned, D8), durations, the reference's settings and the preset name.
+ * The projections p_j (D6 load projection), output coefficients and the Kirchhoff–Carrier
+ * coefficient are recomputed, and in the Volterra runtime the load nodes and output points move.
+ * Anything else returns REISSNER_EUNSUP naming the first key that differs (plan a new model).
+ * No allocation, no lock; O(modes) work with transcendental functions (about 1 µs per mode):
+ * real-time safe for live control.  The model is not changed (other synths of it keep their
+ * settings); reissner_synth_scene reports the synth's. */
+reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *scene, char *err);
+/* The scene of the synth's current light settings (the model's scene until a retune). */
+const reissner_scene *reissner_synth_scene(const reissner_synth *s);
+/* The model the synth runs. */
+const reissner_model *reissner_synth_model(const reissner_synth *s);
+
 /* Where the time goes (for benchmarks): cumulative wall-clock ns per section of the Volterra
  * runtime's internal steps since profiling was switched on.  resonators: the exact modal steps
  * of every order (D8) and the quasi-static modes; fields: modal amplitudes and the fields of the
