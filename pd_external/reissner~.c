@@ -80,6 +80,9 @@ typedef struct {
     t_sample *sig_in, *sig_out[REISSNER_MAX_OUTPUTS];
 
     reissner_scene scene;     /* the accepted scene (message thread) */
+    reissner_scene pscene;    /* the same, prepared (Pd's rate, outputs fitted): what the
+                                 running synth is retuned to (light changes, swaps) */
+    int pscene_ok;
     double sr;
     unsigned long gen;
 
@@ -301,6 +304,9 @@ static void take_ready(t_reissner *x)
         x->xf_pos = 0;
     }
     x->cur = n;
+    /* a plan made from an older scene: bring its light settings (positions, loss) up to date;
+     * heavier differences mean a newer request is on its way */
+    if (x->pscene_ok) reissner_synth_retune(n->synth, &x->pscene, NULL);
     x->load_warned = 0;
     x->last_faults = 0;
     x->kc_over = 0;
@@ -414,8 +420,11 @@ static void reissner_dsp(t_reissner *x, t_signal **sp)
         if (make_request(x, &x->scene, &r, err))
             pd_error(x, "reissner~: at Pd's sample rate %g Hz: %s (the current plan keeps "
                         "running)", sr, err);
-        else
+        else {
+            x->pscene = r->scene;
+            x->pscene_ok = 1;
             submit(x, r);
+        }
     }
     dsp_add(reissner_perform, 2, x, (t_int)sp[0]->s_n);
 }
@@ -444,8 +453,10 @@ static void reissner_tick(t_reissner *x)
         x->errslot = NULL;
         int latest = e->gen == x->gen && x->cur;
         if (latest) { /* nothing newer is on its way: back to the scene that is playing */
-            x->scene = *reissner_model_scene(x->cur->model);
+            x->scene = *reissner_synth_scene(x->cur->synth); /* with its light settings */
             x->scene.sample_rate = x->sr;
+            x->pscene = x->scene;
+            x->pscene_ok = 1;
         }
         pd_error(x, "reissner~: plan failed: %s (the current plan keeps running%s)", e->err,
                  latest ? "; the scene is back to the one playing" : "");
@@ -598,10 +609,25 @@ static void reissner_message(t_reissner *x, t_symbol *s, int argc, t_atom *argv)
         }
         sc.sample_rate = x->sr;
         rreq *r = NULL;
-        if (replan && make_request(x, &sc, &r, err)) {
-            /* refused as a whole: the scene and the plan stay as they were */
-            pd_error(x, "reissner~: %s (refused; the current plan keeps running)", err);
-            return;
+        if (replan) {
+            /* light changes (a point load's position, listening positions, loss) retune the
+             * running synth in place, from the next block, with no plan (real-time safe) */
+            reissner_scene ps;
+            int trimmed;
+            if (x->cur && prepare(x, &sc, &ps, &trimmed, err) == REISSNER_OK &&
+                reissner_synth_retune(x->cur->synth, &ps, NULL) == REISSNER_OK) {
+                x->scene = sc;
+                x->pscene = ps;
+                x->pscene_ok = 1;
+                return;
+            }
+            if (make_request(x, &sc, &r, err)) {
+                /* refused as a whole: the scene and the plan stay as they were */
+                pd_error(x, "reissner~: %s (refused; the current plan keeps running)", err);
+                return;
+            }
+            x->pscene = r->scene;
+            x->pscene_ok = 1;
         }
         x->scene = sc;
         if (r) submit(x, r);
