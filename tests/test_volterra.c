@@ -348,6 +348,10 @@ START_TEST(volterra_strategies_agree)
 {
     static const char *const planar[][2] = {{"string.twist", "fixed"}};
     strategy_case(planar, 1, "support.f2,support.f1,b1,b2,x2,support.m3", "0,0,0.3,0.3,0.41,0", "auto");
+    /* 24 modes: the uniform grid's fields and projections go through the r2r transforms (fewer
+     * wavenumbers take table sums, fieldgrid.c use_direct) */
+    static const char *const planar24[][2] = {{"string.twist", "fixed"}, {"synth.modes", "24"}};
+    strategy_case(planar24, 2, "support.f2,support.f1,b2", "0,0,0.3", "auto");
     static const char *const oblique[][2] = {{"string.twist", "free"},
                                              {"excite.direction", "0, 1, 0.6"},
                                              {"synth.modes", "5"}};

@@ -200,15 +200,56 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
 /* One field row by a transform: dst[i] = Σ_k mult_k a[k] trig(q_k X_i), trig = cos (DCT-I) or
  * sin (DST-I), mult_k = s2 q_k² if s2 ≠ 0, else s1 q_k if s1 ≠ 0, else 1; the row is zeroed
  * when every a[k] is 0. */
+/* Table sums for few wavenumbers: dst[p] = Σ_{k ≤ kn} c_k T[k·np + p] (T = the C or S table),
+ * taken in pairs of points so that GCC's SLP vectoriser at -O2 turns each pair into one SSE2
+ * operation. */
+static void direct_row(const rs_grid *g, const double *c, int kn, const double *T, double *dst)
+{
+    const size_t np = (size_t)g->np;
+    memset(dst, 0, np * sizeof(double));
+    for (int k = 0; k <= kn; k++) {
+        const double ck = c[k];
+        if (ck == 0) continue;
+        const double *restrict t = T + (size_t)k * np;
+        double *restrict d = dst;
+        size_t p = 0;
+        for (; p + 1 < np; p += 2) {
+            d[p] += ck * t[p];
+            d[p + 1] += ck * t[p + 1];
+        }
+        if (p < np) d[p] += ck * t[p];
+    }
+}
+
+/* A transform pays off over table sums above about 2.5 log2(2 nint) wavenumbers (its flops,
+ * 2.5 n log2 n for the doubled length, against 2 per wavenumber and point). */
+static int use_direct(const rs_grid *g, int kn)
+{
+    return kn + 1 <= (int)(2.5 * log2(2.0 * g->nint));
+}
+
 static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, double s2,
                     double *dst)
 {
     const int N = g->nint, kmax = g->kmax;
     const double dq = RS_PI / g->L;
-    int any = 0;
-    for (int k = 0; k <= kmax && !any; k++) any = a[k] != 0;
-    if (!any) {
+    int kn = -1; /* the highest nonzero amplitude */
+    for (int k = kmax; k >= 0; k--)
+        if (a[k] != 0) {
+            kn = k;
+            break;
+        }
+    if (kn < 0) {
         memset(dst, 0, (size_t)g->np * sizeof(double));
+        return;
+    }
+    if (use_direct(g, kn)) {
+        double *c = g->tin;
+        for (int k = 0; k <= kn; k++) {
+            double q = k * dq, m = s2 != 0 ? s2 * q * q : s1 != 0 ? s1 * q : 1.0;
+            c[k] = m * a[k];
+        }
+        direct_row(g, c, kn, cosine ? g->C : g->S, dst);
         return;
     }
     double *in = g->tin;
@@ -350,6 +391,22 @@ static void fft_proj(const rs_grid *g, const double *y, int cosine, double s0, d
     const int N = g->nint, kmax = g->kmax;
     const double dq = RS_PI / g->L;
     double *in = g->tin, *out = g->tout;
+    if (use_direct(g, kmax)) { /* dot products with the tables, two partial sums */
+        const size_t np = (size_t)g->np;
+        const double *T = cosine ? g->C : g->S;
+        for (int k = 0; k <= kmax; k++) {
+            const double *restrict t = T + (size_t)k * np;
+            double a0 = 0, a1 = 0;
+            size_t p = 0;
+            for (; p + 1 < np; p += 2) {
+                a0 += t[p] * y[p];
+                a1 += t[p + 1] * y[p + 1];
+            }
+            if (p < np) a0 += t[p] * y[p];
+            dst[k] += (s1 != 0 ? s1 * k * dq : s0) * (a0 + a1);
+        }
+        return;
+    }
     if (cosine) {
         in[0] = y[0];
         in[N] = y[N];
