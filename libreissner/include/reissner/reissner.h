@@ -12,4 +12,6 @@
 #include "decimator.h"
 #include "volterra.h"
 #include "reference.h"
+#include "partials.h"
+#include "kernel.h"
 #endif
