@@ -82,16 +82,18 @@ $(BUILD)/tests/suites.inc: $(TEST_SRC)
 	@printf '%s\n' $(foreach s,$(SUITES),"SUITE($(s))") > $@.tmp
 	@cmp -s $@.tmp $@ || mv $@.tmp $@; rm -f $@.tmp
 
+# the tests read PNGs back with cairo (tests/test_analyze.c)
+TEST_CAIRO_CFLAGS := $(shell pkg-config --cflags cairo 2>/dev/null)
 $(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(CHECK_CFLAGS) $(TEST_CAIRO_CFLAGS) -c $< -o $@
 
 $(BUILD)/tests/main.o: tests/main.c $(BUILD)/tests/suites.inc tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -I$(BUILD)/tests -c $< -o $@
 
 $(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(LIB_A)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(CHECK_LIBS)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(CHECK_LIBS) $(TOOL_LIBS)
 
 # pkg-config flags are read when make starts, so the suite is built by a fresh make after `deps`.
 check: deps

@@ -488,15 +488,18 @@ static int pic_kernel(const char *path, int W, int H, const reissner_scene *scen
         int n = model_freqs(m, mf, 8);
         fmaxk = n >= 6 ? 1.05 * mf[5].f : n > 0 ? 1.5 * mf[n - 1].f : 1000;
     }
-    enum { G = 81 };
+    enum { G = 61 };
     static double Hdb[2 * G - 1][G];
     double mx = -400;
     for (int i = 0; i < G; i++) { /* f1 ≥ 0 on x; f2 ∈ [−F, F] on y */
         double f1 = fmaxk * i / (G - 1);
         for (int q = 0; q < 2 * G - 1; q++) {
             double f2 = fmaxk * (q - (G - 1)) / (G - 1), re, im;
-            /* offset half a cell so that no sample sits exactly on a resonance line */
-            if (reissner_kernel_h2(k, f1 + 0.25 * fmaxk / (G - 1), f2 + 0.37 * fmaxk / (G - 1), &re, &im, err)) {
+            if (q - (G - 1) >= 0 && q - (G - 1) < i) { /* H2(f1, f2) = H2(f2, f1) */
+                Hdb[q][i] = Hdb[i + G - 1][q - (G - 1)];
+                continue;
+            }
+            if (reissner_kernel_h2(k, f1, f2, &re, &im, err)) {
                 reissner_kernel_free(k);
                 reissner_model_free(m);
                 return fail(err);
@@ -569,7 +572,7 @@ static int pic_kernel(const char *path, int W, int H, const reissner_scene *scen
     colorbar(cr, a.x1 + 14, a.y0, a.y1, -range, 0, lab);
     cairo_set_font_size(cr, 11);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
-    text_at(cr, a.x0, H - 12.0, "thin lines: the order-1 modes (ridges where f1 or |f2| is a mode)", 0, 0);
+    text_at(cr, 8, H - 8.0, "thin lines: the order-1 modes (ridges where f1 or |f2| is a mode)", 0, 0);
     return finish_picture(sf, cr, path);
 }
 
@@ -642,7 +645,9 @@ static int pic_shape(const char *path, int W, int H, const reissner_scene *scene
     new_picture(W, H, &sf, &cr);
     double lim = fmax(dmax * S * 1.25, 1e-3 * ell);
     double ph = (H - 60.0 - 50.0 - 55.0) / 2;
-    const char *vl[2] = {"x2 [mm]", "x3 [mm]"};
+    char vl[2][64];
+    snprintf(vl[0], sizeof vl[0], "x2 (x %.3g) [mm]", S);
+    snprintf(vl[1], sizeof vl[1], "x3 (x %.3g) [mm]", S);
     char title[2][200];
     snprintf(title[0], sizeof title[0], "Deformed centroid line, view x1-x2 (displacement x %.3g)", S);
     snprintf(title[1], sizeof title[1], "view x1-x3 (same scale)");
@@ -686,9 +691,13 @@ static int pic_shape(const char *path, int W, int H, const reissner_scene *scene
         text_at(cr, W - 132.0, ly, lab, 0, 0.5);
     }
     char lab[160];
-    snprintf(lab, sizeof lab, "true peak |x2, x3| %.3g mm", dmax * 1e3);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+    cairo_set_font_size(cr, 11);
+    snprintf(lab, sizeof lab, "true peak: %.3g mm", dmax * 1e3);
     text_at(cr, W - 160.0, 60 + 20 * nt, lab, 0, 0.5);
+    snprintf(lab, sizeof lab, "drawn: x %.3g", S);
+    text_at(cr, W - 160.0, 76 + 20 * nt, lab, 0, 0.5);
+    text_at(cr, W - 160.0, 92 + 20 * nt, "x = H0 exp(u) centroid", 0, 0.5);
     free(pos);
     return finish_picture(sf, cr, path);
 }

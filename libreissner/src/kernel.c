@@ -69,10 +69,16 @@ reissner_status reissner_kernel_create(const reissner_model *m, int output, reis
     k->o = output;
     k->out = s->outputs[output];
     k->n = mb->n;
-    int kmax = 1;
-    for (int j = 0; j < mb->n; j++)
+    /* the order-2 integrand is a trigonometric polynomial of wavenumber ≤ D = 2 K1 + K2 (two
+     * order-1 fields of wavenumber ≤ K1 times an observed mode of wavenumber ≤ K2): the rule
+     * πD/4 + 9 D^{1/3} of the reference solver integrates it to rounding */
+    int kmax = 1, k1 = 0, k2 = 0;
+    for (int j = 0; j < mb->n; j++) {
         if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
-    double Pd = 4.0 * kmax;
+        if (reissner_model_projection(m, j) != 0 && mb->modes[j].k > k1) k1 = mb->modes[j].k;
+        if (reissner_model_output_coef(m, output, j) != 0 && mb->modes[j].k > k2) k2 = mb->modes[j].k;
+    }
+    double Pd = fmax(2.0 * k1 + k2, 8.0);
     k->nq = (int)ceil(RS_PI * Pd / 4 + 9 * cbrt(Pd));
     int nl = s->excite_width > 0 ? 32 + (int)(2.0 * kmax * s->excite_width) : 1;
     k->np = k->nq + nl;

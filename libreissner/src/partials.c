@@ -811,7 +811,10 @@ reissner_status reissner_partials_phantoms(const reissner_partial *p, int n, con
     int npr = primary ? n_primary : n, cnt = 0;
     for (int q = 0; q < n && cnt < max; q++) {
         double f = p[q].freq, bestc = tol_cents;
-        int bi = -1, bj = -1, bs = 0;
+        int bi = -1, bj = -1, bs = 0, modal = 0;
+        for (int i = 0; primary && i < npr; i++) /* a partial at a primary is that primary */
+            if (primary[i] > 0 && fabs(1200 * log2(f / primary[i])) < tol_cents) modal = 1;
+        if (modal) continue;
         for (int i = 0; i < npr; i++) {
             double fi = primary ? primary[i] : p[i].freq;
             if (!primary && i == q) continue;

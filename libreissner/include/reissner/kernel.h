@@ -22,7 +22,8 @@
  *
  * Every mode of the model's set takes part with its exact continuous-time H1 (the runtime treats
  * the modes above the cutoff quasi-statically: the difference is O((Ω/ω_j)²)).  The integral uses
- * its own Gauss–Legendre rule (about πP/4 + 9 P^{1/3} nodes, P = 4 k_max) and the mode shapes of
+ * its own Gauss–Legendre rule (πD/4 + 9 D^{1/3} nodes, D = 2 K1 + K2 the largest wavenumber of
+ * the integrand: K1 of the driven modes, K2 of the observed ones) and the mode shapes of
  * reissner_mode_eval; the load its own nodes (one for a point load, a raised-cosine window's
  * Gauss–Legendre nodes otherwise).  Cost per (f1, f2): O(nodes · modes) plus 8 jet evaluations per
  * node; the fields of the last two frequencies are cached (keep f1 fixed in an inner loop over f2). */

@@ -148,8 +148,10 @@ typedef struct {
 
 /* Phantom partials: every measured partial whose frequency lies within tol_cents (> 0) of a sum
  * f_i + f_j (i ≤ j, 2f_i included) or a difference |f_i − f_j| (i < j) of the primaries; the
- * nearest combination is reported.  primary = NULL: the measured partials themselves are the
- * primaries (a partial is then never explained by a combination involving itself).  Writes at
+ * nearest combination is reported.  With a primary list, a measured partial within tol_cents of
+ * a primary itself is that primary (a mode), not a phantom.  primary = NULL: the measured
+ * partials themselves are the primaries (a partial is then never explained by a combination
+ * involving itself).  Writes at
  * most max entries; *count the number written. */
 reissner_status reissner_partials_phantoms(const reissner_partial *p, int n, const double *primary,
                                            int n_primary, double tol_cents, reissner_phantom *out,
