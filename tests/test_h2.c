@@ -56,8 +56,11 @@ START_TEST(h2_two_tone)
                 ck_assert_msg(cabs(Y) == 0 && cabs(Ym) == 0, "b2: %g %g", cabs(Y), cabs(Ym));
                 continue;
             }
-            double rel = cabs(Ym - Y) / cabs(Y);
-            ck_assert_msg(rel < 5e-3, "H2 %s at %.0f Hz: relative error %.3g", names[o], g1 + g2, rel);
+            /* support.f1: the wrench's own quadratic term is only 0.2-0.3 % of H2 here (without it
+             * the errors are 3.9e-3 and 2.3e-3), so its tolerance is 1.5e-3, twice the measured
+             * 7.2e-4, to check that term too; at x1 the term ½ a × b is 60 % of H2 */
+            double rel = cabs(Ym - Y) / cabs(Y), tol = o == 1 ? 1.5e-3 : 5e-3;
+            ck_assert_msg(rel < tol, "H2 %s at %.0f Hz: relative error %.3g", names[o], g1 + g2, rel);
         }
         reissner_kernel_free(k);
     }
