@@ -29,6 +29,17 @@ static void mk_tmp(void)
     if (tmpdir[0]) return;
     strcpy(tmpdir, "/tmp/reissner-analyze-XXXXXX");
     ck_assert(mkdtemp(tmpdir) != NULL);
+    /* under `make sanitize` the tools are ASan builds: fontconfig (behind cairo's text) keeps
+     * its caches to the end of the process, which LeakSanitizer reports; suppress that library
+     * only, so that leaks of our own still fail the runs */
+    static char opt[256], supp[128];
+    snprintf(supp, sizeof supp, "%s/lsan.supp", tmpdir);
+    FILE *f = fopen(supp, "w");
+    ck_assert(f != NULL);
+    fputs("leak:libfontconfig\n", f);
+    fclose(f);
+    snprintf(opt, sizeof opt, "suppressions=%s:print_suppressions=0", supp);
+    setenv("LSAN_OPTIONS", opt, 1);
 }
 
 static int run(const char *cmd)

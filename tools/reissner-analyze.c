@@ -219,6 +219,7 @@ static int finish_picture(cairo_surface_t *sf, cairo_t *cr, const char *path)
     cairo_destroy(cr);
     cairo_status_t st = cairo_surface_write_to_png(sf, path);
     cairo_surface_destroy(sf);
+    cairo_debug_reset_static_data(); /* cairo's font caches (for leak checkers) */
     if (st != CAIRO_STATUS_SUCCESS) {
         fprintf(stderr, "reissner-analyze: cannot write '%s': %s\n", path, cairo_status_to_string(st));
         return 2;
@@ -435,10 +436,16 @@ static int pic_decay(const char *path, int W, int H, const reissner_track *tr, i
             else cairo_line_to(cr, AX(&a, t->t[m]), AY(&a, t->a_db[m]));
         }
         cairo_stroke(cr);
+        int every = t->n_frames / 12 + 1; /* markers: the measured frames (thinned) */
+        for (int m = 0; m < t->n_frames; m += every) {
+            cairo_arc(cr, AX(&a, t->t[m]), AY(&a, t->a_db[m]), 2.5, 0, 2 * PI);
+            cairo_fill(cr);
+        }
         double dash[2] = {5, 4};
         cairo_set_dash(cr, dash, 2, 0);
         cairo_set_line_width(cr, 1);
         double l0 = 20 * log10(t->amp), slope = -t->sigma * 20 / log(10.0);
+        cairo_set_source_rgb(cr, 0, 0, 0);
         cairo_move_to(cr, AX(&a, t->t[0]), AY(&a, l0 + slope * t->t[0]));
         cairo_line_to(cr, AX(&a, t->t[t->n_frames - 1]), AY(&a, l0 + slope * t->t[t->n_frames - 1]));
         cairo_stroke(cr);
@@ -461,7 +468,7 @@ static int pic_decay(const char *path, int W, int H, const reissner_track *tr, i
         text_at(cr, a.x1 + 38, ly, lab, 0, 0.5);
     }
     cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
-    text_at(cr, a.x1 + 10, a.y1 + 20 + 20 * ns, "dashed: least-squares line", 0, 0.5);
+    text_at(cr, a.x1 + 10, a.y1 + 20 + 20 * ns, "dots: frames, dashed: fit", 0, 0.5);
     return finish_picture(sf, cr, path);
 }
 

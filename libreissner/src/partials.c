@@ -273,6 +273,7 @@ typedef struct {
     const reissner_analyzer *a;
     size_t M;
     const double *y;  /* weighted target w (x − others) over the segment */
+    const double *w;  /* the weight (Blackman–Harris over the segment) */
     int K;            /* partials in the cluster */
     double *bc, *bs;  /* basis e^{−στ} cos ωτ, e^{−στ} sin ωτ, K × M */
 } fitctx;
@@ -300,7 +301,7 @@ static int fit_f(const gsl_vector *x, void *params, gsl_vector *r)
 {
     fitctx *d = params;
     fill_basis(d, x);
-    const double *w = d->a->wfit;
+    const double *w = d->w;
     for (size_t m = 0; m < d->M; m++) {
         double v = 0;
         for (int k = 0; k < d->K; k++)
@@ -315,7 +316,7 @@ static int fit_df(const gsl_vector *x, void *params, gsl_matrix *J)
 {
     fitctx *d = params;
     fill_basis(d, x);
-    const double *w = d->a->wfit, fs = d->a->c.fs;
+    const double *w = d->w, fs = d->a->c.fs;
     for (int k = 0; k < d->K; k++) {
         double A = gsl_vector_get(x, 4 * k + 2), B = gsl_vector_get(x, 4 * k + 3);
         const double *c = d->bc + (size_t)k * d->M, *s = d->bs + (size_t)k * d->M;
@@ -354,11 +355,15 @@ static reissner_status refine(const reissner_analyzer *a, const double *x, size_
 {
     const double fs = a->c.fs, bin = fs / (double)a->N;
     double *resid = malloc(M * sizeof(double)), *y = malloc(M * sizeof(double));
+    /* the weight: the planned one, or one over a shorter segment at the end of the signal */
+    double *wloc = M == a->M ? NULL : malloc(M * sizeof(double));
+    if (wloc) bh4(wloc, M);
+    const double *wf = M == a->M ? a->wfit : wloc;
     int *cl = malloc(((size_t)np + 1) * sizeof(int)); /* cluster starts */
     reissner_partial *p0 = malloc((size_t)np * sizeof *p0);
     int ncl = 0, kmax = 1;
-    if (!resid || !y || !cl || !p0) {
-        free(resid), free(y), free(cl), free(p0);
+    if (!resid || !y || !cl || !p0 || !wf) {
+        free(resid), free(y), free(cl), free(p0), free(wloc);
         return REISSNER_ENOMEM;
     }
     memcpy(p0, p, (size_t)np * sizeof *p0);
@@ -369,7 +374,7 @@ static reissner_status refine(const reissner_analyzer *a, const double *x, size_
         if (cl[c + 1] - cl[c] > kmax) kmax = cl[c + 1] - cl[c];
     double *bc = malloc((size_t)kmax * M * sizeof(double)), *bs = malloc((size_t)kmax * M * sizeof(double));
     if (!bc || !bs) {
-        free(resid), free(y), free(cl), free(p0), free(bc), free(bs);
+        free(resid), free(y), free(cl), free(p0), free(bc), free(bs), free(wloc);
         return REISSNER_ENOMEM;
     }
     /* resid = x − all partials */
@@ -382,8 +387,8 @@ static reissner_status refine(const reissner_analyzer *a, const double *x, size_
             int i0 = cl[c], K = cl[c + 1] - cl[c];
             size_t P = 4 * (size_t)K;
             for (int i = i0; i < i0 + K; i++) add_partial(a, &p[i], s0, M, 1.0, resid);
-            for (size_t m = 0; m < M; m++) y[m] = a->wfit[m] * resid[m];
-            fitctx d = {a, M, y, K, bc, bs};
+            for (size_t m = 0; m < M; m++) y[m] = wf[m] * resid[m];
+            fitctx d = {a, M, y, wf, K, bc, bs};
             gsl_multifit_nlinear_fdf fdf;
             memset(&fdf, 0, sizeof fdf);
             fdf.f = fit_f;
@@ -400,7 +405,7 @@ static reissner_status refine(const reissner_analyzer *a, const double *x, size_
                 if (w) gsl_multifit_nlinear_free(w);
                 if (x0) gsl_vector_free(x0);
                 gsl_set_error_handler(old);
-                free(resid), free(y), free(cl), free(p0), free(bc), free(bs);
+                free(resid), free(y), free(cl), free(p0), free(bc), free(bs), free(wloc);
                 return REISSNER_ENOMEM;
             }
             for (int k = 0; k < K; k++) { /* parameters at the segment start */
@@ -438,7 +443,7 @@ static reissner_status refine(const reissner_analyzer *a, const double *x, size_
         }
     }
     gsl_set_error_handler(old);
-    free(resid), free(y), free(cl), free(p0), free(bc), free(bs);
+    free(resid), free(y), free(cl), free(p0), free(bc), free(bs), free(wloc);
     return REISSNER_OK;
 }
 
