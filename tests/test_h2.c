@@ -41,6 +41,7 @@ START_TEST(h2_two_tone)
     for (int o = 0; o < NO; o++) {
         reissner_kernel *k;
         ck_assert_msg(reissner_kernel_create(m, o, &k, err) == 0, "%s", err);
+        ck_assert_int_eq(reissner_kernel_vanishes(k), o == 3); /* b2: parity */
         for (int comb = 0; comb < 2; comb++) {
             double g1 = comb ? fb : fa, g2 = comb ? -fa : fb, re, im;
             ck_assert_msg(reissner_kernel_h2(k, g1, g2, &re, &im, err) == 0, "%s", err);

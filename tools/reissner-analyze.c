@@ -495,6 +495,7 @@ static int pic_kernel(const char *path, int W, int H, const reissner_scene *scen
         int n = model_freqs(m, mf, 8);
         fmaxk = n >= 6 ? 1.05 * mf[5].f : n > 0 ? 1.5 * mf[n - 1].f : 1000;
     }
+    const int vanishes = reissner_kernel_vanishes(k);
     enum { G = 61 };
     static double Hdb[2 * G - 1][G];
     double mx = -400;
@@ -549,6 +550,17 @@ static int pic_kernel(const char *path, int W, int H, const reissner_scene *scen
     cairo_set_source_surface(cr, img, a.x0, a.y1);
     cairo_paint(cr);
     cairo_surface_destroy(img);
+    int zero = vanishes; /* H2 = 0 everywhere (parity) */
+    if (zero) {
+        cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+        cairo_rectangle(cr, a.x0, a.y1, a.x1 - a.x0, a.y0 - a.y1);
+        cairo_fill(cr);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_set_font_size(cr, 16);
+        char msg[160];
+        snprintf(msg, sizeof msg, "H2 = 0 at %s: the order-2 part of this output vanishes by parity", quantity);
+        text_at(cr, 0.5 * (a.x0 + a.x1), 0.5 * (a.y0 + a.y1), msg, 0.5, 0.5);
+    }
     /* the order-1 modes as thin lines: ridges where f1 or |f2| is a mode */
     modef mf[64];
     int nm = model_freqs(m, mf, 64);
@@ -576,7 +588,7 @@ static int pic_kernel(const char *path, int W, int H, const reissner_scene *scen
     snprintf(title, sizeof title, "|H2(f1, f2)| at %s (%s, order-2 kernel)", quantity, s.preset);
     draw_axes(&a, title, "f1 [Hz]", "f2 [Hz]  (f2 < 0: difference tone f1 - |f2|)", 0);
     snprintf(lab, sizeof lab, "dB re max (%.3g units/N^2)", pow(10, mx / 20));
-    colorbar(cr, a.x1 + 14, a.y0, a.y1, -range, 0, lab);
+    if (!zero) colorbar(cr, a.x1 + 14, a.y0, a.y1, -range, 0, lab);
     cairo_set_font_size(cr, 11);
     cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
     text_at(cr, 8, H - 8.0, "thin lines: the order-1 modes (ridges where f1 or |f2| is a mode)", 0, 0);

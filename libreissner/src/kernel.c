@@ -31,6 +31,7 @@ struct reissner_kernel {
     double complex *P, *Q;  /* np × 6 pointwise bilinear vectors */
     kfield cache[2];
     int next;
+    int vanishes;           /* 1: the output's family is not reached at order 2 (parity) */
 };
 
 void reissner_kernel_free(reissner_kernel *k)
@@ -111,6 +112,28 @@ reissner_status reissner_kernel_create(const reissner_model *m, int output, reis
             k->w[k->nq + i] = wi * (1.0 + cos(2.0 * RS_PI * xi / W)) / W;
         }
         gsl_integration_glfixed_table_free(t);
+    }
+    /* parity: order 2 reaches the classes p_a XOR p_b of the input families a, b; the output
+     * reads one family (u and x components, wrench components as the loads of modal.h) */
+    {
+        unsigned reach = 0;
+        for (int a = 0; a < REISSNER_NFAM; a++)
+            for (int b = 0; b < REISSNER_NFAM; b++)
+                if (mb->set.first_order[a] == 1 && mb->set.first_order[b] == 1)
+                    reach |= 1u << (reissner_family_parity((reissner_family)a) ^
+                                    reissner_family_parity((reissner_family)b));
+        reissner_family fo;
+        const double e[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+        int ix = k->out.index;
+        if (k->out.kind == REISSNER_OUT_U) fo = reissner_component_family(ix);
+        else if (k->out.kind == REISSNER_OUT_X) fo = reissner_component_family(3 + ix);
+        else { /* a force (f1 f2 f3) or moment (m1 m2 m3) component has the parity of that load */
+            unsigned fm = reissner_input_families(ix < 3 ? REISSNER_LOAD_FORCE : REISSNER_LOAD_TORQUE, e[ix % 3]);
+            fo = REISSNER_FAM_AXIAL;
+            for (int f = 0; f < REISSNER_NFAM; f++)
+                if (fm & (1u << f)) fo = (reissner_family)f;
+        }
+        k->vanishes = !(reach & (1u << reissner_family_parity(fo)));
     }
     for (int j = 0; j < n; j++) {
         k->pj[j] = reissner_model_projection(m, j);
@@ -269,6 +292,10 @@ reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2, dou
     if (!isfinite(f1) || !isfinite(f2))
         return rs_error(err, REISSNER_EINVAL,
                         "reissner_kernel_h2: f1 = %g, f2 = %g Hz (accepted: finite)", f1, f2);
+    if (k->vanishes) {
+        *re = *im = 0.0;
+        return REISSNER_OK;
+    }
     const kfield *A = fields(k, f1, NULL);
     const kfield *Bf = A ? fields(k, f2, A) : NULL;
     if (!A || !Bf) return rs_error(err, REISSNER_ENOMEM, "kernel: out of memory");
@@ -341,6 +368,8 @@ reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2, dou
     *im = cimag(Y);
     return REISSNER_OK;
 }
+
+int reissner_kernel_vanishes(const reissner_kernel *k) { return k ? k->vanishes : 0; }
 
 reissner_status reissner_kernel_h2_once(const reissner_model *m, int output, double f1, double f2,
                                         double *re, double *im, char *err)

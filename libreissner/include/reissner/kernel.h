@@ -50,6 +50,12 @@ void reissner_kernel_free(reissner_kernel *k);
 reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2, double *re,
                                    double *im, char *err);
 
+/* 1 if H2 of the planned output is zero by parity (reissner_family_parity): order 2 reaches the
+ * classes p_a XOR p_b of the input families a, b only, and the output reads one family (a
+ * transverse output of a transverse strike: b2, x2, support.f2, ...).  reissner_kernel_h2 then
+ * returns exactly 0 without computing (the computed value is rounding, ~1e-13 relative). */
+int reissner_kernel_vanishes(const reissner_kernel *k);
+
 /* One-shot convenience: create, evaluate, free. */
 reissner_status reissner_kernel_h2_once(const reissner_model *m, int output, double f1, double f2,
                                         double *re, double *im, char *err);
