@@ -742,6 +742,18 @@ static int parse_num(const char *opt, const char *v, double lo, double hi, doubl
     return 1;
 }
 
+static void json_str(FILE *f, const char *s)
+{
+    fputc('"', f);
+    for (; *s; s++) {
+        unsigned char ch = (unsigned char)*s;
+        if (ch == '"' || ch == '\\') fprintf(f, "\\%c", ch);
+        else if (ch < 0x20) fprintf(f, "\\u%04x", ch);
+        else fputc(ch, f);
+    }
+    fputc('"', f);
+}
+
 static void json_num(FILE *f, double v)
 {
     if (isfinite(v)) fprintf(f, "%.10g", v);
@@ -1043,8 +1055,9 @@ int main(int argc, char **argv)
                 fprintf(o, "track,%d,%.10g,%.6g,%.8g,%.8g,%.8g,,,,,\n", tr[i].n_frames, tr[i].freq, 20 * log10(tr[i].amp),
                         tr[i].amp, tr[i].t60, tr[i].sigma);
     } else if (!quiet) {
-        fprintf(o, "{\n  \"file\": \"%s\", \"sample_rate\": %g, \"frames\": %zu, \"channel\": %d,\n", file, fs, n,
-                (int)channel);
+        fprintf(o, "{\n  \"file\": ");
+        json_str(o, file);
+        fprintf(o, ", \"sample_rate\": %g, \"frames\": %zu, \"channel\": %d,\n", fs, n, (int)channel);
         fprintf(o, "  \"window\": %zu, \"start_s\": %g, \"refined\": %s,\n  \"partials\": [", c.window, start / fs,
                 refine ? "true" : "false");
         for (int i = 0; i < np; i++) {
