@@ -30,7 +30,7 @@ static void synth(const tone *t, int k, double *x, size_t n)
 static double worst_c, worst_db, worst_t60;
 
 /* Estimate and compare every tone; the partials found must be exactly the tones. */
-static void check_case(const tone *t, int k, const char *name)
+static void check_case_at(const tone *t, int k, const char *name, size_t start)
 {
     static double x[NSIG];
     synth(t, k, x, NSIG);
@@ -41,7 +41,7 @@ static void check_case(const tone *t, int k, const char *name)
     ck_assert_msg(reissner_analyzer_create(&c, &an, err) == 0, "%s", err);
     reissner_partial p[64];
     int np = 0;
-    ck_assert_msg(reissner_partials_estimate(an, x, NSIG, 0, p, 64, &np, err) == 0, "%s", err);
+    ck_assert_msg(reissner_partials_estimate(an, x, NSIG, start, p, 64, &np, err) == 0, "%s", err);
     ck_assert_msg(np == k, "%s: found %d partials, expected %d", name, np, k);
     double mc = 0, mdb = 0, mt = 0;
     for (int i = 0; i < k; i++) {
@@ -64,6 +64,8 @@ static void check_case(const tone *t, int k, const char *name)
         printf("partials %-14s %d tones: max |err| %.2e cent, %.2e dB, T60 %.2e\n", name, k, mc, mdb, mt);
     reissner_analyzer_free(an);
 }
+
+static void check_case(const tone *t, int k, const char *name) { check_case_at(t, k, name, 0); }
 
 START_TEST(partials_random)
 {
@@ -106,6 +108,8 @@ START_TEST(partials_hard)
     /* a partial 60 dB down between two loud ones, 12 bins either side */
     tone lo[3] = {{2000.0, 1.0, 2.0, 0.0}, {2000.0 + 12 * bin, 1e-3, 3.0, 1.0}, {2000.0 + 24 * bin, 1.0, 1.0, 2.0}};
     check_case(lo, 3, "60 dB down");
+    /* analysis from 0.05 s on: amplitudes and phases still refer to t = 0 of the array */
+    check_case_at(tl, 3, "start 0.05 s", 2400);
 }
 END_TEST
 
