@@ -115,10 +115,11 @@ END_TEST
 
 /* An exact stiff-string series f_k = k f0 √(1 + B k²), k = 1..30: the fit on k ≤ 20 recovers f0 and
  * B to rounding (the line fit in (k², (f_k/k)²) is exact for exact data; tolerance 1e-9 relative
- * on f0, 1e-7 on B, which leaves room for the cancellation in the slope), with the k assigned
- * automatically, and with a measured series of 20 partials from the estimator (f0 within
- * 0.01 cent, B within 1e-3 relative: the frequency errors of 1e-3 cent propagate into B as
- * roughly 1e-3 cent·1200/ln2 ... dominated by the low k). */
+ * on f0, 1e-7 on B, which leaves room for the cancellation in the slope), with the k given and
+ * assigned automatically; and from the estimator's partials of that series rendered as damped
+ * sinusoids: f0 within 0.01 cent, B within 1e-3 relative.  A relative frequency error ε moves
+ * y = (f_k/k)² by 2ε and the slope f0² B by about 6ε f0²/k_max², so B by ≈ 6ε/(B k_max²) ≈ 5ε
+ * here: the B tolerance corresponds to ~0.3 cent, the f0 one to 0.01 cent (measured ~1e-12). */
 START_TEST(partials_stiff)
 {
     char err[REISSNER_ERRLEN];
