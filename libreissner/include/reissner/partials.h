@@ -33,7 +33,9 @@
  *     parameters (measured: tests/test_partials.c, README).
  *
  * Not real-time safe (allocates in create, FFTW plans are made there; estimate allocates the
- * fit workspace).  An analyzer is not thread-safe; use one per thread. */
+ * fit workspace).  An analyzer is not thread-safe; use one per thread.  Creating and freeing
+ * analyzers calls FFTW's planner, which is not thread-safe either: do it from one thread at a
+ * time.  The refinement switches GSL's error handler off and restores it (as modal.c does). */
 #ifndef REISSNER_PARTIALS_H
 #define REISSNER_PARTIALS_H
 #include <stddef.h>
