@@ -13,4 +13,6 @@
 #include "volterra.h"
 #include "transfer.h"
 #include "reference.h"
+#include "partials.h"
+#include "kernel.h"
 #endif
