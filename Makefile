@@ -73,7 +73,7 @@ $(LIB_SO): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) -shared $(LDFLAGS) -Wl,-soname,libreissner.so.0 -o $@ $^ $(LDLIBS)
 
-$(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(LIB_A)
+$(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(wildcard tools/common_*.c) $(LIB_A)
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
 

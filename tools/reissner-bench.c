@@ -511,6 +511,7 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]\n"
             "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
+            "       reissner-bench --accuracy [--quick] [--csv FILE] [--plot PREFIX] [--cache DIR]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
@@ -520,15 +521,20 @@ static void usage(FILE *f)
             "  --orders      cost of Volterra orders 1-3 per strategy and mode cap, with the time\n"
             "                split (resonators, fields, sources, outputs, decimation)\n"
             "  --preset NAME the scene of --orders (default steel-e2)\n"
+            "  --accuracy    error against the exact reference and cost of every knob (order,\n"
+            "                modes, oversample, hold, strategy) over strike amplitudes; --plot\n"
+            "                PREFIX draws PREFIX-pareto.png and PREFIX-amplitude.png; references\n"
+            "                are cached in --cache DIR (default ./reissner-ref-cache)\n"
             "  --help        this text\n");
 }
 
 int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c */
+int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
 
 int main(int argc, char **argv)
 {
-    const char *csv = NULL, *plot = NULL, *preset = "steel-e2";
-    int quick = 0, orders = 0;
+    const char *csv = NULL, *plot = NULL, *preset = "steel-e2", *cache = "reissner-ref-cache";
+    int quick = 0, orders = 0, accuracy = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -539,6 +545,11 @@ int main(int argc, char **argv)
             quick = 1;
         } else if (!strcmp(a, "--orders")) {
             orders = 1;
+        } else if (!strcmp(a, "--accuracy")) {
+            accuracy = 1;
+        } else if (!strcmp(a, "--cache")) {
+            if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --cache needs a directory");
+            cache = argv[++i];
         } else if (!strcmp(a, "--preset")) {
             if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --preset needs a name");
             preset = argv[++i];
@@ -554,6 +565,16 @@ int main(int argc, char **argv)
                      a[0] == '-' ? "option" : "argument", a);
             return fail(msg);
         }
+    }
+    if (accuracy) {
+        FILE *cf = NULL;
+        if (csv && !(cf = fopen(csv, "w"))) {
+            snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
+            return fail(msg);
+        }
+        int rc = abench_accuracy(quick, cf, plot, cache);
+        if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
+        return rc;
     }
     if (plot) { /* fail now rather than after the run */
         FILE *pf = fopen(plot, "ab");

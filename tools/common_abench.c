@@ -1,0 +1,506 @@
+/* reissner-bench --accuracy: the measured speed/accuracy trade of the Volterra knobs (DESIGN §8).
+ *
+ * The scene: the default (steel-e2, 48 kHz, its raised-cosine strike at 1/7 of the length),
+ * listening to the support force's axial and transverse components (support.f1, support.f2: both
+ * parities), the first T = 10 ms (20 ms without --quick) from rest.  The truth: the exact
+ * reference solver (reference.h) on the mode set of K = 8 transverse modes (and every wavenumber
+ * the orders reach), at the synth's internal rate M·fs, fed the same held input and decimated by
+ * the same linear-phase filter (DESIGN §6), cached on disk (keyed by the scene text, M, T and the
+ * library version).  For every strike amplitude, order N ∈ {1, 2, 3}, oversample M ∈ {2, 3},
+ * hold of the internal sources (zoh, foh; order ≥ 2), strategy (quadrature, fft) and mode cap
+ * (synth.modes = 4: modal truncation against the K = 8 truth; 8): the cost (ns per output sample,
+ * median of 3 renders) and the error 10 log10(Σ (y − r)² / Σ r²) over both channels (dB, §8),
+ * per channel too, with the convergence indicators (Kirchhoff–Carrier ratio, ρ31) at the end.
+ * Output: a table, a CSV (--csv), and two PNG plots (--plot PREFIX: PREFIX-pareto.png, error
+ * against cost at one amplitude; PREFIX-amplitude.png, error against amplitude per order). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+#include <cairo.h>
+#include "reissner/reissner.h"
+
+int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
+
+enum { AB_MAXNS = 960, AB_MAXROWS = 512 };
+
+typedef struct {
+    double amp;
+    int order, modes, M, foh, fft;
+    double ns, rt, err, err1, err2, kc, rho;
+} ab_row;
+
+static double ab_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int ab_cmp(const void *a, const void *b)
+{
+    double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static int ab_set(reissner_scene *s, const char *k, const char *v, char *err)
+{
+    return reissner_scene_set(s, k, v, err) != REISSNER_OK;
+}
+
+static int ab_setd(reissner_scene *s, const char *k, double v, char *err)
+{
+    char b[64];
+    snprintf(b, sizeof b, "%.17g", v);
+    return ab_set(s, k, b, err);
+}
+
+/* FNV-1a of the scene as written, plus M and the length */
+static uint64_t ab_key(const reissner_scene *s, int M, int ns)
+{
+    uint64_t h = 1469598103934665603ull;
+    FILE *f = tmpfile();
+    if (f) {
+        reissner_scene_write(s, f);
+        fprintf(f, "M=%d ns=%d lib=%s\n", M, ns, reissner_version());
+        rewind(f);
+        int c;
+        while ((c = fgetc(f)) != EOF) h = (h ^ (uint64_t)(unsigned char)c) * 1099511628211ull;
+        fclose(f);
+    }
+    return h;
+}
+
+/* The reference's two channels at the output rate (ns samples), from the cache or computed. */
+static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
+                        double *r1, double *secs, char *err)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s/ref-%016llx.bin", dir,
+             (unsigned long long)ab_key(s, M, ns));
+    FILE *f = fopen(path, "rb");
+    *secs = 0;
+    if (f) {
+        size_t a = fread(r0, sizeof(double), (size_t)ns, f),
+               b = fread(r1, sizeof(double), (size_t)ns, f);
+        fclose(f);
+        if (a == (size_t)ns && b == (size_t)ns) return 0;
+    }
+    double t0 = ab_now();
+    reissner_reference *ref;
+    if (reissner_reference_create(s, &ref, err)) return -1;
+    reissner_decimator *d;
+    double pass = fmin(reissner_scene_effective_cutoff(s), 0.45 * s->sample_rate);
+    if (reissner_decimator_create(M, 2, s->sample_rate, pass, 120.0, &d, err)) {
+        reissner_reference_free(ref);
+        return -1;
+    }
+    double *in = calloc((size_t)ns + 1, sizeof *in);
+    if (!in) {
+        reissner_decimator_free(d);
+        reissner_reference_free(ref);
+        snprintf(err, REISSNER_ERRLEN, "bench: out of memory");
+        return -1;
+    }
+    reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns + 1, in);
+    int k = 0, rc = 0;
+    for (int t = 0; t < ns && !rc; t++)
+        for (int sub = 0; sub < M; sub++) {
+            double fz = in[t], z0, z1, *zo[2] = {&z0, &z1}, xy[2], yy[2];
+            if (s->excite_hold == REISSNER_HOLD_FOH) fz += (in[t + 1] - in[t]) * sub / M;
+            if (reissner_reference_process(ref, &fz, zo, 1) != REISSNER_OK) {
+                snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
+                rc = -1;
+                break;
+            }
+            xy[0] = z0, xy[1] = z1;
+            if (reissner_decimator_push(d, xy, yy) && k < ns) r0[k] = yy[0], r1[k] = yy[1], k++;
+        }
+    free(in);
+    reissner_decimator_free(d);
+    reissner_reference_free(ref);
+    if (rc) return -1;
+    *secs = ab_now() - t0;
+    mkdir(dir, 0777);
+    if ((f = fopen(path, "wb"))) {
+        fwrite(r0, sizeof(double), (size_t)ns, f);
+        fwrite(r1, sizeof(double), (size_t)ns, f);
+        fclose(f);
+    }
+    return 0;
+}
+
+/* One Volterra run: cost and error against (r0, r1). */
+static int ab_run(const reissner_scene *s, int ns, const double *r0, const double *r1, ab_row *row,
+                  char *err)
+{
+    reissner_model *m;
+    reissner_synth *sy;
+    if (reissner_model_create(s, &m, err)) return -1;
+    if (reissner_synth_create(m, &sy, err)) {
+        reissner_model_free(m);
+        return -1;
+    }
+    static double in[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
+    double *out[2] = {y0, y1}, t[3];
+    reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns, in);
+    for (int rep = 0; rep < 3; rep++) {
+        reissner_synth_reset(sy);
+        double a = ab_now();
+        for (int pos = 0; pos < ns; pos += 256) {
+            int n = ns - pos < 256 ? ns - pos : 256;
+            double *o[2] = {y0 + pos, y1 + pos};
+            reissner_synth_process(sy, in + pos, o, (size_t)n);
+        }
+        t[rep] = ab_now() - a;
+    }
+    (void)out;
+    qsort(t, 3, sizeof t[0], ab_cmp);
+    row->ns = 1e9 * t[1] / ns;
+    row->rt = ns / s->sample_rate / t[1];
+    double e0 = 0, e1 = 0, n0 = 0, n1 = 0;
+    for (int i = 0; i < ns; i++) {
+        e0 += (y0[i] - r0[i]) * (y0[i] - r0[i]);
+        e1 += (y1[i] - r1[i]) * (y1[i] - r1[i]);
+        n0 += r0[i] * r0[i];
+        n1 += r1[i] * r1[i];
+    }
+    row->err = 10 * log10((e0 + e1) / (n0 + n1));
+    row->err1 = n0 > 0 ? 10 * log10(e0 / n0) : 0;
+    row->err2 = n1 > 0 ? 10 * log10(e1 / n1) : 0;
+    reissner_synth_status st;
+    reissner_synth_get_status(sy, &st);
+    row->kc = st.kc_ratio_max;
+    row->rho = st.rho31_max;
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+    return 0;
+}
+
+/* ---- plots ---------------------------------------------------------------------------------- */
+
+static const double ab_col[4][3] = {{0, 0, 0}, {0.12, 0.47, 0.71}, {0.84, 0.37, 0.05},
+                                    {0.17, 0.63, 0.17}};
+
+static void ab_frame(cairo_t *cr, double x0, double x1, double y0, double y1, double xlo,
+                     double xhi, double ylo, double yhi, const char *xl, const char *yl,
+                     const char *title, int W, int H)
+{
+    char lab[32];
+    cairo_text_extents_t te;
+    cairo_set_font_size(cr, 13);
+    cairo_set_line_width(cr, 1);
+    for (double d = pow(10, floor(log10(xlo))); d <= xhi * 1.0001; d *= 10)
+        for (int k = 1; k <= 9; k++) {
+            double v = d * k;
+            if (v < xlo * 0.9999 || v > xhi * 1.0001) continue;
+            double px = x0 + (log10(v) - log10(xlo)) / (log10(xhi) - log10(xlo)) * (x1 - x0);
+            double g = k == 1 ? 0.75 : 0.92;
+            cairo_set_source_rgb(cr, g, g, g);
+            cairo_move_to(cr, px, y0);
+            cairo_line_to(cr, px, y1);
+            cairo_stroke(cr);
+            if (k == 1 || (xhi / xlo < 100 && (k == 2 || k == 5))) {
+                snprintf(lab, sizeof lab, "%g", v);
+                cairo_text_extents(cr, lab, &te);
+                cairo_set_source_rgb(cr, 0, 0, 0);
+                cairo_move_to(cr, px - te.width / 2, y0 + 18);
+                cairo_show_text(cr, lab);
+            }
+        }
+    for (double v = ceil(ylo / 20) * 20; v <= yhi + 1e-9; v += 20) {
+        double py = y0 + (v - ylo) / (yhi - ylo) * (y1 - y0);
+        cairo_set_source_rgb(cr, 0.85, 0.85, 0.85);
+        cairo_move_to(cr, x0, py);
+        cairo_line_to(cr, x1, py);
+        cairo_stroke(cr);
+        snprintf(lab, sizeof lab, "%g", v);
+        cairo_text_extents(cr, lab, &te);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_move_to(cr, x0 - 8 - te.width, py + te.height / 2);
+        cairo_show_text(cr, lab);
+    }
+    cairo_set_source_rgb(cr, 0, 0, 0);
+    cairo_rectangle(cr, x0, y1, x1 - x0, y0 - y1);
+    cairo_stroke(cr);
+    cairo_text_extents(cr, xl, &te);
+    cairo_move_to(cr, (x0 + x1) / 2 - te.width / 2, H - 18);
+    cairo_show_text(cr, xl);
+    cairo_text_extents(cr, yl, &te);
+    cairo_save(cr);
+    cairo_move_to(cr, 22, (y0 + y1) / 2 + te.width / 2);
+    cairo_rotate(cr, -3.14159265358979323846 / 2);
+    cairo_show_text(cr, yl);
+    cairo_restore(cr);
+    cairo_set_font_size(cr, 15);
+    cairo_text_extents(cr, title, &te);
+    cairo_move_to(cr, W / 2.0 - te.width / 2, 26);
+    cairo_show_text(cr, title);
+}
+
+static double ab_px(double v, double lo, double hi, double a, double b)
+{
+    return a + (log10(v) - log10(lo)) / (log10(hi) - log10(lo)) * (b - a);
+}
+
+static double ab_py(double v, double lo, double hi, double a, double b)
+{
+    return a + (v - lo) / (hi - lo) * (b - a);
+}
+
+static int ab_plots(const char *prefix, const ab_row *r, int nr, double amp_pareto, char *err)
+{
+    const int W = 900, H = 560;
+    const double x0 = 80, x1 = W - 190, y0 = H - 60, y1 = 45;
+    char path[1024];
+    for (int pl = 0; pl < 2; pl++) {
+        cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+        cairo_t *cr = cairo_create(sf);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
+                               CAIRO_FONT_WEIGHT_NORMAL);
+        double xlo = INFINITY, xhi = 0, ylo = INFINITY, yhi = -INFINITY;
+        for (int i = 0; i < nr; i++) {
+            if (pl == 0 && r[i].amp != amp_pareto) continue;
+            double x = pl == 0 ? r[i].ns : r[i].amp;
+            xlo = fmin(xlo, x), xhi = fmax(xhi, x);
+            ylo = fmin(ylo, r[i].err), yhi = fmax(yhi, r[i].err);
+            if (pl == 1) ylo = fmin(ylo, fmin(r[i].err1, r[i].err2));
+        }
+        if (!(xhi > 0)) {
+            cairo_destroy(cr);
+            cairo_surface_destroy(sf);
+            continue;
+        }
+        xlo = pow(10, floor(log10(xlo) * 2) / 2), xhi = pow(10, ceil(log10(xhi) * 2) / 2);
+        ylo = floor(ylo / 20) * 20, yhi = fmax(0, ceil(yhi / 20) * 20);
+        char title[160];
+        if (pl == 0)
+            snprintf(title, sizeof title,
+                     "error against cost, steel-e2, strike %g N (support.f1 + support.f2)",
+                     amp_pareto);
+        else
+            snprintf(title, sizeof title,
+                     "error per channel against strike amplitude (modes 8, oversample 3, fft, foh)");
+        ab_frame(cr, x0, x1, y0, y1, xlo, xhi, ylo, yhi,
+                 pl == 0 ? "ns per output sample (log)" : "strike amplitude [N] (log)",
+                 "error against the exact reference [dB]", title, W, H);
+        if (pl == 0) {
+            /* every configuration: colour = order, filled = 8 modes, open = 4 */
+            for (int i = 0; i < nr; i++) {
+                if (r[i].amp != amp_pareto) continue;
+                double px = ab_px(r[i].ns, xlo, xhi, x0, x1), py = ab_py(r[i].err, ylo, yhi, y0, y1);
+                const double *c = ab_col[r[i].order];
+                cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+                cairo_new_sub_path(cr);
+                cairo_arc(cr, px, py, 4.5, 0, 6.2832);
+                if (r[i].modes == 8) cairo_fill(cr);
+                else cairo_stroke(cr);
+            }
+            /* the Pareto front: the lowest error for at most the cost */
+            int idx[AB_MAXROWS], m = 0;
+            for (int i = 0; i < nr; i++)
+                if (r[i].amp == amp_pareto) idx[m++] = i;
+            for (int a = 1; a < m; a++)
+                for (int b = a; b > 0 && r[idx[b]].ns < r[idx[b - 1]].ns; b--) {
+                    int t = idx[b];
+                    idx[b] = idx[b - 1];
+                    idx[b - 1] = t;
+                }
+            double best = INFINITY;
+            int first = 1;
+            cairo_set_source_rgba(cr, 0, 0, 0, 0.6);
+            cairo_set_line_width(cr, 1.5);
+            for (int a = 0; a < m; a++) {
+                const ab_row *q = &r[idx[a]];
+                if (q->err >= best) continue;
+                double px = ab_px(q->ns, xlo, xhi, x0, x1);
+                if (!first) cairo_line_to(cr, px, ab_py(best, ylo, yhi, y0, y1));
+                best = q->err;
+                double py = ab_py(best, ylo, yhi, y0, y1);
+                if (first) cairo_move_to(cr, px, py);
+                else cairo_line_to(cr, px, py);
+                first = 0;
+            }
+            cairo_stroke(cr);
+        } else {
+            /* per channel: solid the transverse support.f2 (odd orders), dashed the axial
+             * support.f1 (even orders; order 1 has none: 0 dB, not drawn) */
+            for (int ch = 0; ch < 2; ch++)
+                for (int N = 1; N <= 3; N++) {
+                    if (ch == 1 && N == 1) continue;
+                    const double *c = ab_col[N];
+                    cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+                    cairo_set_line_width(cr, 2);
+                    double dash[2] = {7, 4};
+                    cairo_set_dash(cr, dash, ch ? 2 : 0, 0);
+                    int first = 1;
+                    cairo_new_path(cr);
+                    for (int i = 0; i < nr; i++) {
+                        const ab_row *q = &r[i];
+                        if (q->order != N || q->modes != 8 || q->M != 3 ||
+                            (N > 1 && (!q->fft || !q->foh)))
+                            continue;
+                        double e = ch ? q->err1 : q->err2;
+                        double px = ab_px(q->amp, xlo, xhi, x0, x1), py = ab_py(e, ylo, yhi, y0, y1);
+                        if (first) cairo_move_to(cr, px, py);
+                        else cairo_line_to(cr, px, py);
+                        first = 0;
+                    }
+                    cairo_stroke(cr);
+                    cairo_set_dash(cr, NULL, 0, 0);
+                    for (int i = 0; i < nr; i++) {
+                        const ab_row *q = &r[i];
+                        if (q->order != N || q->modes != 8 || q->M != 3 ||
+                            (N > 1 && (!q->fft || !q->foh)))
+                            continue;
+                        double e = ch ? q->err1 : q->err2;
+                        cairo_new_sub_path(cr);
+                        cairo_arc(cr, ab_px(q->amp, xlo, xhi, x0, x1), ab_py(e, ylo, yhi, y0, y1),
+                                  4, 0, 6.2832);
+                        cairo_fill(cr);
+                    }
+                }
+        }
+        /* legend */
+        cairo_new_path(cr);
+        cairo_set_font_size(cr, 13);
+        for (int N = 1; N <= 3; N++) {
+            const double *c = ab_col[N];
+            cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+            cairo_new_sub_path(cr);
+            cairo_arc(cr, x1 + 25, y1 + 20 + 22 * N, 5, 0, 6.2832);
+            cairo_fill(cr);
+            char lab[32];
+            snprintf(lab, sizeof lab, "order %d", N);
+            cairo_set_source_rgb(cr, 0, 0, 0);
+            cairo_move_to(cr, x1 + 38, y1 + 25 + 22 * N);
+            cairo_show_text(cr, lab);
+        }
+        if (pl == 0) {
+            cairo_move_to(cr, x1 + 18, y1 + 125);
+            cairo_show_text(cr, "filled: 8 modes");
+            cairo_move_to(cr, x1 + 18, y1 + 145);
+            cairo_show_text(cr, "open: 4 modes");
+            cairo_move_to(cr, x1 + 18, y1 + 165);
+            cairo_show_text(cr, "line: Pareto front");
+        } else {
+            cairo_move_to(cr, x1 + 18, y1 + 125);
+            cairo_show_text(cr, "solid: support.f2");
+            cairo_move_to(cr, x1 + 18, y1 + 145);
+            cairo_show_text(cr, "  (transverse)");
+            cairo_move_to(cr, x1 + 18, y1 + 165);
+            cairo_show_text(cr, "dashed: support.f1");
+            cairo_move_to(cr, x1 + 18, y1 + 185);
+            cairo_show_text(cr, "  (axial)");
+        }
+        snprintf(path, sizeof path, "%s-%s.png", prefix, pl == 0 ? "pareto" : "amplitude");
+        cairo_status_t cs = cairo_surface_write_to_png(sf, path);
+        cairo_destroy(cr);
+        cairo_surface_destroy(sf);
+        if (cs != CAIRO_STATUS_SUCCESS) {
+            snprintf(err, REISSNER_ERRLEN, "--plot '%.300s': %s", path, cairo_status_to_string(cs));
+            return -1;
+        }
+    }
+    return 0;
+}
+
+int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir)
+{
+    char err[REISSNER_ERRLEN];
+    static const double amps_full[] = {0.03, 0.1, 0.3, 1, 3}, amps_quick[] = {0.1, 0.3, 1};
+    const double *amps = quick ? amps_quick : amps_full;
+    const int namp = quick ? 3 : 5;
+    static const int Ms_full[] = {2, 3}, Ms_quick[] = {3};
+    const int *Ms = quick ? Ms_quick : Ms_full, nM = quick ? 1 : 2;
+    const double T = quick ? 0.01 : 0.02;
+    reissner_scene base;
+    reissner_scene_default(&base);
+    if (ab_set(&base, "synth.modes", "8", err) ||
+        ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
+        ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    const int ns = (int)(T * base.sample_rate);
+    static ab_row rows[AB_MAXROWS];
+    int nr = 0;
+    printf("Speed/accuracy of the Volterra knobs: steel-e2, its strike, support.f1 + support.f2, "
+           "first %.0f ms;\ntruth: the exact reference on K = 8 transverse modes at the same "
+           "internal rate and decimator (cached in %s)\n\n",
+           1e3 * T, cache_dir);
+    printf("%9s %5s %5s %4s %4s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
+           "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
+           "f2 [dB]", "KC", "rho31");
+    if (csv)
+        fprintf(csv, "scene,amplitude,order,modes,oversample,hold,strategy,ns_per_sample,"
+                     "rt_factor,error_db,error_f1_db,error_f2_db,kc_ratio,rho31\n");
+    static double r0[AB_MAXNS], r1[AB_MAXNS];
+    for (int ia = 0; ia < namp; ia++)
+        for (int im = 0; im < nM; im++) {
+            reissner_scene s = base;
+            if (ab_setd(&s, "excite.amplitude", amps[ia], err) ||
+                ab_setd(&s, "synth.oversample", Ms[im], err) || ab_set(&s, "synth.order", "3", err)) {
+                fprintf(stderr, "reissner-bench: %s\n", err);
+                return 1;
+            }
+            double secs;
+            if (ab_reference(&s, Ms[im], ns, cache_dir, r0, r1, &secs, err)) {
+                fprintf(stderr, "reissner-bench: reference: %s\n", err);
+                return 1;
+            }
+            if (secs > 0)
+                fprintf(stderr, "(reference at %g N, M = %d computed in %.1f s and cached)\n",
+                        amps[ia], Ms[im], secs);
+            for (int N = 1; N <= 3; N++)
+                for (int foh = 1; foh >= 0; foh--)
+                    for (int fft = 0; fft <= 1; fft++)
+                        for (int modes = 4; modes <= 8; modes += 4) {
+                            if (N == 1 && (!foh || fft)) continue; /* no internal sources */
+                            if (quick && (modes == 4 || (!foh && N > 1) || !fft) && N > 1) continue;
+                            if (nr >= AB_MAXROWS) break;
+                            reissner_scene v = s;
+                            char o[8];
+                            snprintf(o, sizeof o, "%d", N);
+                            if (ab_set(&v, "synth.order", o, err) ||
+                                ab_setd(&v, "synth.modes", modes, err) ||
+                                ab_set(&v, "synth.hold", foh ? "foh" : "zoh", err) ||
+                                ab_set(&v, "synth.strategy", fft ? "auto" : "quadrature", err)) {
+                                fprintf(stderr, "reissner-bench: %s\n", err);
+                                return 1;
+                            }
+                            ab_row *q = &rows[nr];
+                            memset(q, 0, sizeof *q);
+                            q->amp = amps[ia], q->order = N, q->modes = modes, q->M = Ms[im];
+                            q->foh = foh, q->fft = fft;
+                            if (ab_run(&v, ns, r0, r1, q, err)) {
+                                fprintf(stderr, "reissner-bench: %s\n", err);
+                                return 1;
+                            }
+                            const char *strat = N == 1 ? "-" : fft ? "fft" : "quadrature";
+                            printf("%9g %5d %5d %4d %4s %-10s %10.0f %9.3g %9.1f %9.1f %9.1f %8.3g "
+                                   "%8.3g\n",
+                                   q->amp, N, modes, q->M, N == 1 ? "-" : foh ? "foh" : "zoh",
+                                   strat, q->ns, q->rt, q->err, q->err1, q->err2, q->kc, q->rho);
+                            if (csv)
+                                fprintf(csv, "steel-e2,%g,%d,%d,%d,%s,%s,%.6g,%.6g,%.4f,%.4f,%.4f,"
+                                             "%.6g,%.6g\n",
+                                        q->amp, N, modes, q->M, N == 1 ? "none" : foh ? "foh" : "zoh",
+                                        N == 1 ? "none" : fft ? "fft" : "quadrature", q->ns, q->rt,
+                                        q->err, q->err1, q->err2, q->kc, q->rho);
+                            fflush(stdout);
+                            nr++;
+                        }
+        }
+    if (plot_prefix && ab_plots(plot_prefix, rows, nr, 0.3, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    return 0;
+}
