@@ -1108,6 +1108,45 @@ END_TEST
 START_TEST(retune_light_volterra) { retune_case(2); }
 END_TEST
 
+/* ------------------------------------------------------------------------------------------ */
+/* 12. Modal truncation (DESIGN §6, §8): the distance between renderings at K and at the full    */
+/*     cutoff set (64 modes) falls as K grows (4, 8, 16, 32), for a displacement (b2 at 0.3) and */
+/*     the support force (whose modal series converges slowest), on the default strike.         */
+
+START_TEST(modal_truncation_decreases)
+{
+    reissner_scene s = scene_base();
+    sset(&s, "excite.kind", "strike");
+    listen(&s, "0.3, 0", "b2, support.f2");
+    const size_t n = 2400;
+    double *in = calloc(n, sizeof *in);
+    reissner_scene_excitation(&s, 48000, 0, n, in);
+    double **ref = render(&s, in, n);
+    static const int Ks[] = {4, 8, 16, 32};
+    double prev[2] = {INFINITY, INFINITY};
+    for (size_t a = 0; a < 4; a++) {
+        reissner_scene t = s;
+        sset_d(&t, "synth.modes", Ks[a]);
+        double **y = render(&t, in, n);
+        for (int c = 0; c < 2; c++) {
+            double e = 0, r = 0;
+            for (size_t i = 0; i < n; i++) {
+                e += (y[c][i] - ref[c][i]) * (y[c][i] - ref[c][i]);
+                r += ref[c][i] * ref[c][i];
+            }
+            double db = 10 * log10(e / r);
+            REPORT("modal truncation K = %d, output %d: %.1f dB\n", Ks[a], c, db);
+            ck_assert_msg(db < prev[c] - 1.0, "K = %d output %d: %.2f dB, not below %.2f", Ks[a],
+                          c, db, prev[c]);
+            prev[c] = db;
+        }
+        outs_free(y, 2);
+    }
+    outs_free(ref, 2);
+    free(in);
+}
+END_TEST
+
 Suite *synth_suite(void)
 {
     Suite *s = suite_create("synth");
@@ -1129,6 +1168,7 @@ Suite *synth_suite(void)
     tcase_add_test(tc, state_transfer_oversampled);
     tcase_add_test(tc, retune_light);
     tcase_add_test(tc, retune_light_volterra);
+    tcase_add_test(tc, modal_truncation_decreases);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -147,10 +147,22 @@ START_TEST(volterra_against_reference)
     if (verbose())
         printf("vs reference at 1 N: order 1 %.1f dB, order 3 %.1f dB (transverse); order 2 axial "
                "%.1f dB; order-3 slope %.1f\n", big[0][0], big[2][0], big[1][1], s3);
-    double s2a = (hi[1][1] - lo[1][1]) / log10(3.0);
-    ck_assert_msg(fabs(sl - 40) < 10, "order 1 transverse slope %.1f (40 expected)", sl);
-    ck_assert_msg(fabs(s2a - 40) < 10, "order 2 axial slope %.1f (40 expected)", s2a);
-    ck_assert_msg(s3 > 60, "order 3 transverse slope %.1f (80 expected)", s3);
+    /* DESIGN §5: the error falls as F^(2⌈N/2⌉) on the transverse output and F^(2⌊N/2⌋) on the
+     * axial one; fitted exponents (slope in dB/decade over 20) within ±0.1 (measured 2.00, 2.00,
+     * 1.99, 1.99 and 3.99) */
+    const double dec = log10(3.0);
+    const double ex[5] = {sl / 20, (hi[1][0] - lo[1][0]) / dec / 20, (hi[1][1] - lo[1][1]) / dec / 20,
+                          (hi[2][1] - lo[2][1]) / dec / 20, s3 / 20};
+    const double want[5] = {2, 2, 2, 2, 4};
+    const char *what[5] = {"order 1 transverse", "order 2 transverse", "order 2 axial",
+                           "order 3 axial", "order 3 transverse (0.3 -> 1 N)"};
+    for (int i = 0; i < 5; i++)
+        ck_assert_msg(fabs(ex[i] - want[i]) <= 0.1, "%s: exponent %.3f (%g expected)", what[i],
+                      ex[i], want[i]);
+    /* order 3 beats order 1 on the transverse force at every amplitude of the weakly nonlinear
+     * range (the Kirchhoff–Carrier ratio is below 1 up to ~0.45 N here, and order 3 still wins
+     * at 1 N) */
+    ck_assert_msg(lo[2][0] < lo[0][0] - 40, "order 3 must beat order 1 at 0.1 N");
     ck_assert_msg(hi[2][0] < hi[0][0] - 40, "order 3 must beat order 1 on the transverse force");
     ck_assert_msg(big[2][0] < big[0][0], "order 3 must beat order 1 at 1 N too");
     ck_assert_msg(hi[1][1] < -50, "order 2 axial force vs reference %.1f dB", hi[1][1]);
