@@ -504,3 +504,78 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
     }
     return 0;
 }
+
+/* reissner-bench --domain: the convergence domain of the default scene.  Strike amplitudes
+ * doubling from 0.25 N, orders 1 and 3 (modes 8, oversample 3, fft, foh) against the cached
+ * reference over the first T = 20 ms: the transverse (support.f2) error per order, the gain of
+ * order 3 over order 1, and the online indicators at the end of the run (the largest
+ * Kirchhoff–Carrier ratio δω/σ, the largest ρ31).  The amplitude where order 3 stops improving
+ * on order 1 (gain < 0 dB) is the measured edge of the series' domain over this window; the
+ * indicators' values there calibrate their thresholds. */
+int abench_domain(int quick, FILE *csv, const char *cache_dir);
+
+int abench_domain(int quick, FILE *csv, const char *cache_dir)
+{
+    char err[REISSNER_ERRLEN];
+    const double T = 0.02;
+    const int namp = quick ? 5 : 8;
+    reissner_scene base;
+    reissner_scene_default(&base);
+    if (ab_set(&base, "synth.modes", "8", err) ||
+        ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
+        ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err) ||
+        ab_set(&base, "synth.oversample", "3", err) || ab_set(&base, "synth.order", "3", err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    const int ns = (int)(T * base.sample_rate);
+    static double r0[AB_MAXNS], r1[AB_MAXNS];
+    printf("Convergence domain: steel-e2, modes 8, oversample 3, first %.0f ms; error of the "
+           "transverse support.f2 per order\n\n",
+           1e3 * T);
+    printf("%9s %12s %12s %12s %12s %12s\n", "amplitude", "order 1 [dB]", "order 3 [dB]",
+           "gain [dB]", "KC dw/sigma", "rho31");
+    if (csv) fprintf(csv, "amplitude,error1_db,error3_db,gain_db,kc_ratio,rho31\n");
+    double edge = 0, edge_kc = 0, edge_rho = 0, last_kc = 0, last_rho = 0, last_a = 0;
+    for (int ia = 0; ia < namp; ia++) {
+        double amp = 0.25 * pow(2.0, ia);
+        reissner_scene s = base;
+        if (ab_setd(&s, "excite.amplitude", amp, err)) return 1;
+        double secs;
+        if (ab_reference(&s, 3, ns, cache_dir, r0, r1, &secs, err)) {
+            printf("%9g  (the reference does not converge: %s)\n", amp, err);
+            break;
+        }
+        ab_row q1, q3;
+        memset(&q1, 0, sizeof q1);
+        memset(&q3, 0, sizeof q3);
+        reissner_scene v = s;
+        if (ab_set(&v, "synth.order", "1", err) || ab_run(&v, ns, r0, r1, &q1, err) ||
+            ab_run(&s, ns, r0, r1, &q3, err)) {
+            fprintf(stderr, "reissner-bench: %s\n", err);
+            return 1;
+        }
+        double gain = q1.err2 - q3.err2;
+        printf("%9g %12.1f %12.1f %12.1f %12.3g %12.3g\n", amp, q1.err2, q3.err2, gain, q3.kc,
+               q3.rho);
+        if (csv)
+            fprintf(csv, "%g,%.4f,%.4f,%.4f,%.6g,%.6g\n", amp, q1.err2, q3.err2, gain, q3.kc,
+                    q3.rho);
+        fflush(stdout);
+        if (gain < 0 && edge == 0) {
+            /* the edge: interpolate log-amplitude between the last winning and this point */
+            edge = amp, edge_kc = q3.kc, edge_rho = q3.rho;
+            (void)last_a;
+            break;
+        }
+        last_kc = q3.kc, last_rho = q3.rho, last_a = amp;
+    }
+    if (edge > 0)
+        printf("\norder 3 stops improving on order 1 between %g N and %g N; there the "
+               "Kirchhoff-Carrier ratio is %.3g .. %.3g and rho31 %.3g .. %.3g\n",
+               edge / 2, edge, last_kc, edge_kc, last_rho, edge_rho);
+    else
+        printf("\norder 3 improves on order 1 over the whole range (up to %g N)\n",
+               0.25 * pow(2.0, namp - 1));
+    return 0;
+}

@@ -512,6 +512,7 @@ static void usage(FILE *f)
             "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]\n"
             "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
             "       reissner-bench --accuracy [--quick] [--csv FILE] [--plot PREFIX] [--cache DIR]\n"
+            "       reissner-bench --domain [--quick] [--csv FILE] [--cache DIR]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
@@ -525,16 +526,19 @@ static void usage(FILE *f)
             "                modes, oversample, hold, strategy) over strike amplitudes; --plot\n"
             "                PREFIX draws PREFIX-pareto.png and PREFIX-amplitude.png; references\n"
             "                are cached in --cache DIR (default ./reissner-ref-cache)\n"
+            "  --domain      the amplitude where order 3 stops improving on order 1, with the\n"
+            "                convergence indicators there (their thresholds' calibration)\n"
             "  --help        this text\n");
 }
 
 int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c */
 int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
+int abench_domain(int quick, FILE *csv, const char *cache_dir);
 
 int main(int argc, char **argv)
 {
     const char *csv = NULL, *plot = NULL, *preset = "steel-e2", *cache = "reissner-ref-cache";
-    int quick = 0, orders = 0, accuracy = 0;
+    int quick = 0, orders = 0, accuracy = 0, domain = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -547,6 +551,8 @@ int main(int argc, char **argv)
             orders = 1;
         } else if (!strcmp(a, "--accuracy")) {
             accuracy = 1;
+        } else if (!strcmp(a, "--domain")) {
+            domain = 1;
         } else if (!strcmp(a, "--cache")) {
             if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --cache needs a directory");
             cache = argv[++i];
@@ -566,13 +572,13 @@ int main(int argc, char **argv)
             return fail(msg);
         }
     }
-    if (accuracy) {
+    if (accuracy || domain) {
         FILE *cf = NULL;
         if (csv && !(cf = fopen(csv, "w"))) {
             snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
             return fail(msg);
         }
-        int rc = abench_accuracy(quick, cf, plot, cache);
+        int rc = accuracy ? abench_accuracy(quick, cf, plot, cache) : abench_domain(quick, cf, cache);
         if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
         return rc;
     }

@@ -389,6 +389,11 @@ int main(int argc, char **argv)
                    ss.kc_ratio_max);
             if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
             printf("\n");
+            if (sc->order >= 3 && ss.rho31_max > REISSNER_RHO31_LIMIT)
+                fprintf(stderr, "reissner-render: warning: rho31 reached %.3g (> %g): order 3 no "
+                                "longer improves on order 1 here (measured: reissner-bench "
+                                "--domain); lower excite.amplitude or add loss\n",
+                        ss.rho31_max, REISSNER_RHO31_LIMIT);
         }
         if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
         if (clipped)

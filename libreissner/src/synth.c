@@ -668,6 +668,7 @@ static void update_kc(reissner_synth *s)
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
+    if (s->status.rho31 > REISSNER_RHO31_LIMIT) s->status.rho31_warnings++;
 }
 
 int reissner_synth_latency(const reissner_synth *s)

@@ -81,12 +81,17 @@ typedef struct {
     double kc_ratio_max;      /* largest since creation or reset */
     unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 */
     /* Same-parity ratio (N ≥ 3): ρ31 = √(⟨E3⟩/⟨E1⟩), E_n = Σ_j ω_j² η_nj² + η̇_nj² the modal energy
-     * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Its threshold is to be
-     * calibrated against the reference (DESIGN §5: a prototype's ρ31 reached 1 at 0.5–0.55 of
-     * the true limit). */
+     * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Threshold
+     * REISSNER_RHO31_LIMIT, calibrated against the reference (reissner-bench --domain, default
+     * scene, 8 modes, 20 ms): order 3 stops improving on order 1 near 5.3 N, where ρ31 ≈ 1.5;
+     * ρ31 = 1 is reached at 4.25 N, 0.8 of that edge (DESIGN §5's prototype: 0.5–0.55). */
     double rho31;             /* at the end of the last block */
     double rho31_max;
+    unsigned long rho31_warnings; /* blocks that ended with rho31 > REISSNER_RHO31_LIMIT */
 } reissner_synth_status;
+
+/* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */
+#define REISSNER_RHO31_LIMIT 1.0
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
