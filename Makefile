@@ -133,6 +133,10 @@ demo: deps
 
 bench: all
 	$(BUILD)/bin/reissner-bench --csv $(BUILD)/bench.csv --plot $(BUILD)/bench.png
+	$(BUILD)/bin/reissner-bench --orders --csv $(BUILD)/bench-orders.csv
+	$(BUILD)/bin/reissner-bench --accuracy --cache $(BUILD)/ref-cache --csv $(BUILD)/bench-accuracy.csv \
+	  --plot $(BUILD)/bench-accuracy
+	$(BUILD)/bin/reissner-bench --domain --cache $(BUILD)/ref-cache --csv $(BUILD)/bench-domain.csv
 
 install: all
 	install -d $(DESTDIR)$(PREFIX)/include/reissner $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
