@@ -376,6 +376,91 @@ START_TEST(volterra_strategies_agree)
 }
 END_TEST
 
+/* Rates at orders ≥ 2 against the reference's exact rates (0.1 N, 10 ms, 8 modes, 3×): the
+ * axial velocity b1.vel and world velocity x1.vel at order 2, the transverse world velocity and
+ * acceleration x2.vel, x2.acc at order 3 (tangent propagation through V(a) b).  At 48 kHz every
+ * axial mode is a resonator; at 16 kHz (internal 48 kHz) those above 21.6 kHz are quasi-static
+ * and their rates come from the held source's slope, η̇ = ġ/ω² (left at 0 they cost b1.vel
+ * −14.6 dB against −42.3 dB with them).  Asserted below −40 dB (48 kHz) and −30 dB (16 kHz). */
+static void rates_case(double fs, double limit, int qs_rates_expected, double out_db[4])
+{
+    reissner_scene s = base("0.1", 3);
+    char fsb[32];
+    snprintf(fsb, sizeof fsb, "%g", fs);
+    set(&s, "synth.sample_rate", fsb);
+    set(&s, "listen.quantity", "b1.vel,x1.vel,x2.vel,x2.acc");
+    set(&s, "listen.position", "0.37,0.37,0.37,0.37");
+    const int nq = 4, ord[4] = {2, 2, 3, 3}, ns = (int)(NS * fs / 48000);
+    static double y[3][4][3][NS];
+    double cut = 0;
+    for (int N = 2; N <= 3; N++) {
+        reissner_scene sn = s;
+        char o[8];
+        snprintf(o, sizeof o, "%d", N);
+        set(&sn, "synth.order", o);
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        reissner_synth *sy;
+        ck_assert_msg(reissner_model_create(&sn, &m, err) == 0, "%s", err);
+        ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+        cut = reissner_model_cutoff(m);
+        int nqs = 0;
+        for (int j = 0; j < reissner_model_modal(m)->n; j++)
+            nqs += reissner_model_modal(m)->modes[j].family == REISSNER_FAM_AXIAL &&
+                   !reissner_model_modal(m)->modes[j].dynamic;
+        ck_assert_int_eq(nqs > 0, qs_rates_expected);
+        double *outs[12];
+        for (int q = 0; q < nq; q++)
+            for (int k = 0; k < N; k++) outs[q * N + k] = y[N - 1][q][k];
+        static double in[NS];
+        reissner_scene_excitation(&sn, fs, 0, (size_t)ns, in);
+        ck_assert_int_eq(reissner_synth_process_orders(sy, in, outs, (size_t)ns), REISSNER_OK);
+        reissner_synth_free(sy);
+        reissner_model_free(m);
+    }
+    char errs[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, errs) == 0, "%s", errs);
+    reissner_decimator *d;
+    ck_assert_int_eq(reissner_decimator_create(3, nq, fs, cut, 120, &d, NULL), 0);
+    static double in[NS], zin[3 * NS], z[4][3 * NS], ref[4][NS];
+    reissner_scene_excitation(&s, fs, 0, (size_t)ns, in);
+    for (int t = 0; t < 3 * ns; t++) zin[t] = in[t / 3];
+    double *zo[4] = {z[0], z[1], z[2], z[3]};
+    reissner_reference_process(r, zin, zo, (size_t)(3 * ns));
+    for (int t = 0, k = 0; t < 3 * ns; t++) {
+        double xy[4] = {z[0][t], z[1][t], z[2][t], z[3][t]}, yy[4];
+        if (reissner_decimator_push(d, xy, yy))
+            for (int q = 0; q < nq; q++) ref[q][k] = yy[q];
+        if (t % 3 == 2) k++;
+    }
+    reissner_decimator_free(d);
+    reissner_reference_free(r);
+    const char *nm[4] = {"b1.vel", "x1.vel", "x2.vel", "x2.acc"};
+    for (int q = 0; q < nq; q++) {
+        int N = ord[q];
+        double e = 0, sr = 0;
+        for (int t = 0; t < ns; t++) {
+            double sum = 0;
+            for (int k = 0; k < N; k++) sum += y[N - 1][q][k][t];
+            e += (sum - ref[q][t]) * (sum - ref[q][t]);
+            sr += ref[q][t] * ref[q][t];
+        }
+        double db = 10 * log10(e / sr);
+        out_db[q] = db;
+        if (verbose()) printf("rates vs reference at %g Hz: %s at order %d: %.1f dB\n", fs, nm[q], N, db);
+        ck_assert_msg(db < limit, "%g Hz: %s at order %d: %.1f dB", fs, nm[q], N, db);
+    }
+}
+
+START_TEST(volterra_rates_against_reference)
+{
+    double db[4];
+    rates_case(48000, -40, 0, db);
+    rates_case(16000, -30, 1, db);
+}
+END_TEST
+
 Suite *volterra_suite(void)
 {
     Suite *s = suite_create("volterra");
@@ -388,6 +473,7 @@ Suite *volterra_suite(void)
     if (!tu_quick()) {
         tcase_add_test(tc, volterra_against_reference);
         tcase_add_test(tc, volterra_quasistatic_modes_matter);
+        tcase_add_test(tc, volterra_rates_against_reference);
     }
     suite_add_tcase(s, tc);
     return s;

@@ -132,15 +132,6 @@ reissner_status rs_volterra_check(const reissner_scene *s, char *err)
         return rs_error(err, REISSNER_EUNSUP,
                         "synth.strategy = tensor is not available (accepted: auto, quadrature, "
                         "fft)");
-    for (int o = 0; o < s->n_outputs; o++)
-        if (s->order > 1 && s->outputs[o].kind == REISSNER_OUT_X && s->outputs[o].deriv > 0) {
-            char name[32];
-            reissner_output_name(&s->outputs[o], name, sizeof name);
-            return rs_error(err, REISSNER_EUNSUP,
-                            "listen.quantity = %s is not available at synth.order >= 2 yet "
-                            "(accepted: x1..x3, u components with rates, support.*)",
-                            name);
-        }
     return REISSNER_OK;
 }
 
@@ -332,8 +323,14 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         }
         v->lrows = RS_ROWS_FIELD(0);
         for (int o = 0; o < v->n_out; o++)
-            if (s->outputs[o].kind != REISSNER_OUT_U)
-                v->orows = RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1);
+            if (s->outputs[o].kind != REISSNER_OUT_U) {
+                v->orows |= RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1);
+                /* the rates of the world displacement: u̇ (and ü) at the point */
+                if (s->outputs[o].kind == REISSNER_OUT_X && s->outputs[o].deriv >= 1)
+                    v->orows |= RS_ROWS_FIELD(3);
+                if (s->outputs[o].kind == REISSNER_OUT_X && s->outputs[o].deriv >= 2)
+                    v->orows |= RS_ROWS_FIELD(4);
+            }
     }
     double cut = reissner_model_cutoff(m), pass = fmin(cut, 0.45 * s->sample_rate);
     if ((st = reissner_decimator_create(v->M, (v->n_out > 0 ? v->n_out : 1) * N, s->sample_rate,
@@ -483,9 +480,21 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
         if (md->dynamic) {
             reissner_resonator_step(&res[j], &x[j], &xd[j], g0[j], g1[j]);
             xa[j] = g1[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
-        } else { /* quasi-static: η = g/ω² (or dropped, synth.quasistatic = off) */
-            x[j] = md->omega > 0 && !v->sc->no_quasistatic ? g1[j] / (md->omega * md->omega) : 0.0;
-            xd[j] = xa[j] = 0.0;
+        } else if (md->omega > 0 && !v->sc->no_quasistatic) {
+            /* quasi-static: η = g/ω², and at orders ≥ 2 (whose axial modes carry most of the
+             * stretching) its rates from the held source: η̇ = ġ/ω² with ġ the FOH slope
+             * (g1 − g0)/h, η̈ the change of that slope over the step (a backward difference).
+             * At order 1 (p Ḟ/ω² of the MHz shear branch) the rates are left out. */
+            x[j] = g1[j] / (md->omega * md->omega);
+            if (k >= 2) {
+                double rate = (g1[j] - g0[j]) * v->fsi / (md->omega * md->omega);
+                xa[j] = (rate - xd[j]) * v->fsi;
+                xd[j] = rate;
+            } else {
+                xd[j] = xa[j] = 0.0;
+            }
+        } else { /* dropped (synth.quasistatic = off) */
+            x[j] = xd[j] = xa[j] = 0.0;
         }
     }
 }
@@ -518,17 +527,54 @@ static void outputs(rs_volterra *v, double *y)
         for (int k = 1; k <= N; k++)
             for (int c = 0; c < 3; c++) A.c[k][c] = jp.u.c[k][c]; /* (a, 0) */
         if (ou->kind == REISSNER_OUT_X) {
-            /* V(a) b = Σ_k â^k b/(k+1)!: t_0 = (0, b), t_k = [A, t_{k−1}]/(k+1) */
+            /* V(a) b = Σ_q â^q b/(q+1)!: t_0 = (0, b), t_q = [A, t_{q−1}]/(q+1) (D3), with its
+             * time derivatives by tangent propagation (A, t carried with their rates):
+             *   ṫ_q = ([Ȧ, t_{q−1}] + [A, ṫ_{q−1}])/(q+1),
+             *   ẗ_q = ([Ä, t_{q−1}] + 2[Ȧ, ṫ_{q−1}] + [A, ẗ_{q−1}])/(q+1) */
+            reissner_jet6 Ad, Add, td, tdd, sd, sdd, tmp2;
             memset(&t, 0, sizeof t);
-            for (int k = 1; k <= N; k++)
-                for (int c = 3; c < 6; c++) t.c[k][c] = jp.u.c[k][c];
-            sum = t;
-            for (int q = 1; q < N; q++) {
-                reissner_jet6_bracket(N, &A, &t, &tmp);
-                reissner_jet6_scale(N, 1.0 / (q + 1), &tmp, &t);
-                reissner_jet6_add(N, &sum, &t, &sum);
+            memset(&Ad, 0, sizeof Ad);
+            memset(&Add, 0, sizeof Add);
+            memset(&td, 0, sizeof td);
+            memset(&tdd, 0, sizeof tdd);
+            for (int k = 1; k <= N; k++) {
+                for (int c = 3; c < 6; c++) {
+                    t.c[k][c] = jp.u.c[k][c];
+                    td.c[k][c] = jp.ut.c[k][c];
+                    tdd.c[k][c] = jp.utt.c[k][c];
+                }
+                for (int c = 0; c < 3; c++) Ad.c[k][c] = jp.ut.c[k][c], Add.c[k][c] = jp.utt.c[k][c];
             }
-            for (int k = 1; k <= N; k++) yo[k - 1] = sum.c[k][3 + ou->index];
+            sum = t, sd = td, sdd = tdd;
+            for (int q = 1; q < N; q++) {
+                reissner_jet6 nt, ntd, ntdd;
+                const double w = 1.0 / (q + 1);
+                reissner_jet6_bracket(N, &A, &t, &nt);
+                if (ou->deriv >= 1) {
+                    reissner_jet6_bracket(N, &Ad, &t, &ntd);
+                    reissner_jet6_bracket(N, &A, &td, &tmp);
+                    reissner_jet6_add(N, &ntd, &tmp, &ntd);
+                }
+                if (ou->deriv >= 2) {
+                    reissner_jet6_bracket(N, &Add, &t, &ntdd);
+                    reissner_jet6_bracket(N, &Ad, &td, &tmp);
+                    reissner_jet6_axpy(N, 2.0, &tmp, &ntdd);
+                    reissner_jet6_bracket(N, &A, &tdd, &tmp2);
+                    reissner_jet6_add(N, &ntdd, &tmp2, &ntdd);
+                }
+                reissner_jet6_scale(N, w, &nt, &t);
+                reissner_jet6_add(N, &sum, &t, &sum);
+                if (ou->deriv >= 1) {
+                    reissner_jet6_scale(N, w, &ntd, &td);
+                    reissner_jet6_add(N, &sd, &td, &sd);
+                }
+                if (ou->deriv >= 2) {
+                    reissner_jet6_scale(N, w, &ntdd, &tdd);
+                    reissner_jet6_add(N, &sdd, &tdd, &sdd);
+                }
+            }
+            const reissner_jet6 *res = ou->deriv == 0 ? &sum : ou->deriv == 1 ? &sd : &sdd;
+            for (int k = 1; k <= N; k++) yo[k - 1] = res->c[k][3 + ou->index];
             continue;
         }
         /* support: R(0) Λ(0) − Λ0, Λ = Λ0 + Σ dexp_{-u} ε1, ε1 = u′ + [ξ0, u] (D3) */
