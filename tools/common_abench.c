@@ -26,7 +26,7 @@
 
 int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
 
-enum { AB_MAXNS = 960, AB_MAXROWS = 512 };
+enum { AB_MAXNS = 4800, AB_MAXROWS = 512 };
 
 typedef struct {
     double amp;
@@ -411,6 +411,104 @@ static int ab_plots(const char *prefix, const ab_row *r, int nr, double amp_pare
     return 0;
 }
 
+
+/* Partials of the transverse support force, rendering against reference: the 8 strongest
+ * partials of r (reissner_partials, window 2048 from t = 0), each matched to the nearest partial
+ * of y; the largest |frequency error| [cents] and |amplitude error| [dB] over them. */
+static int ab_partial_errors(const double *y, const double *r, int ns, double fs, double *cents,
+                             double *db, char *err)
+{
+    reissner_partials_config c;
+    reissner_partials_config_default(&c, fs);
+    c.window = 2048;
+    c.max_partials = 8;
+    c.threshold_db = 60;
+    c.fmin = 40;
+    c.fmax = 2000;
+    reissner_analyzer *a;
+    if (reissner_analyzer_create(&c, &a, err)) return -1;
+    reissner_partial pr[8], py[8];
+    int nr = 0, ny = 0;
+    if (reissner_partials_estimate(a, r, (size_t)ns, 0, pr, 8, &nr, err) ||
+        reissner_partials_estimate(a, y, (size_t)ns, 0, py, 8, &ny, err)) {
+        reissner_analyzer_free(a);
+        return -1;
+    }
+    reissner_analyzer_free(a);
+    *cents = 0, *db = 0;
+    for (int i = 0; i < nr; i++) {
+        int best = -1;
+        double bd = INFINITY;
+        for (int j = 0; j < ny; j++) {
+            double d = fabs(1200 * log2(py[j].freq / pr[i].freq));
+            if (d < bd) bd = d, best = j;
+        }
+        if (best < 0 || bd > 50) { /* a partial of the truth not found */
+            *cents = INFINITY;
+            continue;
+        }
+        *cents = fmax(*cents, bd);
+        *db = fmax(*db, fabs(20 * log10(py[best].amp / pr[i].amp)));
+    }
+    return 0;
+}
+
+/* The partial table: 0.3 N and 1 N, orders 1-3, 8 modes, M = 3, foh, fft, the first 100 ms. */
+static int ab_partials(const reissner_scene *base, const char *cache_dir)
+{
+    char err[REISSNER_ERRLEN];
+    const double T = 0.1;
+    const int ns = (int)(T * base->sample_rate);
+    static double r0[AB_MAXNS], r1[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
+    static const double amps[2] = {0.3, 1.0};
+    printf("\nPartials of support.f2 over the first 100 ms (8 strongest of the reference, window "
+           "2048, least-squares refined): largest errors\n");
+    printf("%9s %5s %14s %14s\n", "amplitude", "order", "freq [cents]", "amp [dB]");
+    for (int ia = 0; ia < 2; ia++) {
+        reissner_scene s = *base;
+        if (ab_setd(&s, "excite.amplitude", amps[ia], err) || ab_setd(&s, "synth.duration", T, err) ||
+            ab_set(&s, "synth.oversample", "3", err) || ab_set(&s, "synth.order", "3", err))
+            return -1;
+        double secs;
+        if (ab_reference(&s, 3, ns, cache_dir, r0, r1, &secs, err)) {
+            fprintf(stderr, "reissner-bench: reference: %s\n", err);
+            return -1;
+        }
+        if (secs > 0)
+            fprintf(stderr, "(100 ms reference at %g N computed in %.1f s and cached)\n", amps[ia],
+                    secs);
+        for (int N = 1; N <= 3; N++) {
+            reissner_scene v = s;
+            char o[8];
+            snprintf(o, sizeof o, "%d", N);
+            if (ab_set(&v, "synth.order", o, err)) return -1;
+            reissner_model *m;
+            reissner_synth *sy;
+            if (reissner_model_create(&v, &m, err) || reissner_synth_create(m, &sy, err)) {
+                fprintf(stderr, "reissner-bench: %s\n", err);
+                return -1;
+            }
+            static double in[AB_MAXNS];
+            reissner_scene_excitation(&v, v.sample_rate, 0, (size_t)ns, in);
+            double *out[2] = {y0, y1};
+            reissner_synth_process(sy, in, out, (size_t)ns);
+            reissner_synth_free(sy);
+            reissner_model_free(m);
+            double cents, db;
+            if (ab_partial_errors(y1, r1, ns, v.sample_rate, &cents, &db, err)) {
+                fprintf(stderr, "reissner-bench: partials: %s\n", err);
+                return -1;
+            }
+            if (isinf(cents))
+                printf("%9g %5d %14s %14.3g   (a partial of the reference has no match within "
+                       "50 cents)\n", amps[ia], N, "missing", db);
+            else
+                printf("%9g %5d %14.3g %14.3g\n", amps[ia], N, cents, db);
+        }
+    }
+    return 0;
+}
+
 int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir)
 {
     char err[REISSNER_ERRLEN];
@@ -502,6 +600,7 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;
     }
+    if (!quick && ab_partials(&base, cache_dir)) return 1;
     return 0;
 }
 
