@@ -323,10 +323,13 @@ static void strategy_case(const char *const (*kv)[2], int nkv, const char *quant
         ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
         int npts;
         ck_assert_int_eq(rs_volterra_strategy(m, &npts),
-                         strat ? REISSNER_STRATEGY_FFT : REISSNER_STRATEGY_QUADRATURE);
+                         !strat                      ? REISSNER_STRATEGY_QUADRATURE
+                         : !strcmp(second, "tensor") ? REISSNER_STRATEGY_TENSOR
+                                                     : REISSNER_STRATEGY_FFT);
         N = s.order;
         nout = reissner_model_n_outputs(m);
         ck_assert(nout * N <= 24);
+        if (strat && !strcmp(second, "tensor") && verbose()) reissner_model_print_summary(m, stdout);
         double *o[24];
         for (int i = 0; i < nout * N; i++) o[i] = y[strat][i];
         static double in[NT];
@@ -369,6 +372,13 @@ START_TEST(volterra_strategies_agree)
                                              {"synth.modes", "5"}};
     strategy_case(oblique, 3, "support.f1,support.f2,support.f3,b1,b3,support.m2",
                   "0,0,0,0.3,0.3,0", "fft");
+    /* strategy tensor (order 2): planar and oblique, twist free */
+    static const char *const tens_planar[][2] = {{"string.twist", "free"}, {"synth.order", "2"}};
+    strategy_case(tens_planar, 2, "support.f1,support.f2,b1,x1", "0,0,0.3,0.41", "tensor");
+    static const char *const tens_obl[][2] = {{"string.twist", "free"},
+                                              {"excite.direction", "0, 1, 0.6"},
+                                              {"synth.order", "2"}, {"synth.modes", "5"}};
+    strategy_case(tens_obl, 4, "support.f1,support.f2,support.f3,b1", "0,0,0,0.3", "tensor");
     static const char *const torque[][2] = {{"string.twist", "free"},  {"excite.type", "torque"},
                                             {"excite.direction", "1, 0.5, 0"},
                                             {"excite.amplitude", "0.01"}, {"synth.modes", "5"}};

@@ -229,8 +229,14 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
     if (m->scene.order > 1) {
         int np;
         reissner_strategy st = rs_volterra_strategy(m, &np);
-        fprintf(f, "strategy: %s (%d points%s)\n", st == REISSNER_STRATEGY_FFT ? "fft" : "quadrature",
-                np, st == REISSNER_STRATEGY_FFT ? ", uniform grid, DCT-I/DST-I" : ", Gauss-Legendre");
+        fprintf(f, "strategy: %s (%d points%s)\n",
+                st == REISSNER_STRATEGY_FFT      ? "fft"
+                : st == REISSNER_STRATEGY_TENSOR ? "tensor"
+                                                 : "quadrature",
+                np,
+                st == REISSNER_STRATEGY_FFT      ? ", uniform grid, DCT-I/DST-I"
+                : st == REISSNER_STRATEGY_TENSOR ? ": order-2 tensors integrated on a uniform grid"
+                                                 : ", Gauss-Legendre");
     }
 }
 

@@ -48,6 +48,10 @@ struct rs_volterra {
     reissner_jetload unit;
     double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
     rs_wpoly wp[4];         /* compiled order-n weak vectors (n = 2, 3) */
+    /* strategy tensor (order 2): g_2,j = −Σ_e T_e ξ_a[i_e] ξ_b[k_e], ξ = η, η̇ or η̈ of order 1 */
+    int ntens, *tj, *ti, *tk;
+    unsigned char *tka, *tkb;
+    double *tval;
     unsigned long rows[4];  /* per order: the field rows the quadrature grid needs */
     unsigned long orows;    /* the rows the output points need (u, u′ for x and support) */
     unsigned long lrows;    /* the rows the load nodes need (u) */
@@ -128,10 +132,11 @@ reissner_status rs_volterra_check(const reissner_scene *s, char *err)
     if (s->order > 3)
         return rs_error(err, REISSNER_EUNSUP, "synth.order = %d is out of range (accepted: 1 to 3)",
                         s->order);
-    if (s->strategy == REISSNER_STRATEGY_TENSOR)
+    if (s->strategy == REISSNER_STRATEGY_TENSOR && s->order != 2)
         return rs_error(err, REISSNER_EUNSUP,
-                        "synth.strategy = tensor is not available (accepted: auto, quadrature, "
-                        "fft)");
+                        "synth.strategy = tensor needs synth.order = 2 (the sparse tensors are the "
+                        "order-2 couplings; accepted at order %d: auto, quadrature, fft)",
+                        s->order);
     return REISSNER_OK;
 }
 
@@ -143,6 +148,12 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++) rs_wpoly_free(&v->wp[k]);
+    free(v->tj);
+    free(v->ti);
+    free(v->tk);
+    free(v->tka);
+    free(v->tkb);
+    free(v->tval);
     void *p[] = {v->res1, v->resn, v->proj, v->sig, v->x,  v->v,  v->acc,  v->gs,   v->amp, v->fld,
                  v->lfld, v->ofld, v->PQ,   v->Rk, v->r,  v->ybuf, v->ydec, v->outc};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
@@ -191,6 +202,136 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
     }
 }
 
+/* The order-2 coupling tensors (strategy tensor, D11 with the compiled polynomial of wpoly.h):
+ *   r_j = Σ_t c_t Σ_{i,k} ξ^{(a_t)}_i ξ^{(b_t)}_k ∫ ψ_{j,t} α_{i,t} β_{k,t} dX,  g_2,j = −r_j,
+ * ψ the test function of term t's output row (φ_j,c for P, φ′_j,c for Q), α, β mode i's and k's
+ * shape in the term's field rows (u or the strain ε1 = u′ + ad_ξ0 u: its shape φ′ + ad_ξ0 φ).
+ * Each integral is a product of three trigonometric functions: nonzero only for k_k = |k_j ± k_i|
+ * (the selection rule), evaluated exactly by the uniform grid's trapezoid rule (parity kept:
+ * twist free or no torsion family).  Entries of the same (j, i, k, kinds) are merged. */
+typedef struct {
+    int j, i, k, ka, kb;
+    double val;
+} tent;
+
+static int tent_cmp(const void *a, const void *b)
+{
+    const tent *x = a, *y = b;
+    if (x->j != y->j) return x->j < y->j ? -1 : 1;
+    if (x->ka != y->ka) return x->ka < y->ka ? -1 : 1;
+    if (x->kb != y->kb) return x->kb < y->kb ? -1 : 1;
+    if (x->i != y->i) return x->i < y->i ? -1 : 1;
+    if (x->k != y->k) return x->k < y->k ? -1 : 1;
+    return 0;
+}
+
+static reissner_status tensor_build(rs_volterra *v, char *err)
+{
+    const reissner_modal *mb = v->mb;
+    const rs_wpoly *w = &v->wp[2];
+    const rs_grid *g = &v->grid;
+    const int n = mb->n, np = g->np;
+    const double lam = v->beam.lambda;
+    /* shapes on the grid: φ (6 rows) and the field-1 rows (ε1 shapes; P tests use φ′ via dphi) */
+    double *phi = malloc((size_t)n * 6 * np * sizeof(double)),
+           *dphi = malloc((size_t)n * 6 * np * sizeof(double)),
+           *eps = malloc((size_t)n * 6 * np * sizeof(double));
+    int *byk = malloc((size_t)(g->K1 + 1) * 8 * sizeof(int)); /* modes per wavenumber: 6 at most */
+    size_t cap = 1024, cnt = 0;
+    tent *e = malloc(cap * sizeof *e);
+    reissner_status st = REISSNER_OK;
+    if (!phi || !dphi || !eps || !byk || !e) goto nomem;
+    for (size_t q = 0; q < (g->K1 + 1) * 8; q++) byk[q] = -1;
+    for (int j = 0; j < n; j++) {
+        int kk = mb->modes[j].k;
+        for (int s = 0; s < 8; s++)
+            if (byk[kk * 8 + s] < 0) {
+                byk[kk * 8 + s] = j;
+                break;
+            }
+        for (int p = 0; p < np; p++) {
+            double f[6], df[6];
+            reissner_mode_eval(mb, j, g->X[p], f, df, NULL);
+            for (int c = 0; c < 6; c++) {
+                phi[((size_t)j * 6 + c) * np + p] = f[c];
+                dphi[((size_t)j * 6 + c) * np + p] = df[c];
+                eps[((size_t)j * 6 + c) * np + p] = df[c];
+            }
+            eps[((size_t)j * 6 + 4) * np + p] -= lam * f[2]; /* b2′ − λ a3 */
+            eps[((size_t)j * 6 + 5) * np + p] += lam * f[1]; /* b3′ + λ a2 */
+        }
+    }
+    for (int t = 0; t < w->nterm; t++) {
+        const int ro = w->out[t], co = ro % 6;
+        const int ra = w->frow[t][0], rb = w->frow[t][1];
+        const int fa = ra / 6, ca = ra % 6, fb = rb / 6, cb = rb % 6;
+        const int ka = fa == 3 ? 1 : fa == 4 ? 2 : 0, kb = fb == 3 ? 1 : fb == 4 ? 2 : 0;
+        for (int j = 0; j < n; j++) {
+            if (mb->modes[j].coef[co] == 0) continue;
+            const double *psi = (ro < 6 ? phi : dphi) + ((size_t)j * 6 + co) * np;
+            for (int i = 0; i < n; i++) {
+                if (mb->modes[i].coef[ca] == 0) continue;
+                const double *al = (fa == 1 ? eps : phi) + ((size_t)i * 6 + ca) * np;
+                const int kj = mb->modes[j].k, ki = mb->modes[i].k;
+                const int cand[2] = {kj > ki ? kj - ki : ki - kj, kj + ki};
+                for (int cidx = 0; cidx < 2; cidx++) {
+                    if (cidx == 1 && cand[1] == cand[0]) continue;
+                    const int kk = cand[cidx];
+                    if (kk > g->kmax) continue;
+                    for (int s = 0; s < 8; s++) {
+                        const int k = byk[kk * 8 + s];
+                        if (k < 0) break;
+                        if (mb->modes[k].coef[cb] == 0) continue;
+                        const double *be = (fb == 1 ? eps : phi) + ((size_t)k * 6 + cb) * np;
+                        double sum = 0, mag = 0;
+                        for (int p = 0; p < np; p++) {
+                            double x = g->w[p] * psi[p] * al[p] * be[p];
+                            sum += x;
+                            mag += fabs(x);
+                        }
+                        if (!(fabs(sum) > 1e-13 * mag)) continue; /* a cancelled integral */
+                        if (cnt == cap) {
+                            tent *ne = realloc(e, 2 * cap * sizeof *e);
+                            if (!ne) goto nomem;
+                            e = ne, cap *= 2;
+                        }
+                        e[cnt++] = (tent){j, i, k, ka, kb, w->coef[t] * sum};
+                    }
+                }
+            }
+        }
+    }
+    qsort(e, cnt, sizeof *e, tent_cmp);
+    size_t m = 0;
+    for (size_t q = 0; q < cnt; q++) {
+        if (m > 0 && tent_cmp(&e[m - 1], &e[q]) == 0) e[m - 1].val += e[q].val;
+        else e[m++] = e[q];
+    }
+    v->ntens = (int)m;
+    v->tj = malloc((m ? m : 1) * sizeof(int));
+    v->ti = malloc((m ? m : 1) * sizeof(int));
+    v->tk = malloc((m ? m : 1) * sizeof(int));
+    v->tka = malloc(m ? m : 1);
+    v->tkb = malloc(m ? m : 1);
+    v->tval = malloc((m ? m : 1) * sizeof(double));
+    if (!v->tj || !v->ti || !v->tk || !v->tka || !v->tkb || !v->tval) goto nomem;
+    for (size_t q = 0; q < m; q++) {
+        v->tj[q] = e[q].j, v->ti[q] = e[q].i, v->tk[q] = e[q].k;
+        v->tka[q] = (unsigned char)e[q].ka, v->tkb[q] = (unsigned char)e[q].kb;
+        v->tval[q] = e[q].val;
+    }
+    goto done;
+nomem:
+    st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (order-2 tensors)");
+done:
+    free(phi);
+    free(dphi);
+    free(eps);
+    free(byk);
+    free(e);
+    return st;
+}
+
 reissner_strategy rs_volterra_strategy(const reissner_model *m, int *npoints)
 {
     const reissner_modal *mb = reissner_model_modal(m);
@@ -207,6 +348,11 @@ reissner_strategy rs_volterra_strategy(const reissner_model *m, int *npoints)
     if (st == REISSNER_STRATEGY_AUTO)
         st = (mb->beam.twist == REISSNER_TWIST_FREE || !torsion) ? REISSNER_STRATEGY_FFT
                                                                   : REISSNER_STRATEGY_QUADRATURE;
+    if (st == REISSNER_STRATEGY_TENSOR) {
+        /* the tensors are integrated on the uniform grid at plan time (exact, as for fft) */
+        *npoints = rs_fft_size(P / 2 + 1) + 1;
+        return st;
+    }
     if (st == REISSNER_STRATEGY_FFT) {
         /* trapezoid on nint intervals: exact for cosine series of degree < 2 nint */
         *npoints = rs_fft_size(P / 2 + 1) + 1;
@@ -238,7 +384,8 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->hi = 1.0 / v->fsi;
     const int n = v->n, N = v->N;
     int np;
-    if (rs_volterra_strategy(m, &np) == REISSNER_STRATEGY_FFT)
+    const reissner_strategy strat = rs_volterra_strategy(m, &np);
+    if (strat == REISSNER_STRATEGY_FFT || strat == REISSNER_STRATEGY_TENSOR)
         st = rs_grid_init_uniform(&v->grid, v->mb, np - 1, err);
     else
         st = rs_grid_init(&v->grid, v->mb, np, NULL, NULL, err);
@@ -321,6 +468,10 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
             if (v->rows[mm] & RS_ROW(1, 4)) v->rows[mm] |= RS_ROW(0, 2);
             if (v->rows[mm] & RS_ROW(1, 5)) v->rows[mm] |= RS_ROW(0, 1);
         }
+        if (strat == REISSNER_STRATEGY_TENSOR) {
+            if ((st = tensor_build(v, err))) goto fail;
+            v->rows[1] = 0; /* no fields on the grid: the tensors read the modal states */
+        }
         v->lrows = RS_ROWS_FIELD(0);
         for (int o = 0; o < v->n_out; o++)
             if (s->outputs[o].kind != REISSNER_OUT_U) {
@@ -391,9 +542,16 @@ static void jet_at(const double *fld, size_t np, size_t p, int upto, reissner_je
 static void source(rs_volterra *v, int nord, double F)
 {
     const size_t np = (size_t)v->grid.np, nl = (size_t)v->lgrid.np;
-    rs_wpoly_eval(&v->wp[nord], v->fld, np, np, v->grid.w, v->PQ);
-    rs_grid_project(&v->grid, v->PQ, v->PQ + 6 * np, v->Rk);
-    rs_grid_modal(&v->grid, v->mb, v->Rk, v->r);
+    if (nord == 2 && v->tval) {
+        const double *xi[3] = {v->x, v->v, v->acc}; /* order 1 */
+        memset(v->r, 0, (size_t)v->n * sizeof(double));
+        for (int q = 0; q < v->ntens; q++)
+            v->r[v->tj[q]] += v->tval[q] * xi[v->tka[q]][v->ti[q]] * xi[v->tkb[q]][v->tk[q]];
+    } else {
+        rs_wpoly_eval(&v->wp[nord], v->fld, np, np, v->grid.w, v->PQ);
+        rs_grid_project(&v->grid, v->PQ, v->PQ + 6 * np, v->Rk);
+        rs_grid_modal(&v->grid, v->mb, v->Rk, v->r);
+    }
     if (F != 0) {
         /* load term: −∫ φ·(dexp_{-u}ᵀ W)_n on the load nodes, W of the order-1 load F (τ, f) */
         for (int k = 1; k < nord; k++)
