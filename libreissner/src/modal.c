@@ -164,6 +164,10 @@ reissner_status reissner_modeset_rule(const reissner_beam *b, unsigned input_fam
                                 cutoff_hz, MODAL_KMAX_LIMIT, reissner_family_name((reissner_family)f));
         }
         int kf = k - 1;
+        /* A family that carries the input keeps at least its first mode, quasi-static when it
+         * lies above the cutoff (a short or stiff bar): its residual flexibility is the whole
+         * response then, where an empty set would render silence without a word. */
+        if (kf < 1) kf = 1;
         if (modes_cap > 0 && kf > modes_cap) kf = modes_cap;
         ms->kmax[f] = kf;
         if (kf > K) K = kf;

@@ -485,6 +485,8 @@ reissner_status reissner_synth_process_orders(reissner_synth *s, const double *i
 {
     if (!s || (!out_orders && n > 0)) return REISSNER_EINVAL;
     if (s->vol) {
+        for (int o = 0; o < s->n_out * s->m->scene.order && n > 0; o++)
+            if (!out_orders[o]) return REISSNER_EINVAL;
         reissner_status st = rs_volterra_process(s->vol, in, NULL, out_orders, n, &s->status.faults);
         s->status.samples += n;
         if (n > 0) update_kc(s);
@@ -493,10 +495,34 @@ reissner_status reissner_synth_process_orders(reissner_synth *s, const double *i
     return reissner_synth_process(s, in, out_orders, n); /* order 1: one part per channel */
 }
 
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     size_t n);
+
+/* Blocks longer than this are processed in pieces, so that the per-block checks (non-finite
+ * values, the flush of decayed states before they turn subnormal) run at least this often. */
+#define RS_MAX_BLOCK 4096
+
 reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
                                        size_t n)
 {
     if (!s || (!out && n > 0)) return REISSNER_EINVAL;
+    for (int o = 0; o < s->n_out && n > 0; o++)
+        if (!out[o]) return REISSNER_EINVAL;
+    if (n <= RS_MAX_BLOCK) return process_block(s, in, out, n);
+    reissner_status st = REISSNER_OK;
+    double *op[REISSNER_MAX_OUTPUTS];
+    for (size_t pos = 0; pos < n; pos += RS_MAX_BLOCK) {
+        size_t len = n - pos < RS_MAX_BLOCK ? n - pos : RS_MAX_BLOCK;
+        for (int o = 0; o < s->n_out; o++) op[o] = out[o] + pos;
+        reissner_status r = process_block(s, in ? in + pos : NULL, op, len);
+        if (r != REISSNER_OK) st = r;
+    }
+    return st;
+}
+
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     size_t n)
+{
     if (s->vol) {
         reissner_status st = rs_volterra_process(s->vol, in, out, NULL, n, &s->status.faults);
         s->status.samples += n;
@@ -537,7 +563,13 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
         sum += a;
         if (a < 1e-200) s->x[i] = s->v[i] = 0;
     }
-    if (!isfinite(sum)) {
+    /* Finite states can still give non-finite outputs (a huge input times a large output
+     * coefficient, ω² on .acc): y − y is NaN exactly for ±Inf and NaN, so nothing non-finite
+     * is ever emitted. */
+    double osum = 0;
+    for (int o = 0; o < n_out; o++)
+        for (size_t t = 0; t < n; t++) osum += out[o][t] - out[o][t];
+    if (!isfinite(sum) || !(osum == 0)) {
         reissner_synth_reset(s);
         for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
         s->status.faults++;

@@ -443,11 +443,24 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 e += w * w * x[j] * x[j] + xd[j] * xd[j];
             }
             v->enorm[k] = v->eleak * v->enorm[k] + (1.0 - v->eleak) * e;
+            if (v->enorm[k] < 1e-250) v->enorm[k] = 0;
         }
+        /* flush decayed states to exact zero before they (or the products of the order-n
+         * sources, up to cubes: 1e-300) turn subnormal (robustness: issue #9) */
+        for (size_t i = 0; i < (size_t)N * nm; i++)
+            if (fabs(v->x[i]) + fabs(v->v[i]) < 1e-100) v->x[i] = v->v[i] = v->acc[i] = 0;
     }
-    /* non-finite states: back to silence, report */
+    /* non-finite states or outputs (y − y is NaN exactly for ±Inf, NaN): back to silence,
+     * report */
     double chk = 0;
     for (size_t i = 0; i < (size_t)N * nm; i++) chk += v->x[i] + v->v[i];
+    for (int o = 0; o < v->n_out; o++)
+        for (size_t t = 0; t < n; t++) {
+            if (out) chk += out[o][t] - out[o][t];
+            if (out_orders)
+                for (int k = 0; k < N; k++)
+                    chk += out_orders[(size_t)o * N + k][t] - out_orders[(size_t)o * N + k][t];
+        }
     if (!isfinite(chk)) {
         rs_volterra_reset(v);
         for (int o = 0; o < v->n_out; o++) {
