@@ -3,6 +3,8 @@
 #   make check      install missing packages, then the Check test suite (prints its summary line)
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
+#   make check-long the long extremes (tests/test_extremes.c with REISSNER_LONG=1)
+#   make fuzz       libFuzzer (clang, installed if missing) on every fuzz/fuzz_*.c, FUZZ_TIME s each
 #   make demo       install missing packages, build, render the default scene
 #   make bench      benchmarks
 #   make install PREFIX=/usr/local
@@ -47,7 +49,7 @@ TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
 TEST_BIN := $(BUILD)/tests/run_tests
 SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
-.PHONY: all lib tools check run-check sanitize valgrind demo bench install clean deps
+.PHONY: all lib tools check run-check check-long sanitize valgrind fuzz fuzz-build demo bench install clean deps
 
 all: lib tools
 
@@ -103,9 +105,49 @@ run-check: $(TEST_BIN) $(TOOLS)
 sanitize:
 	$(MAKE) BUILD=build/san SAN=1 check
 
+# The long cases of the extremes table (orders 2-3 on the full mode set, ...): minutes.
+check-long: $(TEST_BIN) $(TOOLS)
+	REISSNER_LONG=1 REISSNER_VERBOSE=1 REISSNER_BIN=$(BUILD)/bin $(TEST_BIN) extremes
+
 valgrind: $(TEST_BIN) $(TOOLS)
 	CK_FORK=no REISSNER_BIN=$(BUILD)/bin REISSNER_QUICK=1 valgrind --error-exitcode=1 --leak-check=full \
 	  --errors-for-leak-kinds=definite $(TEST_BIN)
+
+# --- fuzzing (libFuzzer) ------------------------------------------------------------------------
+# Every fuzz/fuzz_NAME.c defines LLVMFuzzerTestOneInput and is built with clang against the
+# library sources (plus the files listed in fuzz/fuzz_NAME.sources, one path a line, if that
+# exists: e.g. a Pd message parser), then run for FUZZ_TIME seconds on a working copy of its seed
+# corpus fuzz/corpus/fuzz_NAME/ (with fuzz/fuzz_NAME.dict if present).  Findings are written to
+# build/fuzz/artifacts/fuzz_NAME/ and make fails; keep each one in fuzz/regressions/fuzz_NAME/
+# (tests/test_fuzzregress.c replays them in make check).
+FUZZ_TIME ?= 60
+FUZZ_CC   ?= clang
+FUZZ_SRC  := $(wildcard fuzz/fuzz_*.c)
+FUZZ_BIN  := $(patsubst fuzz/%.c,build/fuzz/%,$(FUZZ_SRC))
+FUZZ_FLAGS := -std=c99 -g -O1 -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined \
+              -Ilibreissner/include -Ilibreissner/src -Ifuzz -Ipd_external $(addprefix -I,$(wildcard /usr/include/pd)) \
+              $(PKG_CFLAGS)
+
+fuzz:
+	@command -v $(FUZZ_CC) >/dev/null 2>&1 || { echo "fuzz: installing clang"; \
+	  apt-get update -qq && apt-get install -y -qq clang; }
+	@$(MAKE) --no-print-directory fuzz-build
+	@set -e; for b in $(FUZZ_BIN); do n=$$(basename $$b); \
+	  mkdir -p build/fuzz/corpus/$$n build/fuzz/artifacts/$$n fuzz/corpus/$$n; \
+	  d=; [ -f fuzz/$$n.dict ] && d=-dict=fuzz/$$n.dict; \
+	  echo "fuzz: $$n for $(FUZZ_TIME) s"; \
+	  $$b -max_total_time=$(FUZZ_TIME) -timeout=20 -rss_limit_mb=2048 -print_final_stats=1 \
+	    -artifact_prefix=build/fuzz/artifacts/$$n/ $$d build/fuzz/corpus/$$n fuzz/corpus/$$n \
+	    2> build/fuzz/$$n.log || { tail -40 build/fuzz/$$n.log; \
+	    echo "fuzz: $$n found a problem: see build/fuzz/artifacts/$$n/"; exit 1; }; \
+	  grep -E "^stat::(number_of_executed_units|peak_rss_mb)|^Done" build/fuzz/$$n.log || true; \
+	done
+
+fuzz-build: $(FUZZ_BIN)
+
+build/fuzz/%: fuzz/%.c $(wildcard fuzz/*.h) $(LIB_SRC) $(HEADERS) $(wildcard libreissner/src/*.h)
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_FLAGS) -o $@ $< $(LIB_SRC) $(shell cat fuzz/$*.sources 2>/dev/null) $(LDLIBS)
 
 # --- user-facing ------------------------------------------------------------------------------
 demo: deps
@@ -129,3 +171,6 @@ install: all
 
 clean:
 	rm -rf build out
+
+# the fuzz replay test compiles the fuzzers' sources in
+$(BUILD)/tests/test_fuzzregress.o: $(wildcard fuzz/*.c fuzz/*.h)

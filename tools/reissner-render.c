@@ -233,6 +233,22 @@ int main(int argc, char **argv)
     if (per_order && sc->n_outputs * nord > REISSNER_MAX_OUTPUTS)
         return fail("--per-order: too many channels (listen quantities x synth.order > 16)");
     int nch = sc->n_outputs * nord;
+    /* open the output now: an unwritable path fails before the (possibly long) rendering */
+    SF_INFO info;
+    memset(&info, 0, sizeof info);
+    info.samplerate = (int)llround(fs);
+    info.channels = nch;
+    info.format = major | subtype;
+    if (!sf_format_check(&info)) {
+        snprintf(err, sizeof err, "-o '%s': this container does not take --format %s", outpath,
+                 format);
+        return fail(err);
+    }
+    SNDFILE *out = sf_open(outpath, SFM_WRITE, &info);
+    if (!out) {
+        snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
+        return fail(err);
+    }
     float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
     double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
@@ -254,6 +270,7 @@ int main(int argc, char **argv)
     }
     double t1 = now(), last = t1;
     int shown = 0, rc = 0;
+    double first_fault = -1; /* sample position of the first block with a fault */
     for (size_t pos = 0; pos < total; pos += BLOCK) {
         size_t n = total - pos < BLOCK ? total - pos : BLOCK;
         memcpy(inbuf, force + pos, n * sizeof *inbuf);
@@ -269,10 +286,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
                                 "or went non-finite near t = %.4f s\n",
                         pos / fs);
-            else
-                fprintf(stderr, "reissner-render: warning: non-finite value at t = %.4f s, the "
-                                "synth was reset to silence\n",
-                        pos / fs);
+            else if (first_fault < 0)
+                first_fault = (double)pos;
             rc = 1;
         }
         for (size_t i = 0; i < n; i++)
@@ -299,6 +314,18 @@ int main(int argc, char **argv)
                     "excite.amplitude, add loss, or check against synth.engine = reference\n",
                     ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
         }
+        if (ss.spin_warnings)
+            fprintf(stderr,
+                    "reissner-render: warning: the torque turns the whole string (string.twist = "
+                    "free: the rigid spin, no restoring force) by up to %.3g rad%s; the "
+                    "Volterra orders >= 2 expand in this rotation; use string.twist = fixed or a "
+                    "smaller torque\n",
+                    ss.spin_max, sc->beam.sigma0 == 0 ? " and growing (loss.sigma0 = 0)" : "");
+        if (ss.faults)
+            fprintf(stderr,
+                    "reissner-render: error: %lu non-finite values were met (first near t = "
+                    "%.4f s); the synth was reset to silence each time\n",
+                    ss.faults, first_fault / fs);
     }
 
     double peak[REISSNER_MAX_OUTPUTS] = {0}, gpeak = 0;
@@ -315,21 +342,6 @@ int main(int argc, char **argv)
         double y = data[i] * gain;
         if (subtype != SF_FORMAT_FLOAT && fabs(y) > 1.0) clipped++;
         interleaved[i] = (float)y;
-    }
-    SF_INFO info;
-    memset(&info, 0, sizeof info);
-    info.samplerate = (int)llround(fs);
-    info.channels = nch;
-    info.format = major | subtype;
-    if (!sf_format_check(&info)) {
-        snprintf(err, sizeof err, "-o '%s': this container does not take --format %s", outpath,
-                 format);
-        return fail(err);
-    }
-    SNDFILE *out = sf_open(outpath, SFM_WRITE, &info);
-    if (!out) {
-        snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
-        return fail(err);
     }
     if (subtype != SF_FORMAT_FLOAT) sf_command(out, SFC_SET_CLIPPING, NULL, SF_TRUE);
     sf_writef_float(out, interleaved, (sf_count_t)total);
@@ -388,7 +400,9 @@ int main(int argc, char **argv)
                    "ends near 1)",
                    ss.kc_ratio_max);
             if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
+            if (ss.spin_max > 0) printf("; rigid spin max %.3g rad", ss.spin_max);
             printf("\n");
+            printf("faults: %lu\n", ss.faults);
         }
         if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
         if (clipped)

@@ -103,16 +103,18 @@ void reissner_decimator_reset(reissner_decimator *d)
 
 void reissner_decimator_align(reissner_decimator *d, int next_index)
 {
+    if (!d) return;
     int r = ((next_index % d->M) + d->M) % d->M;
     d->phase = d->phase0 = (d->M - 1 + r) % d->M;
 }
 
-int reissner_decimator_delay(const reissner_decimator *d) { return d->D / d->M; }
-int reissner_decimator_length(const reissner_decimator *d) { return d->len; }
-const double *reissner_decimator_taps(const reissner_decimator *d) { return d->h; }
+int reissner_decimator_delay(const reissner_decimator *d) { return d ? d->D / d->M : 0; }
+int reissner_decimator_length(const reissner_decimator *d) { return d ? d->len : 0; }
+const double *reissner_decimator_taps(const reissner_decimator *d) { return d ? d->h : NULL; }
 
 int reissner_decimator_push(reissner_decimator *d, const double *x, double *y)
 {
+    if (!d || !x || !y) return 0;
     const int L = d->len;
     /* ring of the last L inputs, stored twice so that buf[pos .. pos + L) is the window, oldest
      * first */

@@ -48,6 +48,7 @@ const char *reissner_family_name(reissner_family f)
 unsigned reissner_input_families(reissner_load_type type, const double d[3])
 {
     unsigned m = 0;
+    if (!d) return 0;
     if (type == REISSNER_LOAD_FORCE) {
         if (d[0] != 0) m |= 1u << REISSNER_FAM_AXIAL;
         if (d[1] != 0) m |= 1u << REISSNER_FAM_PLANE2;
@@ -74,6 +75,7 @@ static void plane_block(const reissner_beam *b, reissner_family f, int k, double
 
 int reissner_block_omegas(const reissner_beam *b, reissner_family f, int k, double omega[2])
 {
+    if (!b || !omega || k < 0) return 0;
     double q = k * RS_PI / b->L;
     if (f == REISSNER_FAM_AXIAL) {
         if (k < 1) return 0;
@@ -314,6 +316,14 @@ void reissner_modal_free(reissner_modal *mb)
 void reissner_mode_eval(const reissner_modal *mb, int j, double X, double phi[6], double dphi[6],
                         double ddphi[6])
 {
+    if (!mb || j < 0 || j >= mb->n) { /* out of range: NaN, never a read past the modes */
+        for (int i = 0; i < 6; i++) {
+            if (phi) phi[i] = NAN;
+            if (dphi) dphi[i] = NAN;
+            if (ddphi) ddphi[i] = NAN;
+        }
+        return;
+    }
     const reissner_mode *m = &mb->modes[j];
     double s = sin(m->q * X), c = cos(m->q * X), q = m->q;
     for (int i = 0; i < 6; i++) {
@@ -328,6 +338,7 @@ void reissner_mode_eval(const reissner_modal *mb, int j, double X, double phi[6]
 double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load_type type,
                                   const double d[3], double xe, double w)
 {
+    if (!mb || !d || j < 0 || j >= mb->n) return NAN;
     int off = (type == REISSNER_LOAD_FORCE) ? 3 : 0;
     double L = mb->beam.L, Xe = xe * L;
     double phi[6];
@@ -355,6 +366,7 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
 
 double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o)
 {
+    if (!mb || !o || j < 0 || j >= mb->n) return NAN;
     double phi[6], dphi[6];
     const reissner_beam *b = &mb->beam;
     switch (o->kind) {

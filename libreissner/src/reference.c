@@ -227,19 +227,25 @@ void reissner_reference_reset(reissner_reference *r)
     r->fprev = 0;
 }
 
-const reissner_modal *reissner_reference_modal(const reissner_reference *r) { return &r->modal; }
-double reissner_reference_sample_rate(const reissner_reference *r) { return r->fs; }
-int reissner_reference_substeps(const reissner_reference *r) { return r->substeps; }
-int reissner_reference_n_points(const reissner_reference *r) { return r->np; }
+/* Accessors of a NULL reference give NULL, NaN or 0. */
+const reissner_modal *reissner_reference_modal(const reissner_reference *r)
+{
+    return r ? &r->modal : NULL;
+}
+double reissner_reference_sample_rate(const reissner_reference *r) { return r ? r->fs : NAN; }
+int reissner_reference_substeps(const reissner_reference *r) { return r ? r->substeps : 0; }
+int reissner_reference_n_points(const reissner_reference *r) { return r ? r->np : 0; }
 
 void reissner_reference_get_state(const reissner_reference *r, double *eta, double *etadot)
 {
+    if (!r) return;
     if (eta) memcpy(eta, r->eta, (size_t)r->n * sizeof(double));
     if (etadot) memcpy(etadot, r->etad, (size_t)r->n * sizeof(double));
 }
 
 void reissner_reference_set_state(reissner_reference *r, const double *eta, const double *etadot)
 {
+    if (!r) return;
     if (eta) memcpy(r->eta, eta, (size_t)r->n * sizeof(double));
     if (etadot) memcpy(r->etad, etadot, (size_t)r->n * sizeof(double));
     memset(r->bN0, 0, (size_t)r->n * sizeof(double));
@@ -603,6 +609,7 @@ reissner_status reissner_reference_process(reissner_reference *r, const double *
 
 double reissner_reference_energy(const reissner_reference *r)
 {
+    if (!r) return NAN;
     reissner_reference *rw = (reissner_reference *)r; /* work buffers only */
     const size_t np = (size_t)r->np;
     grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
@@ -617,6 +624,10 @@ double reissner_reference_energy(const reissner_reference *r)
 
 void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3])
 {
+    if (!r || !Lw) {
+        if (Lw) Lw[0] = Lw[1] = Lw[2] = NAN;
+        return;
+    }
     reissner_reference *rw = (reissner_reference *)r;
     const size_t np = (size_t)r->np;
     const reissner_beam *b = &r->beam;

@@ -18,6 +18,7 @@ struct reissner_model {
     reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
     double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
     double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
+    int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
 };
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
@@ -50,6 +51,7 @@ struct reissner_synth {
     reissner_synth_status status;
     void *block;                     /* one allocation holding every array */
     rs_volterra *vol;                /* orders >= 2 or oversampled: the Volterra runtime */
+    int spin_i;                      /* dynamic index of the rigid spin, -1: none */
 };
 
 double reissner_strike_force(double t, double amplitude, double duration)
@@ -61,6 +63,11 @@ double reissner_strike_force(double t, double amplitude, double duration)
 void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
                                double *buf)
 {
+    if (!buf) return;
+    if (!s || !(fs > 0)) { /* nothing to render: silence */
+        for (size_t i = 0; i < n; i++) buf[i] = 0.0;
+        return;
+    }
     for (size_t i = 0; i < n; i++) {
         double t = (double)(start + i) / fs - s->excite_time;
         buf[i] = s->excite_kind == REISSNER_EXCITE_STRIKE
@@ -130,6 +137,11 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     }
     int n = m->modal.n;
     m->n_out = s->n_outputs;
+    m->spin_j = -1;
+    for (int j = 0; j < n; j++)
+        if (m->modal.modes[j].family == REISSNER_FAM_TORSION && m->modal.modes[j].k == 0 &&
+            m->modal.modes[j].dynamic)
+            m->spin_j = j;
     m->proj = calloc((size_t)(n > 0 ? n : 1), sizeof *m->proj);
     m->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(m->n_out > 0 ? m->n_out : 1),
                      sizeof *m->outc);
@@ -172,19 +184,25 @@ fail:
     return st;
 }
 
-const reissner_scene *reissner_model_scene(const reissner_model *m) { return &m->scene; }
-const reissner_modal *reissner_model_modal(const reissner_model *m) { return &m->modal; }
-int reissner_model_n_outputs(const reissner_model *m) { return m->n_out; }
-double reissner_model_sample_rate(const reissner_model *m) { return m->fs; }
-double reissner_model_cutoff(const reissner_model *m) { return m->cutoff; }
-double reissner_model_projection(const reissner_model *m, int j) { return m->proj[j]; }
+/* Accessors: NULL models give NULL, 0 or NaN; indices out of range give NaN. */
+const reissner_scene *reissner_model_scene(const reissner_model *m) { return m ? &m->scene : NULL; }
+const reissner_modal *reissner_model_modal(const reissner_model *m) { return m ? &m->modal : NULL; }
+int reissner_model_n_outputs(const reissner_model *m) { return m ? m->n_out : 0; }
+double reissner_model_sample_rate(const reissner_model *m) { return m ? m->fs : NAN; }
+double reissner_model_cutoff(const reissner_model *m) { return m ? m->cutoff : NAN; }
+double reissner_model_projection(const reissner_model *m, int j)
+{
+    return m && j >= 0 && j < m->modal.n ? m->proj[j] : NAN;
+}
 double reissner_model_output_coef(const reissner_model *m, int o, int j)
 {
+    if (!m || o < 0 || o >= m->n_out || j < 0 || j >= m->modal.n) return NAN;
     return m->outc[(size_t)o * m->modal.n + j];
 }
 
 void reissner_model_print_summary(const reissner_model *m, FILE *f)
 {
+    if (!m || !f) return;
     const reissner_modal *mb = &m->modal;
     const reissner_beam *b = &mb->beam;
     int over = m->scene.oversample > 0 ? m->scene.oversample : m->scene.order;
@@ -265,9 +283,11 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     p += s->n_out + 1;
     s->idx = (int *)p;
     int i = 0;
+    s->spin_i = -1;
     for (int j = 0; j < m->modal.n; j++) {
         const reissner_mode *md = &m->modal.modes[j];
         const reissner_resonator *r = &m->res[j];
+        if (j == m->spin_j) s->spin_i = i;
         double pj = m->proj[j];
         if (!md->dynamic) {
             /* quasi-static mode (above the cutoff): η_j = p_j F/ω_j², residual flexibility (§6),
@@ -315,6 +335,7 @@ void reissner_synth_reset(reissner_synth *s)
     if (s->vol) rs_volterra_reset(s->vol);
     s->status.kc_ratio = s->status.kc_ratio_max = 0;
     s->status.rho31 = s->status.rho31_max = 0;
+    s->status.spin = s->status.spin_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     s->fprev = 0;
@@ -473,6 +494,17 @@ static void update_kc(reissner_synth *s)
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
+    if (m->spin_j >= 0) { /* the rigid spin's angle: a1 = coef · η (a constant mode shape) */
+        const double *x = s->x, *xd;
+        int i = s->spin_i;
+        if (s->vol) {
+            rs_volterra_order1(s->vol, &x, &xd);
+            i = m->spin_j;
+        }
+        s->status.spin = fabs(m->modal.modes[m->spin_j].coef[0] * x[i]);
+        if (s->status.spin > s->status.spin_max) s->status.spin_max = s->status.spin;
+        if (s->status.spin > 1.0) s->status.spin_warnings++;
+    }
 }
 
 int reissner_synth_latency(const reissner_synth *s)

@@ -38,6 +38,7 @@ double reissner_scene_effective_cutoff(const reissner_scene *s);
 
 /* The effective cutoff in Hz (scene value, or min(20 kHz, 0.45 fs)). */
 double reissner_model_cutoff(const reissner_model *m);
+/* Accessors of a NULL model give NULL, 0 or NaN; an index out of range gives NaN. */
 /* Projected unit load p_j of mode j. */
 double reissner_model_projection(const reissner_model *m, int j);
 /* Linear output coefficient of mode j for output channel o (see reissner_mode_output_coef). */
@@ -86,6 +87,13 @@ typedef struct {
      * the true limit). */
     double rho31;             /* at the end of the last block */
     double rho31_max;
+    /* Rigid spin (string.twist = free: the k = 0 torsion mode, ω = 0, no restoring force).  A
+     * torque about e1 turns the whole string; the angle settles at p ∫F dt / (2σ0), and grows
+     * without bound when σ0 = 0.  A free rotation, not a fault, and exact at order 1; but the
+     * Volterra series expands in the rotation, so past about 1 rad orders ≥ 2 mean nothing. */
+    double spin;              /* |a1| of the rigid spin at the end of the last block [rad] */
+    double spin_max;          /* largest since creation or reset */
+    unsigned long spin_warnings; /* blocks that ended with spin > 1 rad */
 } reissner_synth_status;
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
