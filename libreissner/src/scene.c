@@ -15,6 +15,7 @@
  *     channel (long listen lists written at full precision, long paths), and rejects lines > 4 KiB.
  * A load works on a copy of the scene and commits it only on success. */
 #include <locale.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -1564,15 +1565,23 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
                         "fixed: auto, quadrature)",
                         nm_strategy[t.strategy]);
 
-    /* normalise the direction (scaled first, so that huge or tiny components do not overflow) */
+    /* normalise the direction (scaled first, so that huge or tiny components do not overflow).
+     * A direction already of unit length to rounding is kept as it is, so that validation is
+     * idempotent: renormalising a normalised vector can move its last digit (found by fuzzing:
+     * write → load → validate changed `direction`). */
     m = fmax(fabs(t.excite_direction[0]), fmax(fabs(t.excite_direction[1]),
                                                 fabs(t.excite_direction[2])));
-    for (i = 0; i < 3; i++) t.excite_direction[i] /= m;
-    n = sqrt(t.excite_direction[0] * t.excite_direction[0] +
-             t.excite_direction[1] * t.excite_direction[1] +
-             t.excite_direction[2] * t.excite_direction[2]);
-    if (n != 1.0)
-        for (i = 0; i < 3; i++) t.excite_direction[i] /= n;
+    n = t.excite_direction[0] * t.excite_direction[0] +
+        t.excite_direction[1] * t.excite_direction[1] +
+        t.excite_direction[2] * t.excite_direction[2];
+    if (!(m >= 0.5 && m <= 1.0 && fabs(n - 1.0) <= 8 * DBL_EPSILON)) {
+        for (i = 0; i < 3; i++) t.excite_direction[i] /= m;
+        n = sqrt(t.excite_direction[0] * t.excite_direction[0] +
+                 t.excite_direction[1] * t.excite_direction[1] +
+                 t.excite_direction[2] * t.excite_direction[2]);
+        if (n != 1.0)
+            for (i = 0; i < 3; i++) t.excite_direction[i] /= n;
+    }
 
     *s = t;
     return REISSNER_OK;
