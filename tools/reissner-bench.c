@@ -505,16 +505,114 @@ static int plot_png(const char *path, const bench_result *res, const char *cpu, 
     return 0;
 }
 
+/* ---------------------------------------------------------------------------------------------
+ * --decay: the cost per sample, second by second, while a strike decays into silence (subnormal
+ * numbers, were they to appear in the states, would slow the arithmetic by 10-100x).  The default
+ * scene with a short T60 so that the states pass 1e-300 within the run: order 1 at 48 kHz, and
+ * order 2 (synth.modes = 4) at 8 kHz.  Per second of sound: ns per output sample, the largest
+ * |eta| over every order, and the count of subnormal outputs and states. */
+static int decay_run(int order, double seconds, double fs, const char *t60, int modes, FILE *csvf,
+                     char *err)
+{
+    reissner_scene sc;
+    reissner_scene_default(&sc);
+    char buf[64];
+    snprintf(buf, sizeof buf, "%d", order);
+    if (reissner_scene_set(&sc, "synth.order", buf, err)) return -1;
+    snprintf(buf, sizeof buf, "%g", fs);
+    if (reissner_scene_set(&sc, "synth.sample_rate", buf, err)) return -1;
+    if (reissner_scene_set(&sc, "loss.t60_high", t60, err) ||
+        reissner_scene_set(&sc, "loss.t60_low", t60, err))
+        return -1;
+    snprintf(buf, sizeof buf, "%d", modes);
+    if (modes > 0 && reissner_scene_set(&sc, "synth.modes", buf, err)) return -1;
+    reissner_model *m;
+    reissner_synth *s;
+    if (reissner_model_create(&sc, &m, err)) return -1;
+    if (reissner_synth_create(m, &s, err)) {
+        reissner_model_free(m);
+        return -1;
+    }
+    const reissner_scene *ms = reissner_model_scene(m);
+    const int nout = reissner_model_n_outputs(m), nm = reissner_model_modal(m)->n;
+    double in[BLOCK], ob[REISSNER_MAX_OUTPUTS][BLOCK], *out[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < nout; o++) out[o] = ob[o];
+    double *eta = malloc((size_t)nm * sizeof *eta), *etad = malloc((size_t)nm * sizeof *etad);
+    if (!eta || !etad) {
+        free(eta);
+        free(etad);
+        reissner_synth_free(s);
+        reissner_model_free(m);
+        snprintf(err, REISSNER_ERRLEN, "out of memory");
+        return -1;
+    }
+    printf("  order %d: preset %s, %g Hz, %d dynamic modes, T60 %s s, %d outputs, blocks of %d\n",
+           order, ms->preset, fs, reissner_model_modal(m)->n_dynamic, t60, nout, BLOCK);
+    printf("  %7s %12s %12s %10s %10s\n", "second", "ns/sample", "max |eta|", "subn. out",
+           "subn. state");
+    const size_t per = (size_t)llround(fs);
+    size_t pos = 0;
+    double first = 0, lo = INFINITY, hi = 0;
+    for (int sec = 0; sec < (int)ceil(seconds); sec++) {
+        size_t subo = 0, subs = 0;
+        double t = 0;
+        for (size_t i = 0; i < per; i += BLOCK, pos += BLOCK) {
+            reissner_scene_excitation(ms, fs, pos, BLOCK, in);
+            double t0 = now();
+            reissner_synth_process(s, in, out, BLOCK);
+            t += now() - t0;
+            for (int o = 0; o < nout; o++)
+                for (int k = 0; k < BLOCK; k++) subo += fpclassify(ob[o][k]) == FP_SUBNORMAL;
+        }
+        double emax = 0;
+        for (int k = 1; k <= order; k++) {
+            reissner_synth_get_state(s, k, eta, etad);
+            for (int j = 0; j < nm; j++) {
+                subs += (fpclassify(eta[j]) == FP_SUBNORMAL) + (fpclassify(etad[j]) == FP_SUBNORMAL);
+                emax = fmax(emax, fabs(eta[j]));
+            }
+        }
+        double ns = 1e9 * t / (double)per;
+        if (sec == 0) first = ns;
+        else lo = fmin(lo, ns), hi = fmax(hi, ns);
+        printf("  %7d %12.2f %12.3g %10zu %10zu\n", sec + 1, ns, emax, subo, subs);
+        fflush(stdout);
+        if (csvf)
+            fprintf(csvf, "decay,%d,%d,%.4f,%.6g,%zu,%zu\n", order, sec + 1, ns, emax, subo, subs);
+    }
+    printf("  seconds 2..%d: %.2f to %.2f ns/sample (max/min %.2f); second 1 (the strike) %.2f\n\n",
+           (int)ceil(seconds), lo, hi, hi / lo, first);
+    free(eta);
+    free(etad);
+    reissner_synth_free(s);
+    reissner_model_free(m);
+    return 0;
+}
+
+static int decay_bench(double seconds, FILE *csvf, char *err)
+{
+    printf("decay: cost per sample while a strike decays into silence (states flushed to zero "
+           "before they turn subnormal)\n");
+    if (csvf) fprintf(csvf, "scene,order,second,ns_per_sample,max_eta,subnormal_outputs,"
+                            "subnormal_states\n");
+    if (decay_run(1, seconds, 48000, "0.5", 0, csvf, err)) return -1;
+    if (decay_run(2, fmax(1.0, seconds / 4), 8000, "0.1", 4, csvf, err)) return -1;
+    return 0;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]\n"
+            "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--decay [SECONDS]]\n"
+            "                      [--help]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
             "  --quick       fewer and shorter repetitions (a rough figure in a few seconds)\n"
             "  --csv FILE    also write the table as CSV\n"
             "  --plot FILE   draw ns/sample against modes (log-log) to a PNG file\n"
+            "  --decay [S]   instead: ns/sample per second of a decaying strike, order 1 for S\n"
+            "                seconds (default 60, 1 to 3600) and order 2 for S/4 (denormals)\n"
             "  --help        this text\n");
 }
 
@@ -522,6 +620,7 @@ int main(int argc, char **argv)
 {
     const char *csv = NULL, *plot = NULL;
     int quick = 0;
+    double decay = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -530,6 +629,20 @@ int main(int argc, char **argv)
             return 0;
         } else if (!strcmp(a, "--quick")) {
             quick = 1;
+        } else if (!strcmp(a, "--decay")) {
+            decay = 60;
+            if (i + 1 < argc && argv[i + 1][0] != '-') {
+                char *end;
+                const char *v = argv[++i];
+                decay = strtod(v, &end);
+                if (end == v || *end || !(decay >= 1 && decay <= 3600)) {
+                    snprintf(msg, sizeof msg,
+                             "--decay '%s': not a number of seconds in range (accepted: 1 to "
+                             "3600)",
+                             v);
+                    return fail(msg);
+                }
+            }
         } else if (!strcmp(a, "--csv") || !strcmp(a, "--plot")) {
             if (i + 1 >= argc || !argv[i + 1][0]) {
                 snprintf(msg, sizeof msg, "option %s needs a file name (see --help)", a);
@@ -557,6 +670,12 @@ int main(int argc, char **argv)
         return fail(msg);
     }
 
+    if (decay > 0) {
+        if (plot) return fail("--plot draws the sweep; it does not go with --decay");
+        int r = decay_bench(decay, csvf, err);
+        if (csvf && fclose(csvf)) return fail("--csv: write failed");
+        return r ? fail(err) : 0;
+    }
     const int reps = quick ? 5 : 15;          /* repetitions per contender (odd: a true median) */
     const double target = quick ? 0.006 : 0.030; /* seconds per repetition of the synth */
     char cpu[256];
