@@ -404,6 +404,28 @@ static const bad_case bad[] = {
     {"[string]\npreset = steel-e4\n", REISSNER_EINVAL, 2, 0, {"preset", "[scene]"}},
     {"preset = steel-e4\npreset = steel-e2\n", REISSNER_EINVAL, 2, 0, {"preset", "twice"}},
     {"\xEF\xBB\xBF[string]\nfoo = 1\n", REISSNER_EINVAL, 2, 0, {"string.foo"}},
+    /* robustness (issue #9): garbage, units, long lines, repeated keys, types */
+    {"\x01\x02\xff\xfe\x80garbage\x7f\n", REISSNER_EPARSE, 1, 0, {"syntax"}},
+    {"[string]\n\x01\x02 = 3\n", REISSNER_EINVAL, 2, 0, {"not a key"}},
+    {"[syn\x01th]\n", REISSNER_EINVAL, 1, 0, {"section"}},
+    {"[string]\ntension = 70 N\n", REISSNER_EINVAL, 2, 0, {"string.tension", "' N'"}},
+    {"[string]\nlength = 65cm\n", REISSNER_EINVAL, 2, 0, {"string.length", "'cm'"}},
+    {"[string]\nlength = 0,65\n", REISSNER_EINVAL, 2, 0, {"string.length", "',65'"}},
+    {"[synth]\nsample_rate = 48 kHz\n", REISSNER_EINVAL, 2, 0, {"synth.sample_rate", "kHz"}},
+    {"[string]\ntension = 1e400\n", REISSNER_EINVAL, 2, 0, {"string.tension", "finite"}},
+    {"[string]\ntension = '70'\n", REISSNER_EINVAL, 2, 0, {"string.tension", "not a number"}},
+    {"[synth]\norder = one\n", REISSNER_EINVAL, 2, 0, {"synth.order", "one", "integer"}},
+    {"[synth]\nmodes = 1e6\n", REISSNER_EINVAL, 2, 0, {"synth.modes", "100000"}},
+    {"[string]\ntwist = 1\n", REISSNER_EINVAL, 2, 0, {"string.twist", "fixed"}},
+    {"[excite]\ntime = -1\n", REISSNER_EINVAL, 2, 0, {"excite.time", "-1", "3600"}},
+    {"[string]\ntension\n", REISSNER_EPARSE, 2, 0, {"syntax", "tension"}},
+    {"[string]\ntension = 70\n\n[loss]\n[string]\ntension = 71\n", REISSNER_EINVAL, 6, 0,
+     {"string.tension", "twice", "line 2"}},
+    {"[listen]\nquantity = b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2 b2\n", REISSNER_EINVAL,
+     2, 0, {"listen.quantity", "16"}},
+    {"[string]\ntension = \"70\n", REISSNER_EPARSE, 2, 0, {"quote"}},
+    {"[string]\ntension = \"70\" N\n", REISSNER_EPARSE, 2, 0, {"after the closing quote"}},
+    {"[string]\ntension = \"\"\n", REISSNER_EINVAL, 2, 0, {"string.tension", "empty"}},
     /* cross-field: found by validation */
     {"[string]\ntension = 2000\n", REISSNER_EINVAL, 0, 1, {"string.tension", "yield"}},
     {"[string]\nradius = 0\n", REISSNER_EINVAL, 0, 1, {"string.area"}},
@@ -463,6 +485,38 @@ START_TEST(test_long_line)
     strcpy(t + 316, "\n");
     ck_assert_int_eq(reissner_scene_load_string(&s, t, "long.ini", err), REISSNER_EINVAL);
     ck_assert_ptr_nonnull(strstr(err, "long.ini:2: excite.file"));
+    /* a 9000-byte section name, key and number: one clear error each, naming the line */
+    static const char *const heads[] = {"[", "[string]\n", "[string]\ntension = "};
+    for (int h = 0; h < 3; h++) {
+        char *u = malloc(9100);
+        ck_assert_ptr_nonnull(u);
+        size_t l = strlen(heads[h]);
+        memcpy(u, heads[h], l);
+        memset(u + l, h == 2 ? '7' : 'k', 9000);
+        strcpy(u + l + 9000, h == 0 ? "]\n" : h == 1 ? " = 1\n" : "\n");
+        ck_assert_int_eq(reissner_scene_load_string(&s, u, "long.ini", err), REISSNER_EPARSE);
+        ck_assert_msg(strstr(err, h ? "long.ini:2:" : "long.ini:1:") && strstr(err, "4096"),
+                      "%s", err);
+        free(u);
+    }
+    /* 100000 comment lines, then an error: the line number is right */
+    {
+        char *u = malloc(2000000);
+        ck_assert_ptr_nonnull(u);
+        size_t p = 0;
+        for (int i = 0; i < 100000; i++) p += (size_t)sprintf(u + p, "; comment %d\n", i);
+        strcpy(u + p, "[string]\ntension = x\n");
+        ck_assert_int_eq(reissner_scene_load_string(&s, u, "many.ini", err), REISSNER_EINVAL);
+        ck_assert_msg(strstr(err, "many.ini:100002: string.tension"), "%s", err);
+        free(u);
+    }
+    /* quoted numbers (the outer quotes of any value are removed), and one-line messages */
+    reissner_scene_default(&s);
+    ck_assert_int_eq(reissner_scene_load_string(&s, "[string]\ntension = \"71\" ; N\n", "q.ini",
+                                                err), REISSNER_OK);
+    ck_assert_double_eq(s.beam.tension, 71);
+    ck_assert_int_eq(reissner_scene_set(&s, "string.tension", "7\n7\t", err), REISSNER_EINVAL);
+    ck_assert_msg(!strchr(err, '\n') && !strchr(err, '\t'), "%s", err);
     free(t);
 }
 END_TEST

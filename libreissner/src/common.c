@@ -26,6 +26,9 @@ reissner_status rs_error(char *err, reissner_status st, const char *fmt, ...)
         va_start(ap, fmt);
         vsnprintf(err, REISSNER_ERRLEN, fmt, ap);
         va_end(ap);
+        /* one line whatever the caller's text held: control characters become '?' */
+        for (char *p = err; *p; p++)
+            if ((unsigned char)*p < 32 || *p == 127) *p = '?';
     }
     return st;
 }

@@ -802,8 +802,17 @@ static reissner_status set_key(reissner_scene *s, const keydef *k, const char *t
     toklist L;
     double v;
     int i;
+    char unq[256];
     key_name(k, kn, sizeof kn);
     range_text(k, acc, sizeof acc);
+    if (k->type != T_FILE) { /* "70": the outer double quotes of any value are removed */
+        size_t len = strlen(text);
+        if (len >= 2 && len < sizeof unq && text[0] == '"' && text[len - 1] == '"') {
+            memcpy(unq, text + 1, len - 2);
+            unq[len - 2] = '\0';
+            text = unq;
+        }
+    }
     switch (k->type) {
     case T_PRESET: return reissner_scene_preset(s, text, err);
 
