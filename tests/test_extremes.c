@@ -3,7 +3,9 @@
  *   OK    the model plans, the run gives finite output, no fault, and a bounded peak;
  *   WARN  as OK, and the convergence warning fires (reissner_synth_status.kc_warnings > 0);
  *   ERR   planning fails with a status and a message that names the offending key (`msg`);
- *   FAULT the run resets itself (faults > 0) and still emits only finite values.
+ *   FAULT the run resets itself (faults > 0) and still emits only finite values;
+ *   SPIN  as OK, and the rigid-spin report fires (twist free, a torque about e1 turning the
+ *         whole string past 1 rad: reissner_synth_status.spin_warnings > 0).
  * On every run, outputs and the modal states of orders 1..N (reissner_synth_get_state) must be
  * finite and never subnormal.  `make check` runs the cases marked Q (quick); `make check-long`
  * (REISSNER_LONG=1) runs all of them.  REISSNER_VERBOSE=1 prints one line per case: the table of
@@ -14,7 +16,7 @@
 #include "reissner/scene.h"
 #include "reissner/volterra.h"
 
-enum { OK, WARN, ERR, FAULT };
+enum { OK, WARN, ERR, FAULT, SPIN };
 enum { LONG = 0, Q = 1 };
 
 typedef struct {
@@ -74,6 +76,9 @@ static const xcase CASES[] = {
     /* tension */
     {"tension 0 (pure beam)", {"string.tension=0"}, 0, WARN, NULL, Q},
     {"tension 1e-6", {"string.tension=1e-6"}, 0, WARN, NULL, Q},
+    {"steel-e4, tension 0", {"scene.preset=steel-e4", "string.tension=0"}, 0, WARN, NULL, Q},
+    {"piano-c4, tension 0", {"scene.preset=piano-c4", "string.tension=0"}, 0, WARN, NULL, Q},
+    {"nylon-g3, tension 0", {"scene.preset=nylon-g3", "string.tension=0"}, 0, WARN, NULL, Q},
     {"tension 0.99 yield*A", {"string.tension=1555"}, 0, OK, NULL, Q},
     {"tension 1.01 yield*A", {"string.tension=1587"}, 0, ERR, "yield", Q},
     {"tension, yield unchecked, pre-strain 0.2", {"string.yield=0", "string.tension=31415"},
@@ -112,6 +117,10 @@ static const xcase CASES[] = {
     {"twist free, torque 1e-6 N m", {TORQUE, "excite.amplitude=1e-6"}, 0, OK, NULL, Q},
     {"twist fixed, torque 1e-6 N m", {TORQUE, "excite.amplitude=1e-6", "string.twist=fixed"},
      0, OK, NULL, Q},
+    {"twist free, torque 0.3 N m (rigid spin)", {TORQUE}, 0, SPIN, NULL, Q},
+    {"twist free, torque 0.3 N m, undamped", {TORQUE, UNDAMPED}, 0.2, SPIN, NULL, Q},
+    {"twist free, torque 0.3 N m, order 2", {O2, TORQUE}, 0.01, SPIN, NULL, Q},
+    {"twist fixed, torque 0.3 N m", {TORQUE, "string.twist=fixed"}, 0, OK, NULL, Q},
     /* orders */
     {"order 2", {O2}, 0.01, OK, NULL, Q},
     {"order 3", {O3}, 0.01, OK, NULL, Q},
@@ -180,7 +189,8 @@ typedef struct {
     reissner_status st;
     char err[REISSNER_ERRLEN];
     double peak, kc_max, seconds;
-    unsigned long faults, kc_warnings;
+    unsigned long faults, kc_warnings, spin_warnings;
+    double spin_max;
     size_t nonfinite, subnormal, state_bad;
     int modes, order;
 } xresult;
@@ -245,6 +255,8 @@ static void run_case(const xcase *c, xresult *r)
     r->faults = ss.faults;
     r->kc_warnings = ss.kc_warnings;
     r->kc_max = ss.kc_ratio_max;
+    r->spin_warnings = ss.spin_warnings;
+    r->spin_max = ss.spin_max;
     r->seconds = (double)(clock() - t0) / CLOCKS_PER_SEC;
     free(buf);
     free(eta);
@@ -253,7 +265,7 @@ static void run_case(const xcase *c, xresult *r)
     reissner_model_free(m);
 }
 
-static const char *const EXPECT_NAME[] = {"ok", "warn", "error", "fault"};
+static const char *const EXPECT_NAME[] = {"ok", "warn", "error", "fault", "spin"};
 
 START_TEST(extremes_table)
 {
@@ -280,9 +292,9 @@ START_TEST(extremes_table)
         if (verbose())
             fprintf(stderr,
                     "extremes: %-44s %-5s st %2d modes %4d peak %-10.3g kc %-9.3g warn %3lu "
-                    "faults %lu  %.2f s%s%s\n",
+                    "spin %-8.3g faults %lu  %.2f s%s%s\n",
                     c->name, EXPECT_NAME[c->expect], (int)r.st, r.modes, r.peak, r.kc_max,
-                    r.kc_warnings, r.faults, r.seconds, r.st ? "  | " : "",
+                    r.kc_warnings, r.spin_max, r.faults, r.seconds, r.st ? "  | " : "",
                     r.st ? r.err : "");
         if (c->expect == ERR) {
             CHECK(r.st != REISSNER_OK, "%s: expected an error, planning succeeded",
@@ -303,6 +315,13 @@ START_TEST(extremes_table)
         }
         CHECK(r.faults == 0, "%s: %lu faults", c->name, r.faults);
         CHECK(r.peak < 1e30, "%s: peak %g", c->name, r.peak);
+        if (c->expect == SPIN) {
+            CHECK(r.spin_warnings > 0, "%s: no rigid-spin report (spin max %g rad)", c->name,
+                  r.spin_max);
+            continue;
+        }
+        CHECK(r.spin_warnings == 0, "%s: unexpected rigid-spin report (%g rad)", c->name,
+              r.spin_max);
         if (c->expect == WARN) {
             CHECK(r.kc_warnings > 0, "%s: no convergence warning (kc max %g)", c->name,
                           r.kc_max);
