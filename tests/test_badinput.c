@@ -549,6 +549,27 @@ START_TEST(fault_recovery)
 }
 END_TEST
 
+/* The reference solver treats a non-finite input as the synth does: rest, REISSNER_ENUM. */
+START_TEST(reference_nonfinite_input)
+{
+    static const char *const kv[] = {"synth.modes", "2", "reference.cap", "4", "reference.order",
+                                     "1", "reference.substeps", "1", NULL};
+    reissner_scene sc;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&sc);
+    for (int i = 0; kv[i]; i += 2)
+        ck_assert_msg(reissner_scene_set(&sc, kv[i], kv[i + 1], err) == REISSNER_OK, "%s", err);
+    reissner_reference *ref;
+    ck_assert_msg(reissner_reference_create(&sc, &ref, err) == REISSNER_OK, "%s", err);
+    double in[8] = {0.3, 0.3, 0.3, NAN, 0, 0, 0, 0}, a[8], b[8], *out[2] = {a, b};
+    ck_assert_int_eq(reissner_reference_process(ref, in, out, 3), REISSNER_OK);
+    ck_assert(a[2] != 0);
+    ck_assert_int_eq(reissner_reference_process(ref, in + 3, out, 5), REISSNER_ENUM);
+    for (int i = 0; i < 5; i++) ck_assert_msg(a[i] == 0 && b[i] == 0, "sample %d: %g %g", i, a[i], b[i]);
+    reissner_reference_free(ref);
+}
+END_TEST
+
 Suite *badinput_suite(void)
 {
     Suite *s = suite_create("badinput");
@@ -563,6 +584,7 @@ Suite *badinput_suite(void)
     tcase_add_test(tc, api_null_and_ranges);
     tcase_add_test(tc, api_huge_n);
     tcase_add_loop_test(tc, fault_recovery, 0, N_FAULTS);
+    tcase_add_test(tc, reference_nonfinite_input);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -509,7 +509,8 @@ static int plot_png(const char *path, const bench_result *res, const char *cpu, 
  * --decay: the cost per sample, second by second, while a strike decays into silence (subnormal
  * numbers, were they to appear in the states, would slow the arithmetic by 10-100x).  The default
  * scene with a short T60 so that the states pass 1e-300 within the run: order 1 at 48 kHz, and
- * order 2 (synth.modes = 4) at 8 kHz.  Per second of sound: ns per output sample, the largest
+ * order 2 (synth.modes = 4) at 8 kHz.  Per second of sound: ns per output sample (the median
+ * over its blocks of 256, so that preemption on a shared machine does not show), the largest
  * |eta| over every order, and the count of subnormal outputs and states. */
 static int decay_run(int order, double seconds, double fs, const char *t60, int modes, FILE *csvf,
                      char *err)
@@ -538,9 +539,11 @@ static int decay_run(int order, double seconds, double fs, const char *t60, int 
     double in[BLOCK], ob[REISSNER_MAX_OUTPUTS][BLOCK], *out[REISSNER_MAX_OUTPUTS];
     for (int o = 0; o < nout; o++) out[o] = ob[o];
     double *eta = malloc((size_t)nm * sizeof *eta), *etad = malloc((size_t)nm * sizeof *etad);
-    if (!eta || !etad) {
+    double *bt = malloc(((size_t)llround(fs) / BLOCK + 2) * sizeof *bt); /* block times */
+    if (!eta || !etad || !bt) {
         free(eta);
         free(etad);
+        free(bt);
         reissner_synth_free(s);
         reissner_model_free(m);
         snprintf(err, REISSNER_ERRLEN, "out of memory");
@@ -555,12 +558,12 @@ static int decay_run(int order, double seconds, double fs, const char *t60, int 
     double first = 0, lo = INFINITY, hi = 0;
     for (int sec = 0; sec < (int)ceil(seconds); sec++) {
         size_t subo = 0, subs = 0;
-        double t = 0;
+        int nb = 0;
         for (size_t i = 0; i < per; i += BLOCK, pos += BLOCK) {
             reissner_scene_excitation(ms, fs, pos, BLOCK, in);
             double t0 = now();
             reissner_synth_process(s, in, out, BLOCK);
-            t += now() - t0;
+            bt[nb++] = now() - t0;
             for (int o = 0; o < nout; o++)
                 for (int k = 0; k < BLOCK; k++) subo += fpclassify(ob[o][k]) == FP_SUBNORMAL;
         }
@@ -572,7 +575,7 @@ static int decay_run(int order, double seconds, double fs, const char *t60, int 
                 emax = fmax(emax, fabs(eta[j]));
             }
         }
-        double ns = 1e9 * t / (double)per;
+        double ns = 1e9 * median(bt, nb) / BLOCK; /* robust to preemption on a shared machine */
         if (sec == 0) first = ns;
         else lo = fmin(lo, ns), hi = fmax(hi, ns);
         printf("  %7d %12.2f %12.3g %10zu %10zu\n", sec + 1, ns, emax, subo, subs);
@@ -584,6 +587,7 @@ static int decay_run(int order, double seconds, double fs, const char *t60, int 
            (int)ceil(seconds), lo, hi, hi / lo, first);
     free(eta);
     free(etad);
+    free(bt);
     reissner_synth_free(s);
     reissner_model_free(m);
     return 0;

@@ -580,7 +580,11 @@ reissner_status reissner_reference_process(reissner_reference *r, const double *
     double *acc = r->nodeacc; /* reuse: accelerations at the sample instant */
     for (size_t t = 0; t < n; t++) {
         double f = in ? in[t] : 0.0;
-        if (!isfinite(f)) f = 0;
+        if (!isfinite(f)) { /* as the synth: back to rest, report (the sample is taken as 0) */
+            reissner_reference_reset(r);
+            f = 0;
+            st = REISSNER_ENUM;
+        }
         /* input over [t_{n−1}, t_n]: ZOH holds F[n−1]; FOH is linear F[n−1] → F[n] */
         double f0 = r->fprev, slope = 0;
         if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
@@ -594,9 +598,11 @@ reissner_status reissner_reference_process(reissner_reference *r, const double *
             double g = r->beta0[j] + r->proj[j] * (f - (f0 + slope * hs));
             acc[j] = g - 2.0 * md->sigma * r->etad[j] - md->omega * md->omega * r->eta[j];
         }
-        for (int o = 0; o < r->scene.n_outputs; o++)
-            out[o][t] = output_value(r, &r->scene.outputs[o], acc);
         double chk = 0;
+        for (int o = 0; o < r->scene.n_outputs; o++) {
+            out[o][t] = output_value(r, &r->scene.outputs[o], acc);
+            chk += out[o][t] - out[o][t]; /* NaN for a non-finite output */
+        }
         for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
         if (!isfinite(chk)) {
             reissner_reference_reset(r);
