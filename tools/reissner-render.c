@@ -71,9 +71,39 @@ static reissner_status reference_oversampled(reissner_reference *ref, reissner_d
     return st;
 }
 
+/* Everything main allocates, so that every exit path frees it (leak checkers stay quiet). */
+static reissner_model *model;
+static reissner_synth *syn;
+static reissner_reference *ref;
+static reissner_decimator *ref_dec;
+static float *interleaved;
+static double *data, *force, *force_file;
+static SNDFILE *out_file;
+static const char *out_path; /* removed again when a failure follows its creation */
+
+static void cleanup(void)
+{
+    free(interleaved);
+    free(data);
+    free(force);
+    free(force_file);
+    interleaved = NULL, data = force = force_file = NULL;
+    reissner_synth_free(syn);
+    reissner_model_free(model);
+    reissner_reference_free(ref);
+    reissner_decimator_free(ref_dec);
+    syn = NULL, model = NULL, ref = NULL, ref_dec = NULL;
+}
+
 static int fail(const char *msg)
 {
     fprintf(stderr, "reissner-render: %s\n", msg);
+    if (out_file) {
+        sf_close(out_file);
+        out_file = NULL;
+        if (out_path) remove(out_path);
+    }
+    cleanup();
     return 2;
 }
 
@@ -172,7 +202,6 @@ int main(int argc, char **argv)
     if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL)
         return fail("excite.kind = signal needs a force signal: give --input FILE or set "
                     "excite.file");
-    double *force_file = NULL;
     sf_count_t force_frames = 0;
     if (input) {
         SF_INFO ii;
@@ -192,7 +221,11 @@ int main(int argc, char **argv)
         }
         double *buf = malloc((size_t)ii.frames * (size_t)ii.channels * sizeof *buf + 1);
         force_file = malloc((size_t)ii.frames * sizeof *force_file + 1);
-        if (!buf || !force_file) return fail("out of memory reading --input");
+        if (!buf || !force_file) {
+            free(buf);
+            sf_close(in);
+            return fail("out of memory reading --input");
+        }
         force_frames = sf_readf_double(in, buf, ii.frames);
         for (sf_count_t t = 0; t < force_frames; t++) force_file[t] = buf[t * ii.channels];
         free(buf);
@@ -201,10 +234,6 @@ int main(int argc, char **argv)
     }
 
     /* plan: the Volterra synth, or the exact reference solver (slow: its cost is printed) */
-    reissner_model *model = NULL;
-    reissner_synth *syn = NULL;
-    reissner_reference *ref = NULL;
-    reissner_decimator *ref_dec = NULL;
     int ref_over = 1;
     double t0 = now();
     if (reissner_scene_validate(&scene, err)) return fail(err);
@@ -244,13 +273,14 @@ int main(int argc, char **argv)
                  format);
         return fail(err);
     }
-    SNDFILE *out = sf_open(outpath, SFM_WRITE, &info);
+    SNDFILE *out = out_file = sf_open(outpath, SFM_WRITE, &info);
     if (!out) {
         snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
         return fail(err);
     }
-    float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
-    double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
+    out_path = outpath;
+    interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
+    data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
     double inbuf[BLOCK], outbuf[REISSNER_MAX_OUTPUTS][BLOCK];
     double *outp[REISSNER_MAX_OUTPUTS];
@@ -258,7 +288,7 @@ int main(int argc, char **argv)
     if (!interleaved || !data) return fail("out of memory for the output");
 
     /* the whole force signal (one sample of look-ahead for the reference's FOH) */
-    double *force = calloc(total + 2, sizeof *force);
+    force = calloc(total + 2, sizeof *force);
     if (!force) return fail("out of memory for the input");
     if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
         for (size_t i = 0; i < total; i++)
@@ -346,6 +376,7 @@ int main(int argc, char **argv)
     if (subtype != SF_FORMAT_FLOAT) sf_command(out, SFC_SET_CLIPPING, NULL, SF_TRUE);
     sf_writef_float(out, interleaved, (sf_count_t)total);
     sf_close(out);
+    out_file = NULL;
 
     if (!quiet) {
         if (model) reissner_model_print_summary(model, stdout);
@@ -422,13 +453,6 @@ int main(int argc, char **argv)
                    "(%.4g ms per output sample)\n",
                    t_plan, t_run, t_run / dur, 1e3 * t_run / (double)total);
     }
-    free(interleaved);
-    free(data);
-    free(force_file);
-    reissner_synth_free(syn);
-    reissner_model_free(model);
-    reissner_reference_free(ref);
-    reissner_decimator_free(ref_dec);
-    free(force);
+    cleanup();
     return rc;
 }
