@@ -9,8 +9,10 @@
  *    returns REISSNER_ENUM, counts a fault, emits only finite values and leaves silence.
  * Scene-file syntax errors are in test_scene.c (the table `bad`). */
 #define _POSIX_C_SOURCE 200809L
+#include <errno.h>
 #include <sndfile.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include "testutil.h"
@@ -23,17 +25,26 @@ static const char *bindir(void)
     return b && *b ? b : "build/bin";
 }
 
-/* A scratch directory for this process. */
+/* A scratch directory for the run: named after the process that built the suite (Check forks
+ * one child per test), created on demand, removed by that process at exit. */
+static long scratch_owner;
+static char scratch_dir[256];
+
+static void scratch_remove(void)
+{
+    if ((long)getpid() != scratch_owner || !scratch_dir[0]) return;
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf %s", scratch_dir);
+    if (system(cmd) != 0) fprintf(stderr, "badinput: could not remove %s\n", scratch_dir);
+}
+
 static const char *scratch(void)
 {
-    static char dir[256];
-    if (!dir[0]) {
-        snprintf(dir, sizeof dir, "/tmp/reissner-badinput-%ld", (long)getpid());
-        char cmd[300];
-        snprintf(cmd, sizeof cmd, "mkdir -p %s", dir);
-        ck_assert_int_eq(system(cmd), 0);
-    }
-    return dir;
+    if (!scratch_dir[0])
+        snprintf(scratch_dir, sizeof scratch_dir, "/tmp/reissner-badinput-%ld",
+                 scratch_owner ? scratch_owner : (long)getpid());
+    ck_assert_msg(mkdir(scratch_dir, 0700) == 0 || errno == EEXIST, "mkdir %s", scratch_dir);
+    return scratch_dir;
 }
 
 /* Run `BIN/tool args` in the scratch directory; returns the exit status, stderr and stdout in
@@ -573,6 +584,8 @@ END_TEST
 Suite *badinput_suite(void)
 {
     Suite *s = suite_create("badinput");
+    scratch_owner = (long)getpid();
+    atexit(scratch_remove);
     TCase *tc = tcase_create("tools");
     tcase_set_timeout(tc, 60);
     tcase_add_loop_test(tc, tool_flags, 0, N_FLAGS);
