@@ -598,9 +598,19 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
     /* Finite states can still give non-finite outputs (a huge input times a large output
      * coefficient, ω² on .acc): y − y is NaN exactly for ±Inf and NaN, so nothing non-finite
      * is ever emitted. */
-    double osum = 0;
-    for (int o = 0; o < n_out; o++)
-        for (size_t t = 0; t < n; t++) osum += out[o][t] - out[o][t];
+    double c0 = 0, c1 = 0, c2 = 0, c3 = 0; /* four chains: ~1 cycle per sample, not 4 */
+    for (int o = 0; o < n_out; o++) {
+        const double *y = out[o];
+        size_t t = 0;
+        for (; t + 4 <= n; t += 4) {
+            c0 += y[t] - y[t];
+            c1 += y[t + 1] - y[t + 1];
+            c2 += y[t + 2] - y[t + 2];
+            c3 += y[t + 3] - y[t + 3];
+        }
+        for (; t < n; t++) c0 += y[t] - y[t];
+    }
+    const double osum = (c0 + c1) + (c2 + c3);
     if (!isfinite(sum) || !(osum == 0)) {
         reissner_synth_reset(s);
         for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
