@@ -599,7 +599,7 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
      * coefficient, ω² on .acc): y − y is NaN exactly for ±Inf and NaN, so nothing non-finite
      * is ever emitted. */
     double c0 = 0, c1 = 0, c2 = 0, c3 = 0; /* four chains: ~1 cycle per sample, not 4 */
-    for (int o = 0; o < n_out; o++) {
+    for (int o = 0; o < n_out && n > 0; o++) { /* out may be NULL when n = 0 */
         const double *y = out[o];
         size_t t = 0;
         for (; t + 4 <= n; t += 4) {
