@@ -26,13 +26,16 @@ static const char *bindir(void)
 }
 
 /* A scratch directory for the run: named after the process that built the suite (Check forks
- * one child per test), created on demand, removed by that process at exit. */
+ * one child per test), created on demand, removed by that process after the tools' tests (an
+ * unchecked teardown runs there). */
 static long scratch_owner;
 static char scratch_dir[256];
 
 static void scratch_remove(void)
 {
-    if ((long)getpid() != scratch_owner || !scratch_dir[0]) return;
+    if ((long)getpid() != scratch_owner) return;
+    if (!scratch_dir[0]) /* the tests ran in forked children: the name is the same */
+        snprintf(scratch_dir, sizeof scratch_dir, "/tmp/reissner-badinput-%ld", scratch_owner);
     char cmd[300];
     snprintf(cmd, sizeof cmd, "rm -rf %s", scratch_dir);
     if (system(cmd) != 0) fprintf(stderr, "badinput: could not remove %s\n", scratch_dir);
@@ -585,12 +588,12 @@ Suite *badinput_suite(void)
 {
     Suite *s = suite_create("badinput");
     scratch_owner = (long)getpid();
-    atexit(scratch_remove);
     TCase *tc = tcase_create("tools");
     tcase_set_timeout(tc, 60);
     tcase_add_loop_test(tc, tool_flags, 0, N_FLAGS);
     tcase_add_test(tc, render_nonfinite_input);
     tcase_add_test(tc, render_rigid_spin);
+    tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);
     tc = tcase_create("api");
     tcase_set_timeout(tc, 60);
