@@ -71,9 +71,39 @@ static reissner_status reference_oversampled(reissner_reference *ref, reissner_d
     return st;
 }
 
+/* Everything main allocates, so that every exit path frees it (leak checkers stay quiet). */
+static reissner_model *model;
+static reissner_synth *syn;
+static reissner_reference *ref;
+static reissner_decimator *ref_dec;
+static float *interleaved;
+static double *data, *force, *force_file;
+static SNDFILE *out_file;
+static const char *out_path; /* removed again when a failure follows its creation */
+
+static void cleanup(void)
+{
+    free(interleaved);
+    free(data);
+    free(force);
+    free(force_file);
+    interleaved = NULL, data = force = force_file = NULL;
+    reissner_synth_free(syn);
+    reissner_model_free(model);
+    reissner_reference_free(ref);
+    reissner_decimator_free(ref_dec);
+    syn = NULL, model = NULL, ref = NULL, ref_dec = NULL;
+}
+
 static int fail(const char *msg)
 {
     fprintf(stderr, "reissner-render: %s\n", msg);
+    if (out_file) {
+        sf_close(out_file);
+        out_file = NULL;
+        if (out_path) remove(out_path);
+    }
+    cleanup();
     return 2;
 }
 
@@ -172,7 +202,6 @@ int main(int argc, char **argv)
     if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL)
         return fail("excite.kind = signal needs a force signal: give --input FILE or set "
                     "excite.file");
-    double *force_file = NULL;
     sf_count_t force_frames = 0;
     if (input) {
         SF_INFO ii;
@@ -192,7 +221,11 @@ int main(int argc, char **argv)
         }
         double *buf = malloc((size_t)ii.frames * (size_t)ii.channels * sizeof *buf + 1);
         force_file = malloc((size_t)ii.frames * sizeof *force_file + 1);
-        if (!buf || !force_file) return fail("out of memory reading --input");
+        if (!buf || !force_file) {
+            free(buf);
+            sf_close(in);
+            return fail("out of memory reading --input");
+        }
         force_frames = sf_readf_double(in, buf, ii.frames);
         for (sf_count_t t = 0; t < force_frames; t++) force_file[t] = buf[t * ii.channels];
         free(buf);
@@ -201,10 +234,6 @@ int main(int argc, char **argv)
     }
 
     /* plan: the Volterra synth, or the exact reference solver (slow: its cost is printed) */
-    reissner_model *model = NULL;
-    reissner_synth *syn = NULL;
-    reissner_reference *ref = NULL;
-    reissner_decimator *ref_dec = NULL;
     int ref_over = 1;
     double t0 = now();
     if (reissner_scene_validate(&scene, err)) return fail(err);
@@ -233,8 +262,25 @@ int main(int argc, char **argv)
     if (per_order && sc->n_outputs * nord > REISSNER_MAX_OUTPUTS)
         return fail("--per-order: too many channels (listen quantities x synth.order > 16)");
     int nch = sc->n_outputs * nord;
-    float *interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
-    double *data = malloc(total * (size_t)nch * sizeof(double) + 1);
+    /* open the output now: an unwritable path fails before the (possibly long) rendering */
+    SF_INFO info;
+    memset(&info, 0, sizeof info);
+    info.samplerate = (int)llround(fs);
+    info.channels = nch;
+    info.format = major | subtype;
+    if (!sf_format_check(&info)) {
+        snprintf(err, sizeof err, "-o '%s': this container does not take --format %s", outpath,
+                 format);
+        return fail(err);
+    }
+    SNDFILE *out = out_file = sf_open(outpath, SFM_WRITE, &info);
+    if (!out) {
+        snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
+        return fail(err);
+    }
+    out_path = outpath;
+    interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
+    data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
     double inbuf[BLOCK], outbuf[REISSNER_MAX_OUTPUTS][BLOCK];
     double *outp[REISSNER_MAX_OUTPUTS];
@@ -242,7 +288,7 @@ int main(int argc, char **argv)
     if (!interleaved || !data) return fail("out of memory for the output");
 
     /* the whole force signal (one sample of look-ahead for the reference's FOH) */
-    double *force = calloc(total + 2, sizeof *force);
+    force = calloc(total + 2, sizeof *force);
     if (!force) return fail("out of memory for the input");
     if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
         for (size_t i = 0; i < total; i++)
@@ -254,6 +300,7 @@ int main(int argc, char **argv)
     }
     double t1 = now(), last = t1;
     int shown = 0, rc = 0;
+    double first_fault = -1; /* sample position of the first block with a fault */
     for (size_t pos = 0; pos < total; pos += BLOCK) {
         size_t n = total - pos < BLOCK ? total - pos : BLOCK;
         memcpy(inbuf, force + pos, n * sizeof *inbuf);
@@ -269,10 +316,8 @@ int main(int argc, char **argv)
                 fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
                                 "or went non-finite near t = %.4f s\n",
                         pos / fs);
-            else
-                fprintf(stderr, "reissner-render: warning: non-finite value at t = %.4f s, the "
-                                "synth was reset to silence\n",
-                        pos / fs);
+            else if (first_fault < 0)
+                first_fault = (double)pos;
             rc = 1;
         }
         for (size_t i = 0; i < n; i++)
@@ -299,6 +344,18 @@ int main(int argc, char **argv)
                     "excite.amplitude, add loss, or check against synth.engine = reference\n",
                     ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
         }
+        if (ss.spin_warnings)
+            fprintf(stderr,
+                    "reissner-render: warning: the torque turns the whole string (string.twist = "
+                    "free: the rigid spin, no restoring force) by up to %.3g rad%s; the "
+                    "Volterra orders >= 2 expand in this rotation; use string.twist = fixed or a "
+                    "smaller torque\n",
+                    ss.spin_max, sc->beam.sigma0 == 0 ? " and growing (loss.sigma0 = 0)" : "");
+        if (ss.faults)
+            fprintf(stderr,
+                    "reissner-render: error: %lu non-finite values were met (first near t = "
+                    "%.4f s); the synth was reset to silence each time\n",
+                    ss.faults, first_fault / fs);
     }
 
     double peak[REISSNER_MAX_OUTPUTS] = {0}, gpeak = 0;
@@ -316,24 +373,10 @@ int main(int argc, char **argv)
         if (subtype != SF_FORMAT_FLOAT && fabs(y) > 1.0) clipped++;
         interleaved[i] = (float)y;
     }
-    SF_INFO info;
-    memset(&info, 0, sizeof info);
-    info.samplerate = (int)llround(fs);
-    info.channels = nch;
-    info.format = major | subtype;
-    if (!sf_format_check(&info)) {
-        snprintf(err, sizeof err, "-o '%s': this container does not take --format %s", outpath,
-                 format);
-        return fail(err);
-    }
-    SNDFILE *out = sf_open(outpath, SFM_WRITE, &info);
-    if (!out) {
-        snprintf(err, sizeof err, "-o '%s': %s", outpath, sf_strerror(NULL));
-        return fail(err);
-    }
     if (subtype != SF_FORMAT_FLOAT) sf_command(out, SFC_SET_CLIPPING, NULL, SF_TRUE);
     sf_writef_float(out, interleaved, (sf_count_t)total);
     sf_close(out);
+    out_file = NULL;
 
     if (!quiet) {
         if (model) reissner_model_print_summary(model, stdout);
@@ -388,12 +431,14 @@ int main(int argc, char **argv)
                    "ends near 1)",
                    ss.kc_ratio_max);
             if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
+            if (ss.spin_max > 0) printf("; rigid spin max %.3g rad", ss.spin_max);
             printf("\n");
             if (sc->order >= 3 && ss.rho31_max > REISSNER_RHO31_LIMIT)
                 fprintf(stderr, "reissner-render: warning: rho31 reached %.3g (> %g): order 3 no "
                                 "longer improves on order 1 here (measured: reissner-bench "
                                 "--domain); lower excite.amplitude or add loss\n",
                         ss.rho31_max, REISSNER_RHO31_LIMIT);
+            printf("faults: %lu\n", ss.faults);
         }
         if (normalize) printf("normalised: gain %.6g (peak -1 dBFS)\n", gain);
         if (clipped)
@@ -413,13 +458,6 @@ int main(int argc, char **argv)
                    "(%.4g ms per output sample)\n",
                    t_plan, t_run, t_run / dur, 1e3 * t_run / (double)total);
     }
-    free(interleaved);
-    free(data);
-    free(force_file);
-    reissner_synth_free(syn);
-    reissner_model_free(model);
-    reissner_reference_free(ref);
-    reissner_decimator_free(ref_dec);
-    free(force);
+    cleanup();
     return rc;
 }

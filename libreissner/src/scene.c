@@ -15,6 +15,7 @@
  *     channel (long listen lists written at full precision, long paths), and rejects lines > 4 KiB.
  * A load works on a copy of the scene and commits it only on success. */
 #include <locale.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -801,8 +802,17 @@ static reissner_status set_key(reissner_scene *s, const keydef *k, const char *t
     toklist L;
     double v;
     int i;
+    char unq[256];
     key_name(k, kn, sizeof kn);
     range_text(k, acc, sizeof acc);
+    if (k->type != T_FILE) { /* "70": the outer double quotes of any value are removed */
+        size_t len = strlen(text);
+        if (len >= 2 && len < sizeof unq && text[0] == '"' && text[len - 1] == '"') {
+            memcpy(unq, text + 1, len - 2);
+            unq[len - 2] = '\0';
+            text = unq;
+        }
+    }
     switch (k->type) {
     case T_PRESET: return reissner_scene_preset(s, text, err);
 
@@ -1564,15 +1574,23 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
                         "fixed: auto, quadrature)",
                         nm_strategy[t.strategy]);
 
-    /* normalise the direction (scaled first, so that huge or tiny components do not overflow) */
+    /* normalise the direction (scaled first, so that huge or tiny components do not overflow).
+     * A direction already of unit length to rounding is kept as it is, so that validation is
+     * idempotent: renormalising a normalised vector can move its last digit (found by fuzzing:
+     * write → load → validate changed `direction`). */
     m = fmax(fabs(t.excite_direction[0]), fmax(fabs(t.excite_direction[1]),
                                                 fabs(t.excite_direction[2])));
-    for (i = 0; i < 3; i++) t.excite_direction[i] /= m;
-    n = sqrt(t.excite_direction[0] * t.excite_direction[0] +
-             t.excite_direction[1] * t.excite_direction[1] +
-             t.excite_direction[2] * t.excite_direction[2]);
-    if (n != 1.0)
-        for (i = 0; i < 3; i++) t.excite_direction[i] /= n;
+    n = t.excite_direction[0] * t.excite_direction[0] +
+        t.excite_direction[1] * t.excite_direction[1] +
+        t.excite_direction[2] * t.excite_direction[2];
+    if (!(m >= 0.5 && m <= 1.0 && fabs(n - 1.0) <= 8 * DBL_EPSILON)) {
+        for (i = 0; i < 3; i++) t.excite_direction[i] /= m;
+        n = sqrt(t.excite_direction[0] * t.excite_direction[0] +
+                 t.excite_direction[1] * t.excite_direction[1] +
+                 t.excite_direction[2] * t.excite_direction[2]);
+        if (n != 1.0)
+            for (i = 0; i < 3; i++) t.excite_direction[i] /= n;
+    }
 
     *s = t;
     return REISSNER_OK;

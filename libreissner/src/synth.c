@@ -18,6 +18,7 @@ struct reissner_model {
     reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
     double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
     double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
+    int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
 };
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
@@ -68,6 +69,7 @@ struct reissner_synth {
      * coefficients (n_out × n), and the Kirchhoff–Carrier coefficient */
     double *proj, *sig, *outc, kc_c;
     reissner_scene light;            /* the scene of the light settings */
+    int spin_i;                      /* dynamic index of the rigid spin, -1: none */
 };
 
 double reissner_strike_force(double t, double amplitude, double duration)
@@ -79,6 +81,11 @@ double reissner_strike_force(double t, double amplitude, double duration)
 void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
                                double *buf)
 {
+    if (!buf) return;
+    if (!s || !(fs > 0)) { /* nothing to render: silence */
+        for (size_t i = 0; i < n; i++) buf[i] = 0.0;
+        return;
+    }
     for (size_t i = 0; i < n; i++) {
         double t = (double)(start + i) / fs - s->excite_time;
         buf[i] = s->excite_kind == REISSNER_EXCITE_STRIKE
@@ -148,6 +155,11 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     }
     int n = m->modal.n;
     m->n_out = s->n_outputs;
+    m->spin_j = -1;
+    for (int j = 0; j < n; j++)
+        if (m->modal.modes[j].family == REISSNER_FAM_TORSION && m->modal.modes[j].k == 0 &&
+            m->modal.modes[j].dynamic)
+            m->spin_j = j;
     m->proj = calloc((size_t)(n > 0 ? n : 1), sizeof *m->proj);
     m->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(m->n_out > 0 ? m->n_out : 1),
                      sizeof *m->outc);
@@ -185,19 +197,25 @@ fail:
     return st;
 }
 
-const reissner_scene *reissner_model_scene(const reissner_model *m) { return &m->scene; }
-const reissner_modal *reissner_model_modal(const reissner_model *m) { return &m->modal; }
-int reissner_model_n_outputs(const reissner_model *m) { return m->n_out; }
-double reissner_model_sample_rate(const reissner_model *m) { return m->fs; }
-double reissner_model_cutoff(const reissner_model *m) { return m->cutoff; }
-double reissner_model_projection(const reissner_model *m, int j) { return m->proj[j]; }
+/* Accessors: NULL models give NULL, 0 or NaN; indices out of range give NaN. */
+const reissner_scene *reissner_model_scene(const reissner_model *m) { return m ? &m->scene : NULL; }
+const reissner_modal *reissner_model_modal(const reissner_model *m) { return m ? &m->modal : NULL; }
+int reissner_model_n_outputs(const reissner_model *m) { return m ? m->n_out : 0; }
+double reissner_model_sample_rate(const reissner_model *m) { return m ? m->fs : NAN; }
+double reissner_model_cutoff(const reissner_model *m) { return m ? m->cutoff : NAN; }
+double reissner_model_projection(const reissner_model *m, int j)
+{
+    return m && j >= 0 && j < m->modal.n ? m->proj[j] : NAN;
+}
 double reissner_model_output_coef(const reissner_model *m, int o, int j)
 {
+    if (!m || o < 0 || o >= m->n_out || j < 0 || j >= m->modal.n) return NAN;
     return m->outc[(size_t)o * m->modal.n + j];
 }
 
 void reissner_model_print_summary(const reissner_model *m, FILE *f)
 {
+    if (!m || !f) return;
     const reissner_modal *mb = &m->modal;
     const reissner_beam *b = &mb->beam;
     int over = m->scene.oversample > 0 ? m->scene.oversample : m->scene.order;
@@ -371,6 +389,9 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     s->kc_c = m->kc_c;
     s->light = m->scene;
     bank_fill(s, m->res, NULL);
+    s->spin_i = -1; /* the rigid spin's index among the dynamic modes */
+    for (int i = 0; i < s->nd; i++)
+        if (s->idx[i] == m->spin_j) s->spin_i = i;
     *out = s;
     return REISSNER_OK;
 }
@@ -381,6 +402,7 @@ void reissner_synth_reset(reissner_synth *s)
     if (s->vol) rs_volterra_reset(s->vol);
     s->status.kc_ratio = s->status.kc_ratio_max = 0;
     s->status.rho31 = s->status.rho31_max = 0;
+    s->status.spin = s->status.spin_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     s->fprev = 0;
@@ -675,6 +697,17 @@ static void update_kc(reissner_synth *s)
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
     if (s->status.rho31 > REISSNER_RHO31_LIMIT) s->status.rho31_warnings++;
+    if (m->spin_j >= 0) { /* the rigid spin's angle: a1 = coef · η (a constant mode shape) */
+        const double *x = s->x, *xd;
+        int i = s->spin_i;
+        if (s->vol) {
+            rs_volterra_order1(s->vol, &x, &xd);
+            i = m->spin_j;
+        }
+        s->status.spin = fabs(m->modal.modes[m->spin_j].coef[0] * x[i]);
+        if (s->status.spin > s->status.spin_max) s->status.spin_max = s->status.spin;
+        if (s->status.spin > 1.0) s->status.spin_warnings++;
+    }
 }
 
 int reissner_synth_latency(const reissner_synth *s)
@@ -687,6 +720,8 @@ reissner_status reissner_synth_process_orders(reissner_synth *s, const double *i
 {
     if (!s || (!out_orders && n > 0)) return REISSNER_EINVAL;
     if (s->vol) {
+        for (int o = 0; o < s->n_out * s->m->scene.order && n > 0; o++)
+            if (!out_orders[o]) return REISSNER_EINVAL;
         reissner_status st = rs_volterra_process(s->vol, in, NULL, out_orders, n, &s->status.faults);
         s->status.samples += n;
         if (n > 0) update_kc(s);
@@ -695,10 +730,34 @@ reissner_status reissner_synth_process_orders(reissner_synth *s, const double *i
     return reissner_synth_process(s, in, out_orders, n); /* order 1: one part per channel */
 }
 
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     size_t n);
+
+/* Blocks longer than this are processed in pieces, so that the per-block checks (non-finite
+ * values, the flush of decayed states before they turn subnormal) run at least this often. */
+#define RS_MAX_BLOCK 4096
+
 reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
                                        size_t n)
 {
     if (!s || (!out && n > 0)) return REISSNER_EINVAL;
+    for (int o = 0; o < s->n_out && n > 0; o++)
+        if (!out[o]) return REISSNER_EINVAL;
+    if (n <= RS_MAX_BLOCK) return process_block(s, in, out, n);
+    reissner_status st = REISSNER_OK;
+    double *op[REISSNER_MAX_OUTPUTS];
+    for (size_t pos = 0; pos < n; pos += RS_MAX_BLOCK) {
+        size_t len = n - pos < RS_MAX_BLOCK ? n - pos : RS_MAX_BLOCK;
+        for (int o = 0; o < s->n_out; o++) op[o] = out[o] + pos;
+        reissner_status r = process_block(s, in ? in + pos : NULL, op, len);
+        if (r != REISSNER_OK) st = r;
+    }
+    return st;
+}
+
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     size_t n)
+{
     if (s->vol) {
         reissner_status st = rs_volterra_process(s->vol, in, out, NULL, n, &s->status.faults);
         s->status.samples += n;
@@ -739,7 +798,23 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
         sum += a;
         if (a < 1e-200) s->x[i] = s->v[i] = 0;
     }
-    if (!isfinite(sum)) {
+    /* Finite states can still give non-finite outputs (a huge input times a large output
+     * coefficient, ω² on .acc): y − y is NaN exactly for ±Inf and NaN, so nothing non-finite
+     * is ever emitted. */
+    double c0 = 0, c1 = 0, c2 = 0, c3 = 0; /* four chains: ~1 cycle per sample, not 4 */
+    for (int o = 0; o < n_out && n > 0; o++) { /* out may be NULL when n = 0 */
+        const double *y = out[o];
+        size_t t = 0;
+        for (; t + 4 <= n; t += 4) {
+            c0 += y[t] - y[t];
+            c1 += y[t + 1] - y[t + 1];
+            c2 += y[t + 2] - y[t + 2];
+            c3 += y[t + 3] - y[t + 3];
+        }
+        for (; t < n; t++) c0 += y[t] - y[t];
+    }
+    const double osum = (c0 + c1) + (c2 + c3);
+    if (!isfinite(sum) || !(osum == 0)) {
         reissner_synth_reset(s);
         for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
         s->status.faults++;
