@@ -1,6 +1,6 @@
 /* reissner-bench --accuracy: the measured speed/accuracy trade of the Volterra knobs (DESIGN §8).
  *
- * The scene: the default (steel-e2, 48 kHz, its raised-cosine strike at 1/7 of the length),
+ * The scene: a preset (default steel-e2, 48 kHz, its raised-cosine strike at 1/7 of the length),
  * listening to the support force's axial and transverse components (support.f1, support.f2: both
  * parities), the first T = 10 ms (20 ms without --quick) from rest.  The truth: the exact
  * reference solver (reference.h) on the mode set of K = 8 transverse modes (and every wavenumber
@@ -24,7 +24,8 @@
 #include <cairo.h>
 #include "reissner/reissner.h"
 
-int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
+int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                    const char *cache_dir);
 
 enum { AB_MAXNS = 4800, AB_MAXROWS = 512 };
 
@@ -252,7 +253,8 @@ static double ab_py(double v, double lo, double hi, double a, double b)
     return a + (v - lo) / (hi - lo) * (b - a);
 }
 
-static int ab_plots(const char *prefix, const ab_row *r, int nr, double amp_pareto, char *err)
+static int ab_plots(const char *prefix, const char *preset, const ab_row *r, int nr,
+                    double amp_pareto, char *err)
 {
     const int W = 900, H = 560;
     const double x0 = 80, x1 = W - 190, y0 = H - 60, y1 = 45;
@@ -282,7 +284,7 @@ static int ab_plots(const char *prefix, const ab_row *r, int nr, double amp_pare
         char title[160];
         if (pl == 0)
             snprintf(title, sizeof title,
-                     "error against cost, steel-e2, strike %g N (support.f1 + support.f2)",
+                     "error against cost, %s, strike %g N (support.f1 + support.f2)", preset,
                      amp_pareto);
         else
             snprintf(title, sizeof title,
@@ -509,7 +511,8 @@ static int ab_partials(const reissner_scene *base, const char *cache_dir)
     return 0;
 }
 
-int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir)
+int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                    const char *cache_dir)
 {
     char err[REISSNER_ERRLEN];
     static const double amps_full[] = {0.03, 0.1, 0.3, 1, 3}, amps_quick[] = {0.1, 0.3, 1};
@@ -519,7 +522,10 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
     const int *Ms = quick ? Ms_quick : Ms_full, nM = quick ? 1 : 2;
     const double T = quick ? 0.01 : 0.02;
     reissner_scene base;
-    reissner_scene_default(&base);
+    if (reissner_scene_preset(&base, preset, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
     if (ab_set(&base, "synth.modes", "8", err) ||
         ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
         ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err)) {
@@ -529,10 +535,10 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
     const int ns = (int)(T * base.sample_rate);
     static ab_row rows[AB_MAXROWS];
     int nr = 0;
-    printf("Speed/accuracy of the Volterra knobs: steel-e2, its strike, support.f1 + support.f2, "
+    printf("Speed/accuracy of the Volterra knobs: %s, its strike, support.f1 + support.f2, "
            "first %.0f ms;\ntruth: the exact reference on K = 8 transverse modes at the same "
            "internal rate and decimator (cached in %s)\n\n",
-           1e3 * T, cache_dir);
+           preset, 1e3 * T, cache_dir);
     printf("%9s %5s %5s %4s %4s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
            "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
            "f2 [dB]", "KC", "rho31");
@@ -587,16 +593,16 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
                                    q->amp, N, modes, q->M, N == 1 ? "-" : foh ? "foh" : "zoh",
                                    strat, q->ns, q->rt, q->err, q->err1, q->err2, q->kc, q->rho);
                             if (csv)
-                                fprintf(csv, "steel-e2,%g,%d,%d,%d,%s,%s,%.6g,%.6g,%.4f,%.4f,%.4f,"
+                                fprintf(csv, "%s,%g,%d,%d,%d,%s,%s,%.6g,%.6g,%.4f,%.4f,%.4f,"
                                              "%.6g,%.6g\n",
-                                        q->amp, N, modes, q->M, N == 1 ? "none" : foh ? "foh" : "zoh",
+                                        preset, q->amp, N, modes, q->M, N == 1 ? "none" : foh ? "foh" : "zoh",
                                         N == 1 ? "none" : fft ? "fft" : "quadrature", q->ns, q->rt,
                                         q->err, q->err1, q->err2, q->kc, q->rho);
                             fflush(stdout);
                             nr++;
                         }
         }
-    if (plot_prefix && ab_plots(plot_prefix, rows, nr, 0.3, err)) {
+    if (plot_prefix && ab_plots(plot_prefix, preset, rows, nr, 0.3, err)) {
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;
     }
@@ -611,15 +617,18 @@ int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *c
  * Kirchhoff–Carrier ratio δω/σ, the largest ρ31).  The amplitude where order 3 stops improving
  * on order 1 (gain < 0 dB) is the measured edge of the series' domain over this window; the
  * indicators' values there calibrate their thresholds. */
-int abench_domain(int quick, FILE *csv, const char *cache_dir);
+int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
 
-int abench_domain(int quick, FILE *csv, const char *cache_dir)
+int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir)
 {
     char err[REISSNER_ERRLEN];
     const double T = 0.02;
     const int namp = quick ? 5 : 8;
     reissner_scene base;
-    reissner_scene_default(&base);
+    if (reissner_scene_preset(&base, preset, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
     if (ab_set(&base, "synth.modes", "8", err) ||
         ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
         ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err) ||
@@ -629,9 +638,9 @@ int abench_domain(int quick, FILE *csv, const char *cache_dir)
     }
     const int ns = (int)(T * base.sample_rate);
     static double r0[AB_MAXNS], r1[AB_MAXNS];
-    printf("Convergence domain: steel-e2, modes 8, oversample 3, first %.0f ms; error of the "
+    printf("Convergence domain: %s, modes 8, oversample 3, first %.0f ms; error of the "
            "transverse support.f2 per order\n\n",
-           1e3 * T);
+           preset, 1e3 * T);
     printf("%9s %12s %12s %12s %12s %12s\n", "amplitude", "order 1 [dB]", "order 3 [dB]",
            "gain [dB]", "KC dw/sigma", "rho31");
     if (csv) fprintf(csv, "amplitude,error1_db,error3_db,gain_db,kc_ratio,rho31\n");

@@ -611,8 +611,9 @@ static void usage(FILE *f)
             "usage: reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--decay [SECONDS]]\n"
             "                      [--help]\n"
             "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
-            "       reissner-bench --accuracy [--quick] [--csv FILE] [--plot PREFIX] [--cache DIR]\n"
-            "       reissner-bench --domain [--quick] [--csv FILE] [--cache DIR]\n"
+            "       reissner-bench --accuracy [--preset NAME] [--quick] [--csv FILE] [--plot PREFIX]\n"
+            "                      [--cache DIR]\n"
+            "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE] [--cache DIR]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
@@ -621,7 +622,7 @@ static void usage(FILE *f)
             "  --plot FILE   draw ns/sample against modes (log-log) to a PNG file\n"
             "  --orders      cost of Volterra orders 1-3 per strategy and mode cap, with the time\n"
             "                split (resonators, fields, sources, outputs, decimation)\n"
-            "  --preset NAME the scene of --orders (default steel-e2)\n"
+            "  --preset NAME the scene of --orders, --accuracy, --domain (default steel-e2)\n"
             "  --accuracy    error against the exact reference and cost of every knob (order,\n"
             "                modes, oversample, hold, strategy) over strike amplitudes; --plot\n"
             "                PREFIX draws PREFIX-pareto.png and PREFIX-amplitude.png; references\n"
@@ -634,8 +635,9 @@ static void usage(FILE *f)
 }
 
 int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c */
-int abench_accuracy(int quick, FILE *csv, const char *plot_prefix, const char *cache_dir);
-int abench_domain(int quick, FILE *csv, const char *cache_dir);
+int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                    const char *cache_dir);
+int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
 
 int main(int argc, char **argv)
 {
@@ -695,7 +697,8 @@ int main(int argc, char **argv)
             snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
             return fail(msg);
         }
-        int rc = accuracy ? abench_accuracy(quick, cf, plot, cache) : abench_domain(quick, cf, cache);
+        int rc = accuracy ? abench_accuracy(preset, quick, cf, plot, cache)
+                          : abench_domain(preset, quick, cf, cache);
         if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
         return rc;
     }
