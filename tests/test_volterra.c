@@ -405,7 +405,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
     double cut = 0;
     for (int N = 2; N <= 3; N++) {
         reissner_scene sn = s;
-        char o[8];
+        char o[16];
         snprintf(o, sizeof o, "%d", N);
         set(&sn, "synth.order", o);
         char err[REISSNER_ERRLEN];

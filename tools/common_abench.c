@@ -481,7 +481,7 @@ static int ab_partials(const reissner_scene *base, const char *cache_dir)
                     secs);
         for (int N = 1; N <= 3; N++) {
             reissner_scene v = s;
-            char o[8];
+            char o[16];
             snprintf(o, sizeof o, "%d", N);
             if (ab_set(&v, "synth.order", o, err)) return -1;
             reissner_model *m;
@@ -570,7 +570,7 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
                             if (quick && (modes == 4 || (!foh && N > 1) || !fft) && N > 1) continue;
                             if (nr >= AB_MAXROWS) break;
                             reissner_scene v = s;
-                            char o[8];
+                            char o[16];
                             snprintf(o, sizeof o, "%d", N);
                             if (ab_set(&v, "synth.order", o, err) ||
                                 ab_setd(&v, "synth.modes", modes, err) ||
