@@ -109,8 +109,9 @@ END_TEST
 
 /* rs_gauss_legendre (common.c): Σ w_i x_i^k = ∫ x^k on [0, 1] = 1/(k + 1) for k < 2n (exact
  * moments, long-double sums), and ∫ cos(pπx) = 0 for 0 < p below the rule's reach, at sizes GSL
- * does and does not tabulate.  Tolerance 1e-15 (the weights sum to 1 within a few ulps; GSL's
- * computed tables are off by 1.3e-10 at n = 258, the reason for this rule). */
+ * does and does not tabulate.  Tolerance 4e-15: the weights sum to 1 within a few ulps (measured
+ * 1e-16 natively; 1.1e-15 at n = 1200 under valgrind, which runs long double as double), where
+ * GSL's computed tables are off by 1.3e-10 at n = 258, the reason for this rule. */
 START_TEST(gauss_legendre_rule)
 {
     static const int ns[] = {1, 2, 3, 7, 22, 64, 137, 258, 581, 1200};
@@ -124,11 +125,11 @@ START_TEST(gauss_legendre_rule)
             ck_assert(w[i] > 0 && x[i] > 0 && x[i] < 1);
             if (i) ck_assert(x[i] > x[i - 1]);
         }
-        ck_assert_msg(fabsl(sw - 1) < 1e-15, "n %d: sum of weights - 1 = %Lg", n, sw - 1);
+        ck_assert_msg(fabsl(sw - 1) < 4e-15, "n %d: sum of weights - 1 = %Lg", n, sw - 1);
         for (int k = 1; k < 2 * n && k < 24; k++) {
             long double m = 0;
             for (int i = 0; i < n; i++) m += w[i] * powl(x[i], k);
-            ck_assert_msg(fabsl(m - 1.0L / (k + 1)) < 1e-15, "n %d moment %d: %Lg", n, k,
+            ck_assert_msg(fabsl(m - 1.0L / (k + 1)) < 4e-15, "n %d moment %d: %Lg", n, k,
                           m - 1.0L / (k + 1));
         }
         /* trigonometric reach: about (4/π)(n − 9 n^{1/3})… use p ≤ n (degree 2n − 1 ≫ p) */
