@@ -23,6 +23,7 @@
 #include <time.h>
 #include <cairo.h>
 #include "reissner/reissner.h"
+#include "bench_util.h"
 
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
@@ -34,19 +35,6 @@ typedef struct {
     int order, modes, M, foh, fft;
     double ns, rt, err, err1, err2, kc, rho;
 } ab_row;
-
-static double ab_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int ab_cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 static int ab_set(reissner_scene *s, const char *k, const char *v, char *err)
 {
@@ -91,7 +79,7 @@ static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir,
         fclose(f);
         if (a == (size_t)ns && b == (size_t)ns) return 0;
     }
-    double t0 = ab_now();
+    double t0 = bu_now();
     reissner_reference *ref;
     if (reissner_reference_create(s, &ref, err)) return -1;
     reissner_decimator *d;
@@ -125,7 +113,7 @@ static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir,
     reissner_decimator_free(d);
     reissner_reference_free(ref);
     if (rc) return -1;
-    *secs = ab_now() - t0;
+    *secs = bu_now() - t0;
     mkdir(dir, 0777);
     if ((f = fopen(path, "wb"))) {
         fwrite(r0, sizeof(double), (size_t)ns, f);
@@ -151,16 +139,16 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
     reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns, in);
     for (int rep = 0; rep < 3; rep++) {
         reissner_synth_reset(sy);
-        double a = ab_now();
+        double a = bu_now();
         for (int pos = 0; pos < ns; pos += 256) {
             int n = ns - pos < 256 ? ns - pos : 256;
             double *o[2] = {y0 + pos, y1 + pos};
             reissner_synth_process(sy, in + pos, o, (size_t)n);
         }
-        t[rep] = ab_now() - a;
+        t[rep] = bu_now() - a;
     }
     (void)out;
-    qsort(t, 3, sizeof t[0], ab_cmp);
+    qsort(t, 3, sizeof t[0], bu_cmp_double);
     row->ns = 1e9 * t[1] / ns;
     row->rt = ns / s->sample_rate / t[1];
     double e0 = 0, e1 = 0, n0 = 0, n1 = 0;

@@ -15,21 +15,9 @@
 #include <string.h>
 #include <time.h>
 #include "reissner/reissner.h"
+#include "bench_util.h"
 
 int vbench_orders(const char *preset, int quick, FILE *csv);
-
-static double vb_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int vb_cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 typedef struct {
     double ns, rt, split[5], ops[5];
@@ -45,14 +33,14 @@ static double vb_render(reissner_synth *sy, const reissner_scene *sc, int nout, 
     double in[B], buf[8][B], *out[8];
     for (int o = 0; o < nout && o < 8; o++) out[o] = buf[o];
     reissner_synth_reset(sy);
-    double t0 = vb_now();
+    double t0 = bu_now();
     for (size_t pos = 0; pos < len; pos += B) {
         size_t n = len - pos < B ? len - pos : B;
         reissner_scene_excitation(sc, sc->sample_rate, pos, n, in);
         if (reissner_synth_process(sy, in, out, n) != REISSNER_OK) return -1;
         *sink += out[0][n - 1];
     }
-    return vb_now() - t0;
+    return bu_now() - t0;
 }
 
 static int vb_case(const reissner_scene *base, int order, const char *strategy, int modes,
@@ -85,7 +73,7 @@ static int vb_case(const reissner_scene *base, int order, const char *strategy, 
         return -1;
     }
     for (int i = 0; i < reps; i++) t[i] = vb_render(sy, &sc, nout, len, &sink);
-    qsort(t, (size_t)reps, sizeof *t, vb_cmp);
+    qsort(t, (size_t)reps, sizeof *t, bu_cmp_double);
     double med = t[reps / 2];
     free(t);
     memset(r, 0, sizeof *r);

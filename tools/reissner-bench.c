@@ -30,6 +30,7 @@
 #include <string.h>
 #include <time.h>
 #include "reissner/reissner.h"
+#include "bench_util.h"
 #include <cairo.h>
 
 #ifndef REISSNER_BUILD_FLAGS
@@ -41,23 +42,11 @@ enum { BLOCK = 256, CHUNKS = 24, VARIANT_MODES = 200 };
 static const int SWEEP[] = {1, 2, 5, 10, 20, 50, 100, 200, 500, 1000};
 #define NSWEEP ((int)(sizeof SWEEP / sizeof SWEEP[0]))
 
-static double now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int cmp_double(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return (x > y) - (x < y);
-}
 
 /* Median of v[0..n) (sorts v). */
 static double median(double *v, int n)
 {
-    qsort(v, (size_t)n, sizeof *v, cmp_double);
+    qsort(v, (size_t)n, sizeof *v, bu_cmp_double);
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
@@ -148,25 +137,25 @@ typedef struct {
 static double time_synth(bench_case *c, size_t pos, size_t len)
 {
     double *out[REISSNER_MAX_OUTPUTS];
-    double t0 = now();
+    double t0 = bu_now();
     for (size_t p = pos; p < pos + len; p += BLOCK) {
         size_t n = pos + len - p < BLOCK ? pos + len - p : BLOCK;
         for (int o = 0; o < c->n_out; o++) out[o] = c->out[o];
         reissner_synth_process(c->synth, c->in + p, out, n);
     }
-    double dt = now() - t0;
+    double dt = bu_now() - t0;
     for (int o = 0; o < c->n_out; o++) c->sink += c->out[o][0];
     return dt;
 }
 
 static double time_floor(bench_case *c, size_t pos, size_t len)
 {
-    double t0 = now();
+    double t0 = bu_now();
     for (size_t p = pos; p < pos + len; p += BLOCK) {
         size_t n = pos + len - p < BLOCK ? pos + len - p : BLOCK;
         floor_process(&c->fb, c->in + p, c->out[0], n);
     }
-    double dt = now() - t0;
+    double dt = bu_now() - t0;
     c->sink += c->out[0][0];
     return dt;
 }
@@ -562,9 +551,9 @@ static int decay_run(int order, double seconds, double fs, const char *t60, int 
         int nb = 0;
         for (size_t i = 0; i < per; i += BLOCK, pos += BLOCK) {
             reissner_scene_excitation(ms, fs, pos, BLOCK, in);
-            double t0 = now();
+            double t0 = bu_now();
             reissner_synth_process(s, in, out, BLOCK);
-            bt[nb++] = now() - t0;
+            bt[nb++] = bu_now() - t0;
             for (int o = 0; o < nout; o++)
                 for (int k = 0; k < BLOCK; k++) subo += fpclassify(ob[o][k]) == FP_SUBNORMAL;
         }
