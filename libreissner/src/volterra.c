@@ -514,12 +514,27 @@ static void order_amp(rs_volterra *v, int k, unsigned long rows)
     if (rows & RS_ROWS_FIELD(4)) rs_grid_amp(&v->grid, v->mb, xa, a + 12 * K1);
 }
 
+/* After order k's state changed: its amplitudes (for every grid's rows) and, with `fields`, its
+ * rows on the quadrature/uniform grid with the strains formed (what the sources of the orders
+ * above read). */
+static void order_grid(rs_volterra *v, int k, int fields);
+
 /* Fields of order k (1-based) on grid g into dst from the current amplitudes: the given rows. */
 static void order_fields(rs_volterra *v, const rs_grid *g, int k, double *dst, unsigned long rows)
 {
     const size_t K1 = v->K1;
     const double *a = v->amp + (size_t)(k - 1) * 18 * K1;
     if (rows) rs_grid_fields_rows(g, a, a + 6 * K1, a + 12 * K1, dst, rows);
+}
+
+static void order_grid(rs_volterra *v, int k, int fields)
+{
+    const size_t np = (size_t)v->grid.np;
+    order_amp(v, k, v->rows[k] | v->lrows | v->orows);
+    if (!fields) return;
+    double *f = v->fld + (size_t)(k - 1) * 30 * np;
+    order_fields(v, &v->grid, k, f, v->rows[k]);
+    rs_wpoly_strain(f, np, np, v->beam.lambda);
 }
 
 /* The jet point at node p of a grid from the per-order fields (orders 1..upto). */
@@ -613,15 +628,11 @@ reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, con
 void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
                            const double *xa, double F, double *g)
 {
-    const size_t nm = (size_t)v->n, np = (size_t)v->grid.np;
+    const size_t nm = (size_t)v->n;
     memcpy(v->x, x, (size_t)(nord - 1) * nm * sizeof(double));
     memcpy(v->v, xd, (size_t)(nord - 1) * nm * sizeof(double));
     memcpy(v->acc, xa, (size_t)(nord - 1) * nm * sizeof(double));
-    for (int k = 1; k < nord; k++) {
-        order_amp(v, k, v->rows[k] | v->lrows);
-        order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np, v->rows[k]);
-        rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
-    }
+    for (int k = 1; k < nord; k++) order_grid(v, k, 1);
     source(v, nord, F);
     memcpy(g, v->r, nm * sizeof(double));
     rs_volterra_reset(v);
@@ -765,7 +776,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                                     double *const *out_orders, size_t n, unsigned long *faults)
 {
     const int N = v->N, M = v->M, nm = v->n;
-    const size_t np = (size_t)v->grid.np, no = (size_t)v->ogrid.np;
+    const size_t no = (size_t)v->ogrid.np;
     reissner_status st = REISSNER_OK;
     double *g1 = v->r; /* order-1 end source lives in r while order 1 advances */
     for (size_t t = 0; t < n; t++) {
@@ -789,11 +800,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             bank_advance(v, 1, v->res1, gs1, g1);
             PROF_MARK(RS_PROF_RESONATORS);
-            order_amp(v, 1, v->rows[1] | v->lrows | v->orows);
-            if (N > 1) {
-                order_fields(v, &v->grid, 1, v->fld, v->rows[1]);
-                rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
-            }
+            order_grid(v, 1, N > 1);
             PROF_MARK(RS_PROF_FIELDS);
             /* orders 2..N */
             for (int k = 2; k <= N; k++) {
@@ -804,9 +811,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 memcpy(gsk, v->r, (size_t)nm * sizeof(double));
                 PROF_MARK(RS_PROF_RESONATORS);
                 if (k < N) {
-                    order_amp(v, k, v->rows[k] | v->lrows | v->orows);
-                    order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np, v->rows[k]);
-                    rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np, v->beam.lambda);
+                    order_grid(v, k, 1);
                     PROF_MARK(RS_PROF_FIELDS);
                 }
             }
@@ -824,11 +829,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     else if (md->omega > 0 && !v->sc->no_quasistatic)
                         v->x[j] += d / (md->omega * md->omega);
                 }
-                if (N > 1) {
-                    order_amp(v, 1, v->rows[1] | v->lrows);
-                    order_fields(v, &v->grid, 1, v->fld, v->rows[1]);
-                    rs_wpoly_strain(v->fld, np, np, v->beam.lambda);
-                }
+                order_grid(v, 1, N > 1);
                 for (int k = 2; k <= N; k++) {
                     source(v, k, Fout);
                     double *gsk = v->gs + (size_t)(k - 1) * nm, *x = v->x + (size_t)(k - 1) * nm,
@@ -843,21 +844,14 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                                        ? v->r[j] / (md->omega * md->omega)
                                        : 0.0;
                     }
-                    if (k < N) {
-                        order_amp(v, k, v->rows[k] | v->lrows);
-                        order_fields(v, &v->grid, k, v->fld + (size_t)(k - 1) * 30 * np,
-                                     v->rows[k]);
-                        rs_wpoly_strain(v->fld + (size_t)(k - 1) * 30 * np, np, np,
-                                        v->beam.lambda);
-                    }
+                    if (k < N) order_grid(v, k, 1);
                 }
                 PROF_MARK(RS_PROF_SOURCES);
             }
-            if (v->orows) {
-                for (int k = 1; k <= N; k++) {
-                    order_amp(v, k, v->orows);
+            if (v->orows) { /* orders < N have current amplitudes (order_grid); order N: */
+                if (N > 1) order_amp(v, N, v->orows);
+                for (int k = 1; k <= N; k++)
                     order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, v->orows);
-                }
             }
             outputs(v, v->ybuf);
             PROF_MARK(RS_PROF_OUTPUTS);
