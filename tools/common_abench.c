@@ -48,6 +48,20 @@ static int ab_setd(reissner_scene *s, const char *k, double v, char *err)
     return ab_set(s, k, b, err);
 }
 
+/* The sweeps' scene: the preset with K = 8 modes, listening to support.f1 and support.f2 at the
+ * support, T seconds; 0, or 1 after printing the error. */
+static int ab_base(const char *preset, double T, reissner_scene *base)
+{
+    char err[REISSNER_ERRLEN];
+    if (reissner_scene_preset(base, preset, err) || ab_set(base, "synth.modes", "8", err) ||
+        ab_set(base, "listen.quantity", "support.f1, support.f2", err) ||
+        ab_set(base, "listen.position", "0, 0", err) || ab_setd(base, "synth.duration", T, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    return 0;
+}
+
 /* FNV-1a of the scene as written, plus M and the length */
 static uint64_t ab_key(const reissner_scene *s, int M, int ns)
 {
@@ -135,7 +149,7 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
         return -1;
     }
     static double in[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
-    double *out[2] = {y0, y1}, t[3];
+    double t[3];
     reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns, in);
     for (int rep = 0; rep < 3; rep++) {
         reissner_synth_reset(sy);
@@ -147,7 +161,6 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
         }
         t[rep] = bu_now() - a;
     }
-    (void)out;
     qsort(t, 3, sizeof t[0], bu_cmp_double);
     row->ns = 1e9 * t[1] / ns;
     row->rt = ns / s->sample_rate / t[1];
@@ -510,16 +523,7 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
     const int *Ms = quick ? Ms_quick : Ms_full, nM = quick ? 1 : 2;
     const double T = quick ? 0.01 : 0.02;
     reissner_scene base;
-    if (reissner_scene_preset(&base, preset, err)) {
-        fprintf(stderr, "reissner-bench: %s\n", err);
-        return 1;
-    }
-    if (ab_set(&base, "synth.modes", "8", err) ||
-        ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
-        ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err)) {
-        fprintf(stderr, "reissner-bench: %s\n", err);
-        return 1;
-    }
+    if (ab_base(preset, T, &base)) return 1;
     const int ns = (int)(T * base.sample_rate);
     static ab_row rows[AB_MAXROWS];
     int nr = 0;
@@ -613,14 +617,8 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
     const double T = 0.02;
     const int namp = quick ? 5 : 8;
     reissner_scene base;
-    if (reissner_scene_preset(&base, preset, err)) {
-        fprintf(stderr, "reissner-bench: %s\n", err);
-        return 1;
-    }
-    if (ab_set(&base, "synth.modes", "8", err) ||
-        ab_set(&base, "listen.quantity", "support.f1, support.f2", err) ||
-        ab_set(&base, "listen.position", "0, 0", err) || ab_setd(&base, "synth.duration", T, err) ||
-        ab_set(&base, "synth.oversample", "3", err) || ab_set(&base, "synth.order", "3", err)) {
+    if (ab_base(preset, T, &base)) return 1;
+    if (ab_set(&base, "synth.oversample", "3", err) || ab_set(&base, "synth.order", "3", err)) {
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;
     }
@@ -632,7 +630,7 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
     printf("%9s %12s %12s %12s %12s %12s\n", "amplitude", "order 1 [dB]", "order 3 [dB]",
            "gain [dB]", "KC dw/sigma", "rho31");
     if (csv) fprintf(csv, "amplitude,error1_db,error3_db,gain_db,kc_ratio,rho31\n");
-    double edge = 0, edge_kc = 0, edge_rho = 0, last_kc = 0, last_rho = 0, last_a = 0;
+    double edge = 0, edge_kc = 0, edge_rho = 0, last_kc = 0, last_rho = 0;
     for (int ia = 0; ia < namp; ia++) {
         double amp = 0.25 * pow(2.0, ia);
         reissner_scene s = base;
@@ -659,12 +657,11 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
                     q3.rho);
         fflush(stdout);
         if (gain < 0 && edge == 0) {
-            /* the edge: interpolate log-amplitude between the last winning and this point */
+            /* the edge lies between the last amplitude where order 3 won and this one */
             edge = amp, edge_kc = q3.kc, edge_rho = q3.rho;
-            (void)last_a;
             break;
         }
-        last_kc = q3.kc, last_rho = q3.rho, last_a = amp;
+        last_kc = q3.kc, last_rho = q3.rho;
     }
     if (edge > 0)
         printf("\norder 3 stops improving on order 1 between %g N and %g N; there the "
