@@ -51,12 +51,7 @@ reissner_status rs_grid_init(rs_grid *g, const reissner_modal *mb, int np, const
     } else {
         rs_gauss_legendre(np, 0.0, g->L, g->X, g->w);
     }
-    for (size_t k = 0; k < g->K1; k++)
-        for (int p = 0; p < np; p++) {
-            double q = (double)k * RS_PI / g->L;
-            g->S[k * np + p] = sin(q * g->X[p]);
-            g->C[k * np + p] = cos(q * g->X[p]);
-        }
+    rs_grid_set_points(g, g->X); /* the trig tables */
     return REISSNER_OK;
 }
 
