@@ -14,7 +14,7 @@
 #include <time.h>
 #include "testutil.h"
 #include "reissner/scene.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 enum { OK, WARN, ERR, FAULT, SPIN };
 enum { LONG = 0, Q = 1 };

@@ -9,7 +9,7 @@
 #include <string.h>
 #include "testutil.h"
 #include "reissner/kernel.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 #define PI 3.14159265358979323846
 

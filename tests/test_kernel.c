@@ -12,7 +12,7 @@
 #include <gsl/gsl_integration.h>
 #include "testutil.h"
 #include "reissner/jets.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 #define PI 3.14159265358979323846
 

@@ -6,7 +6,7 @@
 #include <string.h>
 #include "testutil.h"
 #include "reissner/reference.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 #define PI 3.14159265358979323846
 

@@ -16,7 +16,7 @@
 #include "reissner/beam.h"
 #include "reissner/modal.h"
 #include "reissner/scene.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 #define PI_D 3.14159265358979323846
 

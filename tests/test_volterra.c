@@ -5,8 +5,9 @@
 #include "testutil.h"
 #include "reissner/decimator.h"
 #include "reissner/reference.h"
-#include "reissner/volterra.h"
-#include "vruntime.h"
+#include "reissner/synth.h"
+#include "strategy.h"
+#include "volterra.h"
 
 static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
 
@@ -322,7 +323,7 @@ static void strategy_case(const char *const (*kv)[2], int nkv, const char *quant
         ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
         ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
         int npts;
-        ck_assert_int_eq(rs_volterra_strategy(m, &npts),
+        ck_assert_int_eq(rs_strategy_choose(reissner_model_modal(m), reissner_model_scene(m), &npts)->id,
                          !strat                      ? REISSNER_STRATEGY_QUADRATURE
                          : !strcmp(second, "tensor") ? REISSNER_STRATEGY_TENSOR
                                                      : REISSNER_STRATEGY_FFT);

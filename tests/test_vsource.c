@@ -17,8 +17,8 @@
 #include "testutil.h"
 #include "internal.h"
 #include "reissner/operators.h"
-#include "reissner/volterra.h"
-#include "vruntime.h"
+#include "reissner/synth.h"
+#include "volterra.h"
 
 #define NQ 400
 #define FM 15

@@ -2,6 +2,7 @@
 #include <float.h>
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
 #include "internal.h"
 
 const char *reissner_version(void) { return "0.1.0"; }
@@ -78,4 +79,21 @@ int rs_gauss_legendre(int n, double a, double b, double *x, double *w)
         w[i] = w[n - 1 - i] = (double)(half * wt);
     }
     return 0;
+}
+
+int rs_lower(int c) { return (c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : c; }
+
+int rs_eq_nocase(const char *a, const char *b)
+{
+    for (; *a && *b; a++, b++)
+        if (rs_lower((unsigned char)*a) != rs_lower((unsigned char)*b)) return 0;
+    return *a == *b;
+}
+
+void rs_copy_str(char *dst, size_t n, const char *src)
+{
+    size_t l = strlen(src);
+    if (l >= n) l = n - 1;
+    memcpy(dst, src, l);
+    dst[l] = '\0';
 }

@@ -23,4 +23,12 @@ reissner_status rs_check_range(char *err, const char *what, double v, double lo,
  * stored sizes, carry weight errors near 1e-10: Σ w − (b − a) = 1.3e-10 at n = 258).
  * Returns 0, or −1 when x or w is NULL or n < 1. */
 int rs_gauss_legendre(int n, double a, double b, double *x, double *w);
+/* ASCII lower case; case-insensitive equality; a truncating copy into dst[n] (n ≥ 1). */
+int rs_lower(int c);
+int rs_eq_nocase(const char *a, const char *b);
+void rs_copy_str(char *dst, size_t n, const char *src);
+/* ASCII lower case; case-insensitive equality; a truncating copy into dst[n] (n ≥ 1). */
+int rs_lower(int c);
+int rs_eq_nocase(const char *a, const char *b);
+void rs_copy_str(char *dst, size_t n, const char *src);
 #endif

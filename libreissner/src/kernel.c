@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "internal.h"
+#include "outputs.h"
 #include "reissner/jets.h"
 
 typedef struct {
@@ -116,12 +117,8 @@ reissner_status reissner_kernel_create(const reissner_model *m, int output, reis
     /* parity: order 2 reaches the classes p_a XOR p_b of the input families a, b; the output
      * reads one family (u and x components, wrench components as the loads of modal.h) */
     {
-        unsigned reach = 0;
-        for (int a = 0; a < REISSNER_NFAM; a++)
-            for (int b = 0; b < REISSNER_NFAM; b++)
-                if (mb->set.first_order[a] == 1 && mb->set.first_order[b] == 1)
-                    reach |= 1u << (reissner_family_parity((reissner_family)a) ^
-                                    reissner_family_parity((reissner_family)b));
+        const unsigned reach =
+            reissner_parity_classes(reissner_input_families(s->load_type, s->excite_direction), 2);
         reissner_family fo;
         const double e[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
         int ix = k->out.index;
@@ -240,47 +237,18 @@ static void quad_node(const reissner_kernel *k, int load, const double *x, doubl
     for (int q = 0; q < 6; q++) P2[q] = -P.c[2][q], Q2[q] = 0;
 }
 
-/* The ε² coefficient of output o for order-1 data u, u′ at the output point (order-2 field 0). */
+/* The ε² coefficient of output o for order-1 data u, u′ at the output point (order-2 field 0):
+ * the order-2 part of the output's jet expansion (outputs.c). */
 static double quad_output(const reissner_kernel *k, const double *u, const double *du)
 {
     const reissner_output *ou = &k->out;
-    const reissner_beam *b = &k->mb->beam;
-    const int N = 2;
     if (ou->kind == REISSNER_OUT_U) return 0.0;
-    reissner_jet6 U, dU, A, t, tmp;
-    memset(&U, 0, sizeof U);
-    memset(&dU, 0, sizeof dU);
-    memset(&A, 0, sizeof A);
-    for (int c = 0; c < 6; c++) U.c[1][c] = u[c], dU.c[1][c] = du[c];
-    for (int c = 0; c < 3; c++) A.c[1][c] = u[c];
-    if (ou->kind == REISSNER_OUT_X) { /* V(a) b = b + ½ â b + ...: ε² term ½ a1 × b1 */
-        memset(&t, 0, sizeof t);
-        for (int c = 3; c < 6; c++) t.c[1][c] = u[c];
-        reissner_jet6_bracket(N, &A, &t, &tmp);
-        return 0.5 * tmp.c[2][3 + ou->index];
-    }
-    /* support: R(0) Λ(0) − Λ0, Λ = Λ0 + Σ dexp_{-u} ε1, ε1 = u′ + [ξ0, u] (D3) */
-    reissner_jet6 xi0, e1, de, lam, rot;
-    memset(&xi0, 0, sizeof xi0);
-    xi0.c[0][3] = b->lambda;
-    reissner_jet6_bracket(N, &xi0, &U, &e1);
-    reissner_jet6_add(N, &e1, &dU, &e1);
-    reissner_jet6_dexp_neg(N, &U, &e1, &de);
-    memset(&lam, 0, sizeof lam);
-    for (int kk = 1; kk <= N; kk++)
-        for (int c = 0; c < 6; c++) lam.c[kk][c] = b->Sigma[c] * de.c[kk][c];
-    lam.c[0][3] = b->N0;
-    int mom = ou->index >= 3;
-    memset(&t, 0, sizeof t);
-    for (int kk = 0; kk <= N; kk++)
-        for (int c = 0; c < 3; c++) t.c[kk][3 + c] = lam.c[kk][(mom ? 0 : 3) + c];
-    rot = t;
-    for (int q = 1; q <= N; q++) {
-        reissner_jet6_bracket(N, &A, &t, &tmp);
-        reissner_jet6_scale(N, 1.0 / q, &tmp, &t);
-        reissner_jet6_add(N, &rot, &t, &rot);
-    }
-    return rot.c[2][3 + ou->index % 3];
+    reissner_jetpoint jp;
+    memset(&jp, 0, sizeof jp);
+    for (int c = 0; c < 6; c++) jp.u.c[1][c] = u[c], jp.du.c[1][c] = du[c];
+    double y[2];
+    rs_output_jet(&k->mb->beam, ou, &jp, 2, y);
+    return y[1];
 }
 
 reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2, double *re,

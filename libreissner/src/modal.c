@@ -6,6 +6,7 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include "internal.h"
+#include "outputs.h"
 #include "reissner/modal.h"
 
 #define MODAL_KMAX_LIMIT 100000
@@ -37,6 +38,25 @@ int reissner_family_parity(reissner_family f)
     case REISSNER_FAM_PLANE3: return 2;
     default: return 3;
     }
+}
+
+/* Parity classes reached at order n: S_1 = the input families' classes, S_n = S_{n−1} ⊕ S_1
+ * (MATH §5). */
+unsigned reissner_parity_classes(unsigned input_families, int order)
+{
+    unsigned s1 = 0, sn;
+    for (int f = 0; f < REISSNER_NFAM; f++)
+        if (input_families & (1u << f)) s1 |= 1u << reissner_family_parity((reissner_family)f);
+    sn = s1;
+    for (int n = 2; n <= order; n++) {
+        unsigned next = 0;
+        for (int a = 0; a < 4; a++)
+            if (sn & (1u << a))
+                for (int c = 0; c < 4; c++)
+                    if (s1 & (1u << c)) next |= 1u << (a ^ c);
+        sn = next;
+    }
+    return order >= 1 ? sn : 0u;
 }
 
 const char *reissner_family_name(reissner_family f)
@@ -135,22 +155,12 @@ reissner_status reissner_modeset_rule(const reissner_beam *b, unsigned input_fam
     memset(ms, 0, sizeof *ms);
     ms->omega_cut = 2.0 * RS_PI * cutoff_hz;
 
-    /* Parity classes reached at each order: S1 = input classes, S_n = S_{n-1} XOR S1. */
-    unsigned s1 = 0, sn;
-    for (int f = 0; f < REISSNER_NFAM; f++)
-        if (input_families & (1u << f)) s1 |= 1u << reissner_family_parity((reissner_family)f);
-    sn = s1;
     for (int f = 0; f < REISSNER_NFAM; f++) ms->first_order[f] = 0;
     for (int n = 1; n <= order; n++) {
+        unsigned sn = reissner_parity_classes(input_families, n);
         for (int f = 0; f < REISSNER_NFAM; f++)
             if (!ms->first_order[f] && (sn & (1u << reissner_family_parity((reissner_family)f))))
                 ms->first_order[f] = n;
-        unsigned next = 0;
-        for (int a = 0; a < 4; a++)
-            if (sn & (1u << a))
-                for (int c = 0; c < 4; c++)
-                    if (s1 & (1u << c)) next |= 1u << (a ^ c);
-        sn = next;
     }
     /* Families carrying the input: K_f from the cutoff on the main branch. */
     int K = 0;
@@ -371,28 +381,5 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
 
 double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o)
 {
-    if (!mb || !o || j < 0 || j >= mb->n) return NAN;
-    double phi[6], dphi[6];
-    const reissner_beam *b = &mb->beam;
-    switch (o->kind) {
-    case REISSNER_OUT_U:
-        reissner_mode_eval(mb, j, o->position * b->L, phi, NULL, NULL);
-        return phi[o->index];
-    case REISSNER_OUT_X: /* world displacement V(a) b, linear part b */
-        reissner_mode_eval(mb, j, o->position * b->L, phi, NULL, NULL);
-        return phi[3 + o->index];
-    case REISSNER_OUT_SUPPORT: {
-        reissner_mode_eval(mb, j, 0.0, phi, dphi, NULL);
-        /* ε1 = (a1', a2', a3', b1', b2' − λ a3, b3' + λ a2)  (D3) */
-        double e[6] = {dphi[0], dphi[1], dphi[2], dphi[3], dphi[4] - b->lambda * phi[2],
-                       dphi[5] + b->lambda * phi[1]};
-        if (o->index >= 3) return b->Sigma[o->index - 3] * e[o->index - 3];
-        double f = b->Sigma[3 + o->index] * e[3 + o->index];
-        /* + â (N0 e1) = N0 (0, a3, −a2) */
-        if (o->index == 1) f += b->N0 * phi[2];
-        if (o->index == 2) f -= b->N0 * phi[1];
-        return f;
-    }
-    }
-    return 0;
+    return rs_output_linear(mb, j, o);
 }

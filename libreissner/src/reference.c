@@ -13,12 +13,13 @@
 #include <stdio.h>
 #endif
 #include "fieldgrid.h"
+#include "outputs.h"
 #include "internal.h"
 #include "reissner/operators.h"
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
 #include "reissner/se3.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 #define NODES 2
 #define REF_CAP_DEFAULT 512
@@ -532,42 +533,10 @@ static void state_point(const reissner_reference *r, double X, const double *acc
 
 static double output_value(const reissner_reference *r, const reissner_output *o, const double *acc)
 {
-    const reissner_beam *b = &r->beam;
     reissner_point pt;
-    double X = o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * b->L;
+    double X = o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * r->beam.L;
     state_point(r, X, acc, &pt);
-    switch (o->kind) {
-    case REISSNER_OUT_U:
-        return o->deriv == 0 ? pt.u[o->index] : o->deriv == 1 ? pt.ut[o->index] : pt.utt[o->index];
-    case REISSNER_OUT_X: {
-        double x[3], R[9];
-        reissner_exact_centroid(b, X, pt.u, x, R);
-        if (o->deriv == 0) return o->index == 0 ? x[0] - b->lambda * X : x[o->index];
-        reissner_fields f;
-        reissner_exact_fields(b, &pt, NULL, &f);
-        double v[3];
-        if (o->deriv == 1) memcpy(v, f.T + 3, sizeof v);
-        else { /* d/dt (R T_v) = R (T_a × T_v + Ṫ_v) */
-            const double *w = f.T, *tv = f.T + 3;
-            v[0] = w[1] * tv[2] - w[2] * tv[1] + f.Tdot[3];
-            v[1] = w[2] * tv[0] - w[0] * tv[2] + f.Tdot[4];
-            v[2] = w[0] * tv[1] - w[1] * tv[0] + f.Tdot[5];
-        }
-        return R[3 * o->index] * v[0] + R[3 * o->index + 1] * v[1] + R[3 * o->index + 2] * v[2];
-    }
-    case REISSNER_OUT_SUPPORT: {
-        reissner_fields f;
-        double R[9];
-        reissner_exact_fields(b, &pt, NULL, &f);
-        reissner_so3_exp(pt.u, R);
-        int off = o->index < 3 ? 3 : 0, i = o->index % 3;
-        double val = R[3 * i] * f.Lam[off] + R[3 * i + 1] * f.Lam[off + 1] +
-                     R[3 * i + 2] * f.Lam[off + 2];
-        if (o->index == 0) val -= b->N0;
-        return val;
-    }
-    }
-    return 0;
+    return rs_output_exact(&r->beam, o, X, &pt);
 }
 
 reissner_status reissner_reference_process(reissner_reference *r, const double *in,

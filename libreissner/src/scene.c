@@ -25,6 +25,7 @@
 #include <errno.h>
 #include <ini.h>
 #include "internal.h"
+#include "strategy.h"
 #include "reissner/scene.h"
 
 /* The Volterra order of the presets (will become 3 once orders 2 and 3 are in place). */
@@ -39,14 +40,6 @@ static int is_ws(int c)
     return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f';
 }
 
-static int lower(int c) { return (c >= 'A' && c <= 'Z') ? c - 'A' + 'a' : c; }
-
-static int eq_nocase(const char *a, const char *b)
-{
-    for (; *a && *b; a++, b++)
-        if (lower((unsigned char)*a) != lower((unsigned char)*b)) return 0;
-    return *a == *b;
-}
 
 static char *lskip(char *p)
 {
@@ -61,13 +54,6 @@ static void rstrip(char *p)
 }
 
 /* Copy at most n-1 bytes and terminate (snprintf "%s" without the truncation warnings). */
-static void copy_str(char *dst, size_t n, const char *src)
-{
-    size_t l = strlen(src);
-    if (l >= n) l = n - 1;
-    memcpy(dst, src, l);
-    dst[l] = '\0';
-}
 
 /* Levenshtein distance, case-insensitive; large for long strings. */
 static int edit_distance(const char *a, const char *b)
@@ -80,7 +66,7 @@ static int edit_distance(const char *a, const char *b)
         prev = row[0];
         row[0] = (int)i;
         for (j = 1; j <= lb; j++) {
-            int cost = lower((unsigned char)a[i - 1]) != lower((unsigned char)b[j - 1]);
+            int cost = rs_lower((unsigned char)a[i - 1]) != rs_lower((unsigned char)b[j - 1]);
             int best = prev + cost;
             if (row[j] + 1 < best) best = row[j] + 1;
             if (row[j - 1] + 1 < best) best = row[j - 1] + 1;
@@ -421,7 +407,7 @@ static int find_section(const char *name)
 {
     int i;
     for (i = 0; i < S_COUNT; i++)
-        if (eq_nocase(name, section_names[i])) return i;
+        if (rs_eq_nocase(name, section_names[i])) return i;
     return -1;
 }
 
@@ -429,7 +415,7 @@ static const keydef *find_key(int sec, const char *name)
 {
     int i;
     for (i = 0; i < K_COUNT; i++)
-        if (keys[i].sec == sec && eq_nocase(name, keys[i].name)) return &keys[i];
+        if (keys[i].sec == sec && rs_eq_nocase(name, keys[i].name)) return &keys[i];
     return NULL;
 }
 
@@ -470,7 +456,7 @@ const char *const *reissner_preset_names(void) { return preset_name_list; }
 static void fill_preset(reissner_scene *s, const preset_def *p)
 {
     memset(s, 0, sizeof *s);
-    copy_str(s->preset, sizeof s->preset, p->name);
+    rs_copy_str(s->preset, sizeof s->preset, p->name);
 
     reissner_beam_params_default(&s->beam);
     s->beam.length = p->length;
@@ -558,7 +544,7 @@ reissner_status reissner_scene_preset(reissner_scene *s, const char *name, char 
     int i;
     if (!s || !name) return rs_error(err, REISSNER_EINVAL, "scene.preset: NULL argument");
     for (i = 0; i < N_PRESETS; i++)
-        if (eq_nocase(name, presets[i].name)) {
+        if (rs_eq_nocase(name, presets[i].name)) {
             fill_preset(s, &presets[i]);
             return REISSNER_OK;
         }
@@ -574,96 +560,6 @@ static int known_preset(const char *name)
     for (i = 0; i < N_PRESETS; i++)
         if (!strcmp(name, presets[i].name)) return 1;
     return 0;
-}
-
-/* ---------------------------------------------------------------------------------------------
- * Output quantities
- * ------------------------------------------------------------------------------------------- */
-
-#define QTY_ACCEPTED                                                                              \
-    "a1 a2 a3 b1 b2 b3 x1 x2 x3, each optionally with .vel or .acc, and support.f1 support.f2 "   \
-    "support.f3 support.m1 support.m2 support.m3"
-
-reissner_status reissner_output_parse(const char *name, reissner_output *o, char *err)
-{
-    reissner_output r;
-    const char *p;
-    if (!name || !o) return rs_error(err, REISSNER_EINVAL, "listen quantity: NULL argument");
-    memset(&r, 0, sizeof r);
-    r.position = o->position;
-    if (!strncmp(name, "support.", 8) || !strncmp(name, "SUPPORT.", 8)) {
-        p = name + 8;
-        if ((lower((unsigned char)p[0]) == 'f' || lower((unsigned char)p[0]) == 'm') &&
-            p[1] >= '1' && p[1] <= '3' && p[2] == '\0') {
-            r.kind = REISSNER_OUT_SUPPORT;
-            r.index = (lower((unsigned char)p[0]) == 'm' ? 3 : 0) + (p[1] - '1');
-            *o = r;
-            return REISSNER_OK;
-        }
-        return rs_error(err, REISSNER_EINVAL,
-                        "unknown listen quantity '%.40s': the support components are f1 f2 f3 "
-                        "m1 m2 m3, without .vel/.acc (accepted: " QTY_ACCEPTED ")",
-                        name);
-    }
-    p = name;
-    {
-        int c = lower((unsigned char)p[0]);
-        if (!((c == 'a' || c == 'b' || c == 'x') && p[1] >= '1' && p[1] <= '3'))
-            return rs_error(err, REISSNER_EINVAL,
-                            "unknown listen quantity '%.40s' (accepted: " QTY_ACCEPTED ")", name);
-        if (c == 'x') {
-            r.kind = REISSNER_OUT_X;
-            r.index = p[1] - '1';
-        } else {
-            r.kind = REISSNER_OUT_U;
-            r.index = (c == 'b' ? 3 : 0) + (p[1] - '1');
-        }
-    }
-    p += 2;
-    if (*p == '\0')
-        r.deriv = 0;
-    else if (eq_nocase(p, ".vel"))
-        r.deriv = 1;
-    else if (eq_nocase(p, ".acc"))
-        r.deriv = 2;
-    else if (*p == '.')
-        return rs_error(err, REISSNER_EINVAL,
-                        "unknown suffix '%.20s' in listen quantity '%.40s' (accepted: .vel, .acc)",
-                        p, name);
-    else
-        return rs_error(err, REISSNER_EINVAL,
-                        "unknown listen quantity '%.40s' (accepted: " QTY_ACCEPTED ")", name);
-    *o = r;
-    return REISSNER_OK;
-}
-
-static int output_ok(const reissner_output *o)
-{
-    switch (o->kind) {
-    case REISSNER_OUT_U: return o->index >= 0 && o->index < 6 && o->deriv >= 0 && o->deriv <= 2;
-    case REISSNER_OUT_X: return o->index >= 0 && o->index < 3 && o->deriv >= 0 && o->deriv <= 2;
-    case REISSNER_OUT_SUPPORT: return o->index >= 0 && o->index < 6 && o->deriv == 0;
-    }
-    return 0;
-}
-
-void reissner_output_name(const reissner_output *o, char *buf, size_t n)
-{
-    static const char *const sfx[3] = {"", ".vel", ".acc"};
-    if (!buf || n == 0) return;
-    if (!o || !output_ok(o)) {
-        copy_str(buf, n, "?");
-        return;
-    }
-    switch (o->kind) {
-    case REISSNER_OUT_U:
-        snprintf(buf, n, "%c%d%s", o->index < 3 ? 'a' : 'b', o->index % 3 + 1, sfx[o->deriv]);
-        break;
-    case REISSNER_OUT_X: snprintf(buf, n, "x%d%s", o->index + 1, sfx[o->deriv]); break;
-    case REISSNER_OUT_SUPPORT:
-        snprintf(buf, n, "support.%c%d", o->index < 3 ? 'f' : 'm', o->index % 3 + 1);
-        break;
-    }
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -716,7 +612,7 @@ static void range_text(const keydef *k, char *buf, size_t n)
                  "spaces", REISSNER_MAX_OUTPUTS);
         return;
     case T_LQTY:
-        snprintf(buf, n, "1 to %d names separated by commas or spaces: " QTY_ACCEPTED,
+        snprintf(buf, n, "1 to %d names separated by commas or spaces: " REISSNER_OUTPUT_NAMES,
                  REISSNER_MAX_OUTPUTS);
         return;
     case T_PRESET: preset_list_text(buf, n); return;
@@ -853,7 +749,7 @@ static reissner_status set_key(reissner_scene *s, const keydef *k, const char *t
 
     case T_ENUM:
         for (i = 0; k->names[i]; i++)
-            if (eq_nocase(text, k->names[i])) {
+            if (rs_eq_nocase(text, k->names[i])) {
                 enum_set(s, k->id, i);
                 return REISSNER_OK;
             }
@@ -957,7 +853,7 @@ static void suggest_key(int sec, const char *name, char *buf, size_t n)
     buf[0] = '\0';
     /* the same key in another section */
     for (i = 0; i < K_COUNT; i++)
-        if (keys[i].sec != sec && eq_nocase(name, keys[i].name)) {
+        if (keys[i].sec != sec && rs_eq_nocase(name, keys[i].name)) {
             snprintf(buf, n, "did you mean %s.%s? ", section_names[keys[i].sec], keys[i].name);
             return;
         }
@@ -1019,10 +915,10 @@ static reissner_status unknown_key(int sec, const char *name, char *err)
     char hint[96], list[200];
     suggest_key(sec, name, hint, sizeof hint);
     section_keys_text(sec, list, sizeof list);
-    if (sec == S_SCENE && !eq_nocase(name, "preset"))
+    if (sec == S_SCENE && !rs_eq_nocase(name, "preset"))
         return rs_error(err, REISSNER_EINVAL,
                         "scene.%.48s is not a key (%s[scene] only holds preset)", name, hint);
-    if (eq_nocase(name, "preset"))
+    if (rs_eq_nocase(name, "preset"))
         return rs_error(err, REISSNER_EINVAL,
                         "%s.preset is not a key: preset goes before any section or in [scene], "
                         "before any other key",
@@ -1053,7 +949,7 @@ reissner_status reissner_scene_set(reissner_scene *s, const char *key, const cha
     dot = strchr(key, '.');
     if (!dot) {
         char hint[96];
-        if (eq_nocase(key, "preset")) return reissner_scene_preset(s, value, err);
+        if (rs_eq_nocase(key, "preset")) return reissner_scene_preset(s, value, err);
         suggest_key(-1, key, hint, sizeof hint);
         return rs_error(err, REISSNER_EINVAL,
                         "unknown key '%.48s' (%skeys are written section.key)", key, hint);
@@ -1108,7 +1004,7 @@ static void prefix_msg(char *dst, size_t n, const char *name, int line, const ch
     size_t used;
     int w = snprintf(dst, n, "%.200s:%d: ", name, line);
     used = w < 0 ? 0 : (size_t)w;
-    if (used < n) copy_str(dst + used, n - used, msg);
+    if (used < n) rs_copy_str(dst + used, n - used, msg);
 }
 
 static void ctx_fail(loadctx *c, int line, reissner_status st, const char *fmt, ...)
@@ -1205,7 +1101,7 @@ static char *ctx_reader(char *buf, int num, void *stream)
     p = lskip(p);
     rstrip(p);
     if (!*p || *p == ';' || *p == '#') {
-        copy_str(buf, (size_t)num, "\n");
+        rs_copy_str(buf, (size_t)num, "\n");
         return buf;
     }
     if (*p == '[') {
@@ -1309,7 +1205,7 @@ static int ctx_handler(void *user, const char *section, const char *name, const 
         return 0;
     }
     if (sec < 0) {
-        if (!eq_nocase(name, "preset")) {
+        if (!rs_eq_nocase(name, "preset")) {
             char hint[96];
             suggest_key(-1, name, hint, sizeof hint);
             ctx_fail(c, line, REISSNER_EINVAL,
@@ -1364,7 +1260,7 @@ static reissner_status load_ctx(reissner_scene *s, loadctx *c, char *err)
     c->scene = &tmp;
     r = ini_parse_stream(ctx_reader, c, ctx_handler, c);
     if (c->failed && (r <= 0 || r >= c->err_line)) {
-        if (err) copy_str(err, REISSNER_ERRLEN, c->err);
+        if (err) rs_copy_str(err, REISSNER_ERRLEN, c->err);
         return c->st;
     }
     if (r > 0) return rs_error(err, REISSNER_EPARSE, "%s:%d: syntax error", c->name, r);
@@ -1499,10 +1395,10 @@ static reissner_status check_fields(const reissner_scene *s, char *err)
                                 REISSNER_MAX_OUTPUTS);
             for (j = 0; j < s->n_outputs; j++) {
                 const reissner_output *o = &s->outputs[j];
-                if (!output_ok(o))
+                if (!reissner_output_valid(o))
                     return rs_error(err, REISSNER_EINVAL,
                                     "%s: output %d (kind %d, index %d, deriv %d) is not a valid "
-                                    "quantity (accepted: " QTY_ACCEPTED ")",
+                                    "quantity (accepted: " REISSNER_OUTPUT_NAMES ")",
                                     kn, j + 1, (int)o->kind, o->index, o->deriv);
                 if (s->n_listen_positions == 0 && !(o->position >= 0.0 && o->position <= 1.0))
                     return rs_error(err, REISSNER_EINVAL,
@@ -1567,12 +1463,7 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
         }
     }
 
-    if ((t.strategy == REISSNER_STRATEGY_FFT || t.strategy == REISSNER_STRATEGY_TENSOR) &&
-        t.beam.twist != REISSNER_TWIST_FREE)
-        return rs_error(err, REISSNER_EUNSUP,
-                        "synth.strategy = %s needs string.twist = free (accepted with twist = "
-                        "fixed: auto, quadrature)",
-                        nm_strategy[t.strategy]);
+    if ((st = rs_strategy_check_bc(&t, err))) return st;
 
     /* normalise the direction (scaled first, so that huge or tiny components do not overflow).
      * A direction already of unit length to rounding is kept as it is, so that validation is
@@ -1615,13 +1506,13 @@ static void value_text(const reissner_scene *s, const keydef *k, char *buf, size
     int i, x;
     buf[0] = '\0';
     switch (k->type) {
-    case T_PRESET: copy_str(buf, n, s->preset); return;
+    case T_PRESET: rs_copy_str(buf, n, s->preset); return;
     case T_REAL: fmt_exact(buf, n, real_get(s, k)); return;
     case T_INT: snprintf(buf, n, "%d", int_get(s, k)); return;
     case T_ENUM:
         x = enum_get(s, k->id);
         if (x >= 0 && x < enum_count(k))
-            copy_str(buf, n, k->names[x]);
+            rs_copy_str(buf, n, k->names[x]);
         else
             snprintf(buf, n, "?%d", x);
         return;
@@ -1636,7 +1527,7 @@ static void value_text(const reissner_scene *s, const keydef *k, char *buf, size
         if (file_needs_quotes(s->excite_file))
             snprintf(buf, n, "\"%s\"", s->excite_file);
         else
-            copy_str(buf, n, s->excite_file);
+            rs_copy_str(buf, n, s->excite_file);
         return;
     case T_LPOS:
     case T_LQTY:
@@ -1691,4 +1582,31 @@ void reissner_scene_write(const reissner_scene *s, FILE *f)
         for (i = 0; i < K_COUNT; i++)
             if (keys[i].sec == sec) write_key(s, &keys[i], f, 0);
     }
+}
+
+double reissner_strike_force(double t, double amplitude, double duration)
+{
+    if (!(t >= 0.0 && t <= duration) || !(duration > 0)) return 0.0;
+    return amplitude * 0.5 * (1.0 - cos(2.0 * RS_PI * t / duration));
+}
+
+void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
+                               double *buf)
+{
+    if (!buf) return;
+    if (!s || !(fs > 0)) { /* nothing to render: silence */
+        for (size_t i = 0; i < n; i++) buf[i] = 0.0;
+        return;
+    }
+    for (size_t i = 0; i < n; i++) {
+        double t = (double)(start + i) / fs - s->excite_time;
+        buf[i] = s->excite_kind == REISSNER_EXCITE_STRIKE
+                     ? reissner_strike_force(t, s->excite_amplitude, s->excite_duration)
+                     : 0.0;
+    }
+}
+
+double reissner_scene_effective_cutoff(const reissner_scene *s)
+{
+    return s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * s->sample_rate);
 }

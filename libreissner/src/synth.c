@@ -1,55 +1,13 @@
-/* libreissner — model planning and the synth runtime (DESIGN §5–§7).  Order 1: exact modal
+/* libreissner — the synth: running a planned model (reissner/synth.h, MATH §5–§7).  Order 1: exact modal
  * resonators (D8) in structure-of-arrays form, so the inner loops vectorise. */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include "internal.h"
 #include "reissner/resonator.h"
-#include "reissner/volterra.h"
-#include "vruntime.h"
-
-struct reissner_model {
-    reissner_scene scene;
-    reissner_modal modal;
-    double fs, cutoff;
-    int n_out;
-    double *proj;  /* p_j, n */
-    double *outc;  /* n_out × n linear output coefficients */
-    reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
-    double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
-    double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
-    int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
-};
-
-/* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
- * idx[i] (idx = NULL: mode i, the model's order). */
-static double kc_ratio(const reissner_model *m, double kc_c, const double *x, const double *v,
-                       const int *idx, int count)
-{
-    double S = 0;
-    for (int i = 0; i < count; i++) {
-        int j = idx ? idx[i] : i;
-        const reissner_mode *md = &m->modal.modes[j];
-        if (m->kc_w[j] == 0 || md->omega <= 0) continue;
-        double a = v[i] / md->omega;
-        S += m->kc_w[j] * (x[i] * x[i] + a * a);
-    }
-    return S == 0 ? 0.0 : kc_c * S;
-}
-
-/* The Kirchhoff–Carrier weight of mode j with decay rate sigma: q²/(2λρA ω σ) · EA/(2λ²L) · L/4
- * for a dynamic transverse main-branch mode (INF for σ = 0), else 0. */
-static double kc_coef(const reissner_modal *mb, int j, double sigma)
-{
-    const reissner_mode *md = &mb->modes[j];
-    const reissner_beam *b = &mb->beam;
-    if ((md->family != REISSNER_FAM_PLANE2 && md->family != REISSNER_FAM_PLANE3) ||
-        md->branch != REISSNER_BRANCH_MAIN || !md->dynamic || !(md->omega > 0))
-        return 0.0;
-    double c = md->q * md->q / (2.0 * b->lambda * b->J[3] * md->omega) * b->Sigma[3] /
-               (2.0 * b->lambda * b->lambda * b->L) * b->L / 4.0;
-    return sigma > 0 ? c / sigma : INFINITY;
-}
+#include "model.h"
+#include "reissner/synth.h"
+#include "volterra.h"
 
 struct reissner_synth {
     const reissner_model *m;
@@ -71,195 +29,6 @@ struct reissner_synth {
     reissner_scene light;            /* the scene of the light settings */
     int spin_i;                      /* dynamic index of the rigid spin, -1: none */
 };
-
-double reissner_strike_force(double t, double amplitude, double duration)
-{
-    if (!(t >= 0.0 && t <= duration) || !(duration > 0)) return 0.0;
-    return amplitude * 0.5 * (1.0 - cos(2.0 * RS_PI * t / duration));
-}
-
-void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
-                               double *buf)
-{
-    if (!buf) return;
-    if (!s || !(fs > 0)) { /* nothing to render: silence */
-        for (size_t i = 0; i < n; i++) buf[i] = 0.0;
-        return;
-    }
-    for (size_t i = 0; i < n; i++) {
-        double t = (double)(start + i) / fs - s->excite_time;
-        buf[i] = s->excite_kind == REISSNER_EXCITE_STRIKE
-                     ? reissner_strike_force(t, s->excite_amplitude, s->excite_duration)
-                     : 0.0;
-    }
-}
-
-double reissner_scene_effective_cutoff(const reissner_scene *s)
-{
-    return s->cutoff > 0 ? s->cutoff : fmin(20000.0, 0.45 * s->sample_rate);
-}
-
-void reissner_model_free(reissner_model *m)
-{
-    if (!m) return;
-    reissner_modal_free(&m->modal);
-    free(m->proj);
-    free(m->outc);
-    free(m->res);
-    free(m->kc_w);
-    free(m);
-}
-
-reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
-                                      char *err)
-{
-    reissner_status st;
-    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
-    *out = NULL;
-    reissner_model *m = calloc(1, sizeof *m);
-    if (!m) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
-    m->scene = *scene;
-    if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
-    const reissner_scene *s = &m->scene;
-    if ((st = rs_volterra_check(s, err))) goto fail;
-    reissner_beam beam;
-    if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
-    m->fs = s->sample_rate;
-    m->cutoff = reissner_scene_effective_cutoff(s);
-    if (m->cutoff >= 0.5 * m->fs) {
-        st = rs_error(err, REISSNER_EINVAL,
-                      "synth.cutoff = %g Hz is at or above the Nyquist frequency %g Hz of "
-                      "synth.sample_rate = %g Hz (accepted: below %g Hz)",
-                      m->cutoff, 0.5 * m->fs, m->fs, 0.5 * m->fs);
-        goto fail;
-    }
-    unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
-    reissner_modeset set;
-    if ((st = reissner_modeset_rule(&beam, fam, s->order, m->cutoff, s->modes, s->ref_cap,
-                                    s->all_families, &set, err)))
-        goto fail;
-    if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
-    if (s->order > 1) {
-        /* Families reached only at order n ≥ 2 are driven up to n times the band: their modes
-         * are resonators up to the internal band (0.45 of the internal rate), quasi-static only
-         * beyond.  (Quasi-static axial modes just above the output band left a −60 dB floor on
-         * the order-2 axial force against the reference; dynamic ones follow the F² law.) */
-        int over = s->oversample > 0 ? s->oversample : s->order;
-        double wint = 2.0 * RS_PI * 0.45 * m->fs * over;
-        m->modal.n_dynamic = 0;
-        for (int j = 0; j < m->modal.n; j++) {
-            reissner_mode *md = &m->modal.modes[j];
-            if (set.first_order[md->family] >= 2 && md->omega < wint) md->dynamic = 1;
-            m->modal.n_dynamic += md->dynamic;
-        }
-    }
-    int n = m->modal.n;
-    m->n_out = s->n_outputs;
-    m->spin_j = -1;
-    for (int j = 0; j < n; j++)
-        if (m->modal.modes[j].family == REISSNER_FAM_TORSION && m->modal.modes[j].k == 0 &&
-            m->modal.modes[j].dynamic)
-            m->spin_j = j;
-    m->proj = calloc((size_t)(n > 0 ? n : 1), sizeof *m->proj);
-    m->outc = calloc((size_t)(n > 0 ? n : 1) * (size_t)(m->n_out > 0 ? m->n_out : 1),
-                     sizeof *m->outc);
-    m->res = calloc((size_t)(n > 0 ? n : 1), sizeof *m->res);
-    m->kc_w = calloc((size_t)(n > 0 ? n : 1), sizeof *m->kc_w);
-    if (!m->proj || !m->outc || !m->res || !m->kc_w) {
-        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (%d modes)", n);
-        goto fail;
-    }
-    for (int j = 0; j < n; j++) {
-        const reissner_mode *md = &m->modal.modes[j];
-        m->proj[j] = reissner_mode_project_load(&m->modal, j, s->load_type, s->excite_direction,
-                                                s->excite_position, s->excite_width);
-        if (!isfinite(m->proj[j])) {
-            st = rs_error(err, REISSNER_ENUM, "model: projection of mode %d is not finite", j);
-            goto fail;
-        }
-        for (int o = 0; o < m->n_out; o++)
-            m->outc[(size_t)o * n + j] = reissner_mode_output_coef(&m->modal, j, &s->outputs[o]);
-        if (md->dynamic &&
-            (st = reissner_resonator_design(md->omega, md->sigma, 1.0 / m->fs, s->excite_hold,
-                                            &m->res[j], err)))
-            goto fail;
-        if (md->family == REISSNER_FAM_PLANE2 || md->family == REISSNER_FAM_PLANE3) {
-            double cb = md->coef[4] + md->coef[5]; /* one of them is zero */
-            m->kc_w[j] = cb * cb * md->q * md->q;
-            double c = kc_coef(&m->modal, j, md->sigma);
-            if (c > m->kc_c) m->kc_c = c;
-        }
-    }
-    *out = m;
-    return REISSNER_OK;
-fail:
-    reissner_model_free(m);
-    return st;
-}
-
-/* Accessors: NULL models give NULL, 0 or NaN; indices out of range give NaN. */
-const reissner_scene *reissner_model_scene(const reissner_model *m) { return m ? &m->scene : NULL; }
-const reissner_modal *reissner_model_modal(const reissner_model *m) { return m ? &m->modal : NULL; }
-int reissner_model_n_outputs(const reissner_model *m) { return m ? m->n_out : 0; }
-double reissner_model_sample_rate(const reissner_model *m) { return m ? m->fs : NAN; }
-double reissner_model_cutoff(const reissner_model *m) { return m ? m->cutoff : NAN; }
-double reissner_model_projection(const reissner_model *m, int j)
-{
-    return m && j >= 0 && j < m->modal.n ? m->proj[j] : NAN;
-}
-double reissner_model_output_coef(const reissner_model *m, int o, int j)
-{
-    if (!m || o < 0 || o >= m->n_out || j < 0 || j >= m->modal.n) return NAN;
-    return m->outc[(size_t)o * m->modal.n + j];
-}
-
-void reissner_model_print_summary(const reissner_model *m, FILE *f)
-{
-    if (!m || !f) return;
-    const reissner_modal *mb = &m->modal;
-    const reissner_beam *b = &mb->beam;
-    int over = m->scene.oversample > 0 ? m->scene.oversample : m->scene.order;
-    fprintf(f, "scene: preset %s, order %d, %g Hz (internal %g Hz), cutoff %g Hz\n",
-            m->scene.preset, m->scene.order, m->fs, m->fs * over, m->cutoff);
-    fprintf(f, "beam: L = %.6g m (vibrating %.6g m), lambda = 1 + %.3e, kappa = %.6g N\n", b->L,
-            b->ell, b->lambda - 1.0, b->kappa);
-    for (int fam = 0; fam < REISSNER_NFAM; fam++) {
-        if (mb->set.kmax[fam] < 0) continue;
-        for (int br = 0; br < 2; br++) {
-            int cnt = 0, dyn = 0;
-            double fmin = INFINITY, fmax = 0;
-            for (int j = 0; j < mb->n; j++) {
-                const reissner_mode *md = &mb->modes[j];
-                if ((int)md->family != fam || (int)md->branch != br) continue;
-                cnt++;
-                dyn += md->dynamic;
-                double fr = md->omega / (2.0 * RS_PI);
-                if (fr < fmin) fmin = fr;
-                if (fr > fmax) fmax = fr;
-            }
-            if (!cnt) continue;
-            fprintf(f, "  %-8s %-7s %4d modes (%d dynamic, %d quasi-static), %.6g .. %.6g Hz, "
-                       "first reached at order %d\n",
-                    reissner_family_name((reissner_family)fam), br ? "shear" : "main", cnt, dyn,
-                    cnt - dyn, fmin, fmax, mb->set.first_order[fam]);
-        }
-    }
-    if (m->scene.order > 1) {
-        int np;
-        reissner_strategy st = rs_volterra_strategy(m, &np);
-        fprintf(f, "strategy: %s (%d points%s)\n",
-                st == REISSNER_STRATEGY_FFT      ? "fft"
-                : st == REISSNER_STRATEGY_TENSOR ? "tensor"
-                                                 : "quadrature",
-                np,
-                st == REISSNER_STRATEGY_FFT      ? ", uniform grid, DCT-I/DST-I"
-                : st == REISSNER_STRATEGY_TENSOR ? ": order-2 tensors integrated on a uniform grid"
-                                                 : ", Gauss-Legendre");
-    }
-}
-
-/* ---------------------------------------------------------------------------------------------
- * synth */
 
 void reissner_synth_free(reissner_synth *s)
 {
@@ -527,7 +296,7 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
         s->proj[j] = pj;
         for (int o = 0; o < no; o++)
             s->outc[(size_t)o * n + j] = reissner_mode_output_coef(mb, j, &t.outputs[o]);
-        double c = kc_coef(mb, j, sg);
+        double c = rs_kc_coef(mb, j, sg);
         if (c > kc) kc = c;
     }
     s->kc_c = kc;
@@ -688,9 +457,9 @@ static void update_kc(reissner_synth *s)
     if (s->vol) {
         const double *x, *v;
         rs_volterra_order1(s->vol, &x, &v);
-        s->status.kc_ratio = kc_ratio(m, s->kc_c, x, v, NULL, m->modal.n);
+        s->status.kc_ratio = rs_kc_ratio(m, s->kc_c, x, v, NULL, m->modal.n);
     } else {
-        s->status.kc_ratio = kc_ratio(m, s->kc_c, s->x, s->v, s->idx, s->nd);
+        s->status.kc_ratio = rs_kc_ratio(m, s->kc_c, s->x, s->v, s->idx, s->nd);
     }
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;

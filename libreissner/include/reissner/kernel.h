@@ -30,7 +30,7 @@
 #ifndef REISSNER_KERNEL_H
 #define REISSNER_KERNEL_H
 #include "common.h"
-#include "volterra.h"
+#include "synth.h"
 
 #ifdef __cplusplus
 extern "C" {

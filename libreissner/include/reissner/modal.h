@@ -75,6 +75,10 @@ reissner_family reissner_component_family(int c);
  * bit 1: odd under the second).  AXIAL 0, PLANE2 1, PLANE3 2, TORSION 3.  Orders multiply as XOR,
  * so the families reached at order n are the XOR-products of n input classes. */
 int reissner_family_parity(reissner_family f);
+/* The parity classes (bit c: class c) reached at order n ≥ 1 by an input on the families
+ * input_families (bit f: family f): S_1 the inputs' classes, S_n = S_{n−1} ⊕ S_1 (MATH §5);
+ * 0 for n < 1. */
+unsigned reissner_parity_classes(unsigned input_families, int order);
 
 /* Families that carry an input of a given type and world direction at order 1, as a bit mask
  * (bit f set for family f): force d1 → AXIAL, d2 → PLANE2, d3 → PLANE3; torque d1 → TORSION,

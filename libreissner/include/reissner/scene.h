@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include "beam.h"
 #include "common.h"
+#include "outputs.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -21,21 +22,6 @@ extern "C" {
 typedef enum { REISSNER_EXCITE_STRIKE = 0, REISSNER_EXCITE_SIGNAL = 1 } reissner_excite_kind;
 typedef enum { REISSNER_LOAD_DEAD = 0, REISSNER_LOAD_FOLLOWER = 1 } reissner_load_frame;
 typedef enum { REISSNER_LOAD_FORCE = 0, REISSNER_LOAD_TORQUE = 1 } reissner_load_type;
-
-/* What an output channel reads. */
-typedef enum {
-    REISSNER_OUT_U = 0,       /* component `index` (0..5 = a1 a2 a3 b1 b2 b3) of u at X */
-    REISSNER_OUT_X = 1,       /* world displacement of the centroid, index 0..2 = x1 x2 x3 */
-    REISSNER_OUT_SUPPORT = 2  /* wrench on the support at X = 0, world axes, minus prestress:
-                                 index 0..5 = f1 f2 f3 m1 m2 m3 (f1 axial) */
-} reissner_out_kind;
-
-typedef struct {
-    reissner_out_kind kind;
-    int index;        /* component, see above */
-    int deriv;        /* 0 value, 1 velocity (.vel), 2 acceleration (.acc); 0 for support */
-    double position;  /* fraction of the length in [0, 1] (ignored for support) */
-} reissner_output;
 
 typedef enum { REISSNER_LOSS_SIGMA = 0, REISSNER_LOSS_T60 = 1 } reissner_loss_mode;
 typedef enum { REISSNER_ENGINE_VOLTERRA = 0, REISSNER_ENGINE_REFERENCE = 1 } reissner_engine;
@@ -134,10 +120,17 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err);
  * (every key, full precision).  Used for cache keys and `info`. */
 void reissner_scene_write(const reissner_scene *s, FILE *f);
 
-/* Parse a listen quantity name ("b2", "x1.vel", "support.f1", ...) into o (position untouched). */
-reissner_status reissner_output_parse(const char *name, reissner_output *o, char *err);
-/* The canonical name of an output quantity into buf (>= 32 bytes). */
-void reissner_output_name(const reissner_output *o, char *buf, size_t n);
+
+/* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
+double reissner_scene_effective_cutoff(const reissner_scene *s);
+
+/* The raised-cosine strike pulse (DESIGN §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
+double reissner_strike_force(double t, double amplitude, double duration);
+
+/* Render samples [start, start + n) of the scene's built-in excitation at sample rate fs into
+ * buf (a strike at excite.time; zeros for kind = signal). */
+void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
+                               double *buf);
 
 #ifdef __cplusplus
 }

@@ -23,7 +23,7 @@
 #define REISSNER_TRANSFER_H
 #include "common.h"
 #include "modal.h"
-#include "volterra.h"
+#include "synth.h"
 
 #ifdef __cplusplus
 extern "C" {

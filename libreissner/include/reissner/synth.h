@@ -1,4 +1,4 @@
-/* libreissner — plan and run: the model of a scene and the Volterra synthesiser (DESIGN §5–§7).
+/* libreissner — run: the Volterra synthesiser of a planned model (MATH §5–§7).
  *
  *   reissner_model_create(scene)  — plan once: validate, beam, mode set, projections, couplings
  *   reissner_synth_create(model)  — run state; reissner_synth_process(in, out, n) per block
@@ -9,43 +9,17 @@
  * projected weak residual (jets.h) with u_n := 0, from orders 1..n−1, sample by sample at the
  * internal rate synth.oversample·fs (default N), decimated by a linear-phase filter.
  * Output sample y[n] is the output at t_n = n/fs after the input samples F[0..n]. */
-#ifndef REISSNER_VOLTERRA_H
-#define REISSNER_VOLTERRA_H
-#include <stdio.h>
+#ifndef REISSNER_SYNTH_H
+#define REISSNER_SYNTH_H
+#include <stddef.h>
 #include "common.h"
-#include "modal.h"
-#include "scene.h"
+#include "model.h"
 
 #ifdef __cplusplus
 extern "C" {
 #endif
 
-typedef struct reissner_model reissner_model;
 typedef struct reissner_synth reissner_synth;
-
-/* Plan a model from a scene (validated first).  The scene is copied. */
-reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
-                                      char *err);
-void reissner_model_free(reissner_model *m);
-
-/* The scene the model was planned from (validated copy) and its modal basis. */
-const reissner_scene *reissner_model_scene(const reissner_model *m);
-const reissner_modal *reissner_model_modal(const reissner_model *m);
-int reissner_model_n_outputs(const reissner_model *m);
-double reissner_model_sample_rate(const reissner_model *m);
-/* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
-double reissner_scene_effective_cutoff(const reissner_scene *s);
-
-/* The effective cutoff in Hz (scene value, or min(20 kHz, 0.45 fs)). */
-double reissner_model_cutoff(const reissner_model *m);
-/* Accessors of a NULL model give NULL, 0 or NaN; an index out of range gives NaN. */
-/* Projected unit load p_j of mode j. */
-double reissner_model_projection(const reissner_model *m, int j);
-/* Linear output coefficient of mode j for output channel o (see reissner_mode_output_coef). */
-double reissner_model_output_coef(const reissner_model *m, int o, int j);
-
-/* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
-void reissner_model_print_summary(const reissner_model *m, FILE *f);
 
 /* Create the run state of a model (at rest).  The model must outlive the synth. */
 reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out, char *err);
@@ -148,14 +122,6 @@ reissner_status reissner_synth_get_profile(const reissner_synth *s, reissner_syn
  * EINVAL for order ≠ 1, NULL arrays or non-finite entries (the state is then left unchanged). */
 reissner_status reissner_synth_set_state(reissner_synth *s, int order, const double *eta,
                                          const double *etadot);
-
-/* The raised-cosine strike pulse (DESIGN §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
-double reissner_strike_force(double t, double amplitude, double duration);
-
-/* Render samples [start, start + n) of the scene's built-in excitation at sample rate fs into
- * buf (a strike at excite.time; zeros for kind = signal). */
-void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
-                               double *buf);
 
 #ifdef __cplusplus
 }

@@ -1,0 +1,28 @@
+/* libreissner — internal: the planned model (reissner/model.h), as the synth and the Volterra
+ * runtime read it. */
+#ifndef REISSNER_MODEL_INTERNAL_H
+#define REISSNER_MODEL_INTERNAL_H
+#include "reissner/model.h"
+#include "reissner/resonator.h"
+
+struct reissner_model {
+    reissner_scene scene;
+    reissner_modal modal;
+    double fs, cutoff;
+    int n_out;
+    double *proj;  /* p_j, n */
+    double *outc;  /* n_out × n linear output coefficients */
+    reissner_resonator *res; /* per mode at fs (dynamic modes only are meaningful) */
+    double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
+    double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
+    int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
+};
+
+/* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
+ * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */
+double rs_kc_ratio(const reissner_model *m, double kc_c, const double *x, const double *v,
+                   const int *idx, int count);
+/* The Kirchhoff–Carrier weight of mode j with decay rate sigma (MATH §5): q²/(2λρA ω σ) ·
+ * EA/(2λ²L) · L/4 for a dynamic transverse main-branch mode (INF for σ = 0), else 0. */
+double rs_kc_coef(const reissner_modal *mb, int j, double sigma);
+#endif

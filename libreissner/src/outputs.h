@@ -1,0 +1,32 @@
+/* libreissner — internal: the evaluations of the output quantities (outputs.c), for the modal
+ * model, the Volterra runtime, the order-2 kernel and the reference solver (MATH §7). */
+#ifndef REISSNER_OUTPUTS_INTERNAL_H
+#define REISSNER_OUTPUTS_INTERNAL_H
+#include "fieldgrid.h"
+#include "reissner/jets.h"
+#include "reissner/modal.h"
+#include "reissner/operators.h"
+#include "reissner/outputs.h"
+
+/* Order 1: the value of output o per unit η_j (reissner_mode_output_coef): φ_j,c(X) for u,
+ * its translation part for x (V(a) b ≈ b), and for the support wrench Σ ε1(φ_j) + â N0 e1 at
+ * X = 0 with ε1 = φ′ + ad_ξ0 φ (D3). */
+double rs_output_linear(const reissner_modal *mb, int j, const reissner_output *o);
+
+/* The field rows (fieldgrid.h, RS_ROW) at the output point that rs_output_jet reads: none for
+ * u (linear in the modal state), u and u′ for x and the support, u̇ and ü for x.vel, x.acc. */
+unsigned long rs_output_rows(const reissner_output *o);
+
+/* Orders 1..N of a nonlinear output (kinds x and support) from the jets of u, u′, u̇, ü at its
+ * point, into y[0..N−1]:
+ *   x:        V(a) b = Σ_q â^q b/(q+1)!, its rates by tangent propagation (D3);
+ *   support:  R(0) Λ(0) − Λ0, Λ = Λ0 + Σ dexp_{-u} ε1, ε1 = u′ + [ξ0, u] (D3, D4). */
+void rs_output_jet(const reissner_beam *b, const reissner_output *o, const reissner_jetpoint *jp,
+                   int N, double *y);
+
+/* The exact value of output o at X from the fields of the point (reference solver): u
+ * components, the world centroid displacement x(X) − λ X e1 and its rates R T_v, d/dt(R T_v),
+ * the support wrench R(0) Λ(0) − N0 e1 (D4). */
+double rs_output_exact(const reissner_beam *b, const reissner_output *o, double X,
+                       const reissner_point *p);
+#endif
