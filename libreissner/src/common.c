@@ -97,3 +97,35 @@ void rs_copy_str(char *dst, size_t n, const char *src)
     memcpy(dst, src, l);
     dst[l] = '\0';
 }
+
+double rs_flush_tiny(double *x, double *v, double *acc, size_t n, double floor)
+{
+    double sum = 0;
+    for (size_t i = 0; i < n; i++) {
+        double a = fabs(x[i]) + fabs(v[i]);
+        sum += a;
+        if (a < floor) {
+            x[i] = v[i] = 0;
+            if (acc) acc[i] = 0;
+        }
+    }
+    return sum;
+}
+
+int rs_all_finite(const double *const *y, int nch, size_t n)
+{
+    double c0 = 0, c1 = 0, c2 = 0, c3 = 0; /* four chains: ~1 cycle per sample, not 4 */
+    for (int o = 0; o < nch && n > 0; o++) {
+        const double *yo = y[o];
+        if (!yo) continue;
+        size_t t = 0;
+        for (; t + 4 <= n; t += 4) {
+            c0 += yo[t] - yo[t];
+            c1 += yo[t + 1] - yo[t + 1];
+            c2 += yo[t + 2] - yo[t + 2];
+            c3 += yo[t + 3] - yo[t + 3];
+        }
+        for (; t < n; t++) c0 += yo[t] - yo[t];
+    }
+    return (c0 + c1) + (c2 + c3) == 0;
+}

@@ -31,4 +31,13 @@ void rs_copy_str(char *dst, size_t n, const char *src);
 int rs_lower(int c);
 int rs_eq_nocase(const char *a, const char *b);
 void rs_copy_str(char *dst, size_t n, const char *src);
+
+/* Real-time hygiene, shared by the order-1 bank and the Volterra runtime: pairs (x[i], v[i]) with
+ * |x| + |v| < floor are flushed to exact zero (and acc[i], if acc is given), so that decayed
+ * states never turn subnormal; returns Σ |x| + |v| before the flush (non-finite exactly when some
+ * entry is). */
+double rs_flush_tiny(double *x, double *v, double *acc, size_t n, double floor);
+/* 1 if every value of the nch channels y[c] (n values each; NULL channels skipped) is finite:
+ * y − y is 0 for finite y and NaN for ±Inf and NaN. */
+int rs_all_finite(const double *const *y, int nch, size_t n);
 #endif

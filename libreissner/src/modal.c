@@ -6,7 +6,6 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_integration.h>
 #include "internal.h"
-#include "outputs.h"
 #include "reissner/modal.h"
 
 #define MODAL_KMAX_LIMIT 100000
@@ -377,9 +376,4 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
     free(xg);
     free(wg);
     return sum;
-}
-
-double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o)
-{
-    return rs_output_linear(mb, j, o);
 }

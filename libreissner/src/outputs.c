@@ -101,7 +101,7 @@ void reissner_output_name(const reissner_output *o, char *buf, size_t n)
  * Evaluations
  * ------------------------------------------------------------------------------------------- */
 
-double rs_output_linear(const reissner_modal *mb, int j, const reissner_output *o)
+double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o)
 {
     if (!mb || !o || j < 0 || j >= mb->n) return NAN;
     double phi[6], dphi[6];

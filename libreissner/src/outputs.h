@@ -8,10 +8,9 @@
 #include "reissner/operators.h"
 #include "reissner/outputs.h"
 
-/* Order 1: the value of output o per unit η_j (reissner_mode_output_coef): φ_j,c(X) for u,
- * its translation part for x (V(a) b ≈ b), and for the support wrench Σ ε1(φ_j) + â N0 e1 at
- * X = 0 with ε1 = φ′ + ad_ξ0 φ (D3). */
-double rs_output_linear(const reissner_modal *mb, int j, const reissner_output *o);
+/* Order 1: reissner_mode_output_coef (declared in reissner/modal.h, defined in outputs.c): the
+ * value of output o per unit η_j: φ_j,c(X) for u, its translation part for x (V(a) b ≈ b), and
+ * for the support wrench Σ ε1(φ_j) + â N0 e1 at X = 0 with ε1 = φ′ + ad_ξ0 φ (D3). */
 
 /* The field rows (fieldgrid.h, RS_ROW) at the output point that rs_output_jet reads: none for
  * u (linear in the modal state), u and u′ for x and the support, u̇ and ü for x.vel, x.acc. */

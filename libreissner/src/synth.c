@@ -561,29 +561,11 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
     s->status.samples += n;
     /* Per block: detect non-finite states (recover to silence) and flush states that decayed
      * far below any audible level, so that they never become denormal. */
-    double sum = 0;
-    for (int i = 0; i < s->nd; i++) {
-        double a = fabs(s->x[i]) + fabs(s->v[i]);
-        sum += a;
-        if (a < 1e-200) s->x[i] = s->v[i] = 0;
-    }
+    const double sum = rs_flush_tiny(s->x, s->v, NULL, (size_t)s->nd, 1e-200);
     /* Finite states can still give non-finite outputs (a huge input times a large output
-     * coefficient, ω² on .acc): y − y is NaN exactly for ±Inf and NaN, so nothing non-finite
-     * is ever emitted. */
-    double c0 = 0, c1 = 0, c2 = 0, c3 = 0; /* four chains: ~1 cycle per sample, not 4 */
-    for (int o = 0; o < n_out && n > 0; o++) { /* out may be NULL when n = 0 */
-        const double *y = out[o];
-        size_t t = 0;
-        for (; t + 4 <= n; t += 4) {
-            c0 += y[t] - y[t];
-            c1 += y[t + 1] - y[t + 1];
-            c2 += y[t + 2] - y[t + 2];
-            c3 += y[t + 3] - y[t + 3];
-        }
-        for (; t < n; t++) c0 += y[t] - y[t];
-    }
-    const double osum = (c0 + c1) + (c2 + c3);
-    if (!isfinite(sum) || !(osum == 0)) {
+     * coefficient, ω² on .acc): nothing non-finite is ever emitted. */
+    const int out_ok = rs_all_finite((const double *const *)out, n > 0 ? n_out : 0, n);
+    if (!isfinite(sum) || !out_ok) {
         reissner_synth_reset(s);
         for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
         s->status.faults++;

@@ -9,9 +9,8 @@
  * and end values).  Quasi-static modes (above the cutoff): η = g/ω², rates 0 (residual
  * flexibility, §6).  Outputs are jet-expanded (u components linear; world displacement V(a) b
  * and support wrench R(0) Λ(0) − Λ0 to order N) and decimated per order by the linear-phase
- * decimator.  Evaluation strategies (rs_volterra_strategy): Gauss–Legendre quadrature (any twist
- * BC) or FFTW r2r transforms on a uniform grid (exact when the sin/cos parity holds); either way
- * the pointwise algebra is the compiled polynomial of wpoly.h. */
+ * decimator.  The sources are evaluated through a strategy (strategy.h: quadrature, fft or
+ * tensor); the output quantities are outputs.c's. */
 #define _POSIX_C_SOURCE 199309L /* clock_gettime (profiling only) */
 #include <math.h>
 #include <stdlib.h>
@@ -589,21 +588,15 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
         }
         /* flush decayed states to exact zero before they (or the products of the order-n
          * sources, up to cubes: 1e-300) turn subnormal (robustness: issue #9) */
-        for (size_t i = 0; i < (size_t)N * nm; i++)
-            if (fabs(v->x[i]) + fabs(v->v[i]) < 1e-100) v->x[i] = v->v[i] = v->acc[i] = 0;
+        rs_flush_tiny(v->x, v->v, v->acc, (size_t)N * nm, 1e-100);
     }
-    /* non-finite states or outputs (y − y is NaN exactly for ±Inf, NaN): back to silence,
-     * report */
-    double chk = 0;
-    for (size_t i = 0; i < (size_t)N * nm; i++) chk += v->x[i] + v->v[i];
-    for (int o = 0; o < v->n_out; o++)
-        for (size_t t = 0; t < n_samples; t++) {
-            if (out) chk += out[o][t] - out[o][t];
-            if (out_orders)
-                for (int k = 0; k < N; k++)
-                    chk += out_orders[(size_t)o * N + k][t] - out_orders[(size_t)o * N + k][t];
-        }
-    if (!isfinite(chk)) {
+    /* non-finite states or outputs: back to silence, report */
+    const double *st2[2] = {v->x, v->v};
+    const int ok = rs_all_finite(st2, 2, (size_t)N * nm) &&
+                   (!out || rs_all_finite((const double *const *)out, v->n_out, n_samples)) &&
+                   (!out_orders ||
+                    rs_all_finite((const double *const *)out_orders, v->n_out * N, n_samples));
+    if (!ok) {
         rs_volterra_reset(v);
         for (int o = 0; o < v->n_out; o++) {
             if (out) memset(out[o], 0, n_samples * sizeof(double));

@@ -43,13 +43,13 @@ reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int c
                                const int outs[6], char *err);
 void rs_wpoly_free(rs_wpoly *w);
 
-/* PQ[row][p] = w[p] · (the polynomial's row at point p), rows 0..11 (P then Q), p < np, from the
- * per-order fields fld (order m at fld + (m − 1)·30·ld, row r at + r·ld, ld ≥ np the leading
- * dimension; the u′ rows holding ε1, rs_wpoly_strain).  Rows no term writes are zeroed. */
 /* Turn the u′ rows of one order's fields (layout as above, rows f·6 + c) into ε1 = u′ + ad_ξ0 u:
  * b2′ − λ a3 and b3′ + λ a2 (the other components of ad_ξ0 u vanish). */
 void rs_wpoly_strain(double *fld, size_t ld, size_t np, double lambda);
 
+/* PQ[row][p] = w[p] · (the polynomial's row at point p), rows 0..11 (P then Q), p < np, from the
+ * per-order fields fld (order m at fld + (m − 1)·30·ld, row r at + r·ld, ld ≥ np the leading
+ * dimension; the u′ rows holding ε1, rs_wpoly_strain).  Rows no term writes are zeroed. */
 void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, const double *wt,
                    double *PQ);
 #endif

@@ -114,7 +114,8 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
 
 /* Linear (order-1) output coefficient: the value of output o per unit η_j (o->deriv is ignored:
  * apply it to η_j).  u components and world displacement at o->position read φ_j; the support
- * wrench at X = 0 reads R(0)(Λ0 + Σ ε1) − Λ0 linearised: (Σ ε1)(φ_j) + â × (N0 e1) (DESIGN §7). */
+ * wrench at X = 0 reads R(0)(Λ0 + Σ ε1) − Λ0 linearised: (Σ ε1)(φ_j) + â × (N0 e1) (DESIGN §7).
+ * Defined in outputs.c, with the other evaluations of the output quantities. */
 double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o);
 
 /* Name of a family ("axial", "plane2", ...). */
