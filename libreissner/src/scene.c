@@ -236,6 +236,13 @@ typedef enum { T_REAL, T_INT, T_ENUM, T_DIR, T_FILE, T_LPOS, T_LQTY, T_PRESET } 
 #define F_LOPEN 2u /* lo itself excluded */
 #define F_HOPEN 4u /* hi itself excluded */
 
+/* Light keys change what a planned model runs with, not the plan (reissner_synth_retune takes
+ * them); heavy keys are read by planning (model.c, modal.c: the beam, the mode set, the
+ * families, the runtime) and need a new model (reissner_scene_heavy_difference). */
+#define W_HEAVY REISSNER_KEY_HEAVY /* a change needs a new plan */
+#define W_LIGHT REISSNER_KEY_LIGHT /* a change is taken by reissner_synth_retune */
+#define W_POINT REISSNER_KEY_LIGHT_POINT /* light for a point load (excite.width = 0), else heavy */
+
 typedef struct {
     int id, sec;
     const char *name;
@@ -246,6 +253,7 @@ typedef struct {
     const char *const *names; /* T_ENUM: value names, index = value, NULL-terminated */
     const char *unit;
     const char *note; /* meaning of special values, or NULL */
+    reissner_key_weight weight; /* whether a running synth takes a change without a new plan */
 } keydef;
 
 static const char *const nm_twist[] = {"fixed", "free", NULL};
@@ -266,84 +274,97 @@ static const char *const nm_onoff[] = {"on", "off", NULL};
 #define FREQ_MIN 1e-3
 #define FREQ_MAX 1e7
 
-/* Order = write order = documentation order.  Entry i has id i. */
+/* Order = write order = documentation order.  Entry i has id i.
+ * The weights (the last field) follow what planning reads: string.yield only bounds the tension
+ * in validation (beam.c), which retune repeats; the loss sets σ_j and the resonators, which retune
+ * redesigns; excite.kind/amplitude/duration/time/file and synth.duration shape the input the
+ * caller feeds, not the model; reference.order and reference.substeps are read by the reference
+ * solver only (reference.c), but reference.cap also caps the synth's mode set of the families
+ * reached at orders >= 2 (reissner_modeset_rule in model.c): heavy. */
 static const keydef keys[K_COUNT] = {
-    {K_PRESET, S_SCENE, "preset", T_PRESET, 0, 0, 0, 0, NULL, "", NULL},
+    {K_PRESET, S_SCENE, "preset", T_PRESET, 0, 0, 0, 0, NULL, "", NULL, W_LIGHT},
 
     {K_LENGTH, S_STRING, "length", T_REAL, OFF(beam.length), REISSNER_LENGTH_MIN,
-     REISSNER_LENGTH_MAX, 0, NULL, "m", NULL},
+     REISSNER_LENGTH_MAX, 0, NULL, "m", NULL, W_HEAVY},
     {K_RADIUS, S_STRING, "radius", T_REAL, OFF(beam.radius), REISSNER_RADIUS_MIN,
-     REISSNER_RADIUS_MAX, F_ZERO, NULL, "m", "0 = non-circular section from area, inertia, polar"},
+     REISSNER_RADIUS_MAX, F_ZERO, NULL, "m", "0 = non-circular section from area, inertia, polar",
+     W_HEAVY},
     {K_AREA, S_STRING, "area", T_REAL, OFF(beam.area), AREA_MIN, AREA_MAX, F_ZERO, NULL, "m^2",
-     "0 = unused; only with radius = 0"},
+     "0 = unused; only with radius = 0", W_HEAVY},
     {K_INERTIA, S_STRING, "inertia", T_REAL, OFF(beam.inertia), 1e-30, 1.0, F_ZERO, NULL, "m^4",
-     "0 = unused; only with radius = 0"},
+     "0 = unused; only with radius = 0", W_HEAVY},
     {K_POLAR, S_STRING, "polar", T_REAL, OFF(beam.polar), 1e-30, 1.0, F_ZERO, NULL, "m^4",
-     "0 = unused; only with radius = 0"},
+     "0 = unused; only with radius = 0", W_HEAVY},
     {K_DENSITY, S_STRING, "density", T_REAL, OFF(beam.density), REISSNER_DENSITY_MIN,
-     REISSNER_DENSITY_MAX, 0, NULL, "kg/m^3", NULL},
+     REISSNER_DENSITY_MAX, 0, NULL, "kg/m^3", NULL, W_HEAVY},
     {K_YOUNG, S_STRING, "young", T_REAL, OFF(beam.young), REISSNER_MODULUS_MIN,
-     REISSNER_MODULUS_MAX, 0, NULL, "Pa", NULL},
+     REISSNER_MODULUS_MAX, 0, NULL, "Pa", NULL, W_HEAVY},
     {K_SHEAR, S_STRING, "shear", T_REAL, OFF(beam.shear), REISSNER_MODULUS_MIN,
-     REISSNER_MODULUS_MAX, F_ZERO, NULL, "Pa", "0 = derive from poisson"},
+     REISSNER_MODULUS_MAX, F_ZERO, NULL, "Pa", "0 = derive from poisson", W_HEAVY},
     {K_POISSON, S_STRING, "poisson", T_REAL, OFF(beam.poisson), -1.0, 0.5, F_LOPEN, NULL, "",
-     "used when shear = 0"},
+     "used when shear = 0", W_HEAVY},
     {K_SHEAR_COEF, S_STRING, "shear_coef", T_REAL, OFF(beam.shear_coef), 0.1, 1.0, 0, NULL, "",
-     NULL},
+     NULL, W_HEAVY},
     {K_TENSION, S_STRING, "tension", T_REAL, OFF(beam.tension), 0.0, 1e9, 0, NULL, "N",
-     "also limited by yield * area and a pre-strain of 0.2"},
+     "also limited by yield * area and a pre-strain of 0.2", W_HEAVY},
     {K_YIELD, S_STRING, "yield", T_REAL, OFF(beam.yield), 1.0, 1e13, F_ZERO, NULL, "Pa",
-     "0 = unchecked"},
-    {K_TWIST, S_STRING, "twist", T_ENUM, 0, 0, 0, 0, nm_twist, "", NULL},
+     "0 = unchecked", W_LIGHT},
+    {K_TWIST, S_STRING, "twist", T_ENUM, 0, 0, 0, 0, nm_twist, "", NULL, W_HEAVY},
 
-    {K_SIGMA0, S_LOSS, "sigma0", T_REAL, OFF(beam.sigma0), 0.0, 1e9, 0, NULL, "1/s", NULL},
-    {K_SIGMA1, S_LOSS, "sigma1", T_REAL, OFF(beam.sigma1), 0.0, 1.0, 0, NULL, "s", NULL},
-    {K_T60_LOW, S_LOSS, "t60_low", T_REAL, OFF(t60_low), T60_MIN, T60_MAX, 0, NULL, "s", NULL},
-    {K_F_LOW, S_LOSS, "f_low", T_REAL, OFF(f_low), FREQ_MIN, FREQ_MAX, 0, NULL, "Hz", NULL},
+    {K_SIGMA0, S_LOSS, "sigma0", T_REAL, OFF(beam.sigma0), 0.0, 1e9, 0, NULL, "1/s", NULL, W_LIGHT},
+    {K_SIGMA1, S_LOSS, "sigma1", T_REAL, OFF(beam.sigma1), 0.0, 1.0, 0, NULL, "s", NULL, W_LIGHT},
+    {K_T60_LOW, S_LOSS, "t60_low", T_REAL, OFF(t60_low), T60_MIN, T60_MAX, 0, NULL, "s", NULL,
+     W_LIGHT},
+    {K_F_LOW, S_LOSS, "f_low", T_REAL, OFF(f_low), FREQ_MIN, FREQ_MAX, 0, NULL, "Hz", NULL,
+     W_LIGHT},
     {K_T60_HIGH, S_LOSS, "t60_high", T_REAL, OFF(t60_high), T60_MIN, T60_MAX, 0, NULL, "s",
-     NULL},
-    {K_F_HIGH, S_LOSS, "f_high", T_REAL, OFF(f_high), FREQ_MIN, FREQ_MAX, 0, NULL, "Hz", NULL},
+     NULL, W_LIGHT},
+    {K_F_HIGH, S_LOSS, "f_high", T_REAL, OFF(f_high), FREQ_MIN, FREQ_MAX, 0, NULL, "Hz", NULL,
+     W_LIGHT},
 
-    {K_EX_KIND, S_EXCITE, "kind", T_ENUM, 0, 0, 0, 0, nm_kind, "", NULL},
-    {K_EX_TYPE, S_EXCITE, "type", T_ENUM, 0, 0, 0, 0, nm_type, "", NULL},
-    {K_EX_FRAME, S_EXCITE, "frame", T_ENUM, 0, 0, 0, 0, nm_frame, "", NULL},
+    {K_EX_KIND, S_EXCITE, "kind", T_ENUM, 0, 0, 0, 0, nm_kind, "", NULL, W_LIGHT},
+    {K_EX_TYPE, S_EXCITE, "type", T_ENUM, 0, 0, 0, 0, nm_type, "", NULL, W_HEAVY},
+    {K_EX_FRAME, S_EXCITE, "frame", T_ENUM, 0, 0, 0, 0, nm_frame, "", NULL, W_HEAVY},
     {K_EX_POSITION, S_EXCITE, "position", T_REAL, OFF(excite_position), 0.0, 1.0,
-     F_LOPEN | F_HOPEN, NULL, "", "fraction of the length"},
-    {K_EX_DIRECTION, S_EXCITE, "direction", T_DIR, 0, 0, 0, 0, NULL, "", NULL},
+     F_LOPEN | F_HOPEN, NULL, "", "fraction of the length", W_POINT},
+    {K_EX_DIRECTION, S_EXCITE, "direction", T_DIR, 0, 0, 0, 0, NULL, "", NULL, W_HEAVY},
     {K_EX_AMPLITUDE, S_EXCITE, "amplitude", T_REAL, OFF(excite_amplitude), -1e6, 1e6, 0, NULL,
-     "", "N peak for a strike, gain for a signal"},
+     "", "N peak for a strike, gain for a signal", W_LIGHT},
     {K_EX_DURATION, S_EXCITE, "duration", T_REAL, OFF(excite_duration), 0.0, 10.0, F_LOPEN, NULL,
-     "s", NULL},
+     "s", NULL, W_LIGHT},
     {K_EX_WIDTH, S_EXCITE, "width", T_REAL, OFF(excite_width), 0.0, 1.0, F_HOPEN, NULL, "",
-     "fraction of the length, 0 = point"},
-    {K_EX_TIME, S_EXCITE, "time", T_REAL, OFF(excite_time), 0.0, 3600.0, 0, NULL, "s", NULL},
-    {K_EX_HOLD, S_EXCITE, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL},
-    {K_EX_FILE, S_EXCITE, "file", T_FILE, 0, 0, 0, 0, NULL, "", NULL},
+     "fraction of the length, 0 = point", W_HEAVY},
+    {K_EX_TIME, S_EXCITE, "time", T_REAL, OFF(excite_time), 0.0, 3600.0, 0, NULL, "s", NULL,
+     W_LIGHT},
+    {K_EX_HOLD, S_EXCITE, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL, W_HEAVY},
+    {K_EX_FILE, S_EXCITE, "file", T_FILE, 0, 0, 0, 0, NULL, "", NULL, W_LIGHT},
 
-    {K_LI_POSITION, S_LISTEN, "position", T_LPOS, 0, 0.0, 1.0, 0, NULL, "", NULL},
-    {K_LI_QUANTITY, S_LISTEN, "quantity", T_LQTY, 0, 0, 0, 0, NULL, "", NULL},
+    {K_LI_POSITION, S_LISTEN, "position", T_LPOS, 0, 0.0, 1.0, 0, NULL, "", NULL, W_LIGHT},
+    {K_LI_QUANTITY, S_LISTEN, "quantity", T_LQTY, 0, 0, 0, 0, NULL, "", NULL, W_HEAVY},
 
-    {K_SY_ORDER, S_SYNTH, "order", T_INT, OFF(order), 1, 3, 0, NULL, "", NULL},
+    {K_SY_ORDER, S_SYNTH, "order", T_INT, OFF(order), 1, 3, 0, NULL, "", NULL, W_HEAVY},
     {K_SY_CUTOFF, S_SYNTH, "cutoff", T_REAL, OFF(cutoff), 1.0, 1e6, F_ZERO, NULL, "Hz",
-     "0 = default min(20 kHz, 0.45 fs)"},
-    {K_SY_MODES, S_SYNTH, "modes", T_INT, OFF(modes), 0, 100000, 0, NULL, "", "0 = no cap"},
+     "0 = default min(20 kHz, 0.45 fs)", W_HEAVY},
+    {K_SY_MODES, S_SYNTH, "modes", T_INT, OFF(modes), 0, 100000, 0, NULL, "", "0 = no cap",
+     W_HEAVY},
     {K_SY_RATE, S_SYNTH, "sample_rate", T_REAL, OFF(sample_rate), 1000.0, 1e6, 0, NULL, "Hz",
-     NULL},
+     NULL, W_HEAVY},
     {K_SY_DURATION, S_SYNTH, "duration", T_REAL, OFF(duration), 0.0, 3600.0, F_LOPEN, NULL, "s",
-     NULL},
+     NULL, W_LIGHT},
     {K_SY_OVERSAMPLE, S_SYNTH, "oversample", T_INT, OFF(oversample), 0, 16, 0, NULL, "",
-     "0 = auto"},
-    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL},
-    {K_SY_ENGINE, S_SYNTH, "engine", T_ENUM, 0, 0, 0, 0, nm_engine, "", NULL},
-    {K_SY_STRATEGY, S_SYNTH, "strategy", T_ENUM, 0, 0, 0, 0, nm_strategy, "", NULL},
-    {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL},
+     "0 = auto", W_HEAVY},
+    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL, W_HEAVY},
+    {K_SY_ENGINE, S_SYNTH, "engine", T_ENUM, 0, 0, 0, 0, nm_engine, "", NULL, W_HEAVY},
+    {K_SY_STRATEGY, S_SYNTH, "strategy", T_ENUM, 0, 0, 0, 0, nm_strategy, "", NULL, W_HEAVY},
+    {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL, W_HEAVY},
     {K_SY_QUASISTATIC, S_SYNTH, "quasistatic", T_ENUM, 0, 0, 0, 0, nm_onoff, "",
-     "off drops the quasi-static modes (tests only)"},
+     "off drops the quasi-static modes (tests only)", W_HEAVY},
 
-    {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL},
-    {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default"},
+    {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL, W_LIGHT},
+    {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default",
+     W_HEAVY},
     {K_RF_SUBSTEPS, S_REFERENCE, "substeps", T_INT, OFF(ref_substeps), 0, 1000, 0, NULL, "",
-     "0 = auto"},
+     "0 = auto", W_LIGHT},
 };
 
 static double *real_field(reissner_scene *s, const keydef *k)
@@ -1582,6 +1603,120 @@ void reissner_scene_write(const reissner_scene *s, FILE *f)
         for (i = 0; i < K_COUNT; i++)
             if (keys[i].sec == sec) write_key(s, &keys[i], f, 0);
     }
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * Light and heavy keys
+ * ------------------------------------------------------------------------------------------- */
+
+int reissner_scene_key_count(void) { return K_COUNT; }
+
+const char *reissner_scene_key_name(int i, char *buf, size_t n)
+{
+    if (!buf || n == 0) return buf;
+    if (i < 0 || i >= K_COUNT)
+        buf[0] = '\0';
+    else
+        key_name(&keys[i], buf, n);
+    return buf;
+}
+
+reissner_key_weight reissner_scene_key_weight(int i)
+{
+    return i >= 0 && i < K_COUNT ? keys[i].weight : REISSNER_KEY_HEAVY;
+}
+
+static int count_outputs(int n)
+{
+    return n < 0 ? 0 : n > REISSNER_MAX_OUTPUTS ? REISSNER_MAX_OUTPUTS : n;
+}
+
+/* 1 if key k has different values in a and b (every field the key's setter writes). */
+static int key_differs(const reissner_scene *a, const reissner_scene *b, const keydef *k)
+{
+    int i, n;
+    switch (k->type) {
+    case T_PRESET: return strncmp(a->preset, b->preset, sizeof a->preset) != 0;
+    case T_REAL: return real_get(a, k) != real_get(b, k);
+    case T_INT: return int_get(a, k) != int_get(b, k);
+    case T_ENUM: return enum_get(a, k->id) != enum_get(b, k->id);
+    case T_DIR:
+        for (i = 0; i < 3; i++)
+            if (a->excite_direction[i] != b->excite_direction[i]) return 1;
+        return 0;
+    case T_FILE: return strncmp(a->excite_file, b->excite_file, sizeof a->excite_file) != 0;
+    case T_LPOS:
+        if (a->n_outputs != b->n_outputs || a->n_listen_positions != b->n_listen_positions)
+            return 1;
+        n = count_outputs(a->n_outputs);
+        for (i = 0; i < n; i++)
+            if (a->outputs[i].position != b->outputs[i].position) return 1;
+        n = count_outputs(a->n_listen_positions);
+        for (i = 0; i < n; i++)
+            if (a->listen_positions[i] != b->listen_positions[i]) return 1;
+        return 0;
+    case T_LQTY:
+        if (a->n_outputs != b->n_outputs) return 1;
+        n = count_outputs(a->n_outputs);
+        for (i = 0; i < n; i++)
+            if (a->outputs[i].kind != b->outputs[i].kind ||
+                a->outputs[i].index != b->outputs[i].index ||
+                a->outputs[i].deriv != b->outputs[i].deriv)
+                return 1;
+        return 0;
+    }
+    return 1;
+}
+
+static int key_light(const reissner_scene *a, const reissner_scene *b, const keydef *k)
+{
+    return k->weight == W_LIGHT ||
+           (k->weight == W_POINT && a->excite_width == 0.0 && b->excite_width == 0.0);
+}
+
+int reissner_scene_heavy_difference(const reissner_scene *a, const reissner_scene *b)
+{
+    int i;
+    if (!a || !b) return -1;
+    for (i = 0; i < K_COUNT; i++)
+        if (!key_light(a, b, &keys[i]) && key_differs(a, b, &keys[i])) return i;
+    return -1;
+}
+
+const char *reissner_scene_light_keys_text(char *buf, size_t n)
+{
+    size_t used = 0;
+    int sec, i;
+    if (!buf || n == 0) return buf;
+    buf[0] = '\0';
+    for (sec = 0; sec < S_COUNT; sec++) {
+        int all = 1, any = 0, nk = 0; /* every key of the section light (section.*), any */
+        for (i = 0; i < K_COUNT; i++)
+            if (keys[i].sec == sec) {
+                nk++;
+                if (keys[i].weight != W_LIGHT) all = 0;
+                if (keys[i].weight != W_HEAVY) any = 1;
+            }
+        if (!any) continue;
+        if (nk < 2) all = 0; /* a section of one key: its name */
+        used += (size_t)snprintf(buf + used, n - used, "%s%s.", used ? ", " : "",
+                                 section_names[sec]);
+        if (used >= n) break;
+        if (all) {
+            used += (size_t)snprintf(buf + used, n - used, "*");
+        } else {
+            int first = 1;
+            for (i = 0; i < K_COUNT && used < n; i++) {
+                if (keys[i].sec != sec || keys[i].weight == W_HEAVY) continue;
+                used += (size_t)snprintf(buf + used, n - used, "%s%s%s", first ? "" : "/",
+                                         keys[i].name,
+                                         keys[i].weight == W_POINT ? " (of a point load)" : "");
+                first = 0;
+            }
+        }
+        if (used >= n) break;
+    }
+    return buf;
 }
 
 double reissner_strike_force(double t, double amplitude, double duration)

@@ -120,6 +120,37 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err);
  * (every key, full precision).  Used for cache keys and `info`. */
 void reissner_scene_write(const reissner_scene *s, FILE *f);
 
+/* The keys, in the order reissner_scene_write gives them (scene.preset first): i = 0 ..
+ * reissner_scene_key_count() − 1.  reissner_scene_key_name writes "section.key" of key i into buf
+ * (n bytes; "" for an i out of range) and returns buf; 48 bytes hold every name. */
+int reissner_scene_key_count(void);
+const char *reissner_scene_key_name(int i, char *buf, size_t n);
+
+/* Light and heavy keys.  A key is light when a change of its value needs no new plan: the planned
+ * model (its beam, mode set, families, runtime) does not read it, and a running synth takes it
+ * in place (reissner_synth_retune); every other key is heavy.  Light: scene.preset, string.yield
+ * (it only bounds the tension in validation), every loss.* key, excite.kind, amplitude, duration,
+ * time and file (the input the caller feeds), listen.position (with the same listen.quantity),
+ * synth.duration, reference.order and reference.substeps (the reference solver's only; not
+ * reference.cap, which also caps the synth's modes of families reached at orders >= 2).
+ * excite.position is light for a point load only (excite.width = 0 in both scenes: a windowed
+ * load's projection is heavy). */
+typedef enum {
+    REISSNER_KEY_HEAVY = 0,
+    REISSNER_KEY_LIGHT = 1,
+    REISSNER_KEY_LIGHT_POINT = 2 /* light when excite.width = 0 in both scenes, else heavy */
+} reissner_key_weight;
+/* The weight of key i (HEAVY for an i out of range). */
+reissner_key_weight reissner_scene_key_weight(int i);
+/* The index of the first key, in key order, whose values differ between a and b and that is
+ * not light for these two scenes; -1 if there is none (b runs on a's plan; also for a NULL
+ * argument).  Compares every field a key sets, exactly (pass validated scenes: validation derives
+ * σ0/σ1 from T60 and normalises the direction).  No allocation: real-time safe. */
+int reissner_scene_heavy_difference(const reissner_scene *a, const reissner_scene *b);
+/* The light keys as a line of text into buf (n bytes, truncated to fit), returns buf: sections
+ * whose keys are all light as "section.*", the others' light keys as "section.a/b/c". */
+const char *reissner_scene_light_keys_text(char *buf, size_t n);
+
 
 /* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
 double reissner_scene_effective_cutoff(const reissner_scene *s);
