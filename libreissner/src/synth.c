@@ -206,59 +206,6 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
     return REISSNER_OK;
 }
 
-/* 1 if a and b differ in something other than the light settings (excitation position of a
- * point load, amplitude, duration, time, kind and file; listening positions; loss; durations,
- * the reference's settings and the preset name): what reissner_synth_retune refuses.  *what
- * names the first key that differs. */
-static int heavy_diff(const reissner_scene *a, const reissner_scene *b, const char **what)
-{
-    const reissner_beam_params *p = &a->beam, *q = &b->beam;
-#define HD(cond, key)                                                                              \
-    do {                                                                                           \
-        if (cond) {                                                                                \
-            *what = key;                                                                           \
-            return 1;                                                                              \
-        }                                                                                          \
-    } while (0)
-    HD(p->length != q->length, "string.length");
-    HD(p->radius != q->radius || p->area != q->area || p->inertia != q->inertia ||
-           p->polar != q->polar,
-       "string.radius (or area, inertia, polar)");
-    HD(p->density != q->density, "string.density");
-    HD(p->young != q->young, "string.young");
-    HD(p->shear != q->shear || p->poisson != q->poisson || p->shear_coef != q->shear_coef,
-       "string.shear (or poisson, shear_coef)");
-    HD(p->tension != q->tension, "string.tension");
-    HD(p->twist != q->twist, "string.twist");
-    HD(a->load_type != b->load_type, "excite.type");
-    HD(a->load_frame != b->load_frame, "excite.frame");
-    HD(a->excite_direction[0] != b->excite_direction[0] ||
-           a->excite_direction[1] != b->excite_direction[1] ||
-           a->excite_direction[2] != b->excite_direction[2],
-       "excite.direction");
-    HD(a->excite_width != b->excite_width, "excite.width");
-    HD(a->excite_width > 0 && a->excite_position != b->excite_position,
-       "excite.position (of a windowed load)");
-    HD(a->excite_hold != b->excite_hold, "excite.hold");
-    HD(a->n_outputs != b->n_outputs, "listen.quantity");
-    for (int o = 0; o < a->n_outputs; o++)
-        HD(a->outputs[o].kind != b->outputs[o].kind || a->outputs[o].index != b->outputs[o].index ||
-               a->outputs[o].deriv != b->outputs[o].deriv,
-           "listen.quantity");
-    HD(a->order != b->order, "synth.order");
-    HD(a->cutoff != b->cutoff, "synth.cutoff");
-    HD(a->modes != b->modes, "synth.modes");
-    HD(a->sample_rate != b->sample_rate, "synth.sample_rate");
-    HD(a->oversample != b->oversample, "synth.oversample");
-    HD(a->synth_hold != b->synth_hold, "synth.hold");
-    HD(a->engine != b->engine, "synth.engine");
-    HD(a->strategy != b->strategy, "synth.strategy");
-    HD(a->all_families != b->all_families, "synth.families");
-    HD(a->no_quasistatic != b->no_quasistatic, "synth.quasistatic");
-#undef HD
-    return 0;
-}
-
 reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *scene, char *err)
 {
     if (!s || !scene) return rs_error(err, REISSNER_EINVAL, "retune: NULL argument");
@@ -266,13 +213,16 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
     reissner_scene t = *scene;
     reissner_status st;
     if ((st = reissner_scene_validate(&t, err))) return st;
-    const char *what = NULL;
-    if (heavy_diff(&m->scene, &t, &what))
+    /* the light keys are those of the scene's key table (reissner_scene_key_weight) */
+    const int heavy = reissner_scene_heavy_difference(&m->scene, &t);
+    if (heavy >= 0) {
+        char key[48], light[400];
         return rs_error(err, REISSNER_EUNSUP,
                         "retune: %s differs from the planned scene (accepted without a new plan: "
-                        "excite.position of a point load, excite.amplitude/duration/time/kind, "
-                        "listen.position, loss.*)",
-                        what);
+                        "%s)",
+                        reissner_scene_key_name(heavy, key, sizeof key),
+                        reissner_scene_light_keys_text(light, sizeof light));
+    }
     const reissner_modal *mb = &m->modal;
     const int n = mb->n, no = s->n_out;
     const double s0 = t.beam.sigma0, s1 = t.beam.sigma1;
@@ -284,7 +234,7 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &mb->modes[j];
         double sg = s0 + s1 * md->omega * md->omega;
-        /* (a windowed load's projection allocates: it cannot move here, heavy_diff) */
+        /* (a windowed load's projection allocates: it cannot move here, its position is heavy) */
         double pj = t.excite_position == s->light.excite_position
                         ? s->proj[j]
                         : reissner_mode_project_load(mb, j, t.load_type, t.excite_direction,
