@@ -85,7 +85,9 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
  * the differences between `scene` and the planned scene may only be in the excitation position
  * (of a point load: excite.width = 0), the built-in excitation's amplitude, duration, time, kind
  * and file, the listening positions (the same quantities), the loss (σ_j = σ0 + σ1 ω_j² anew: the
- * resonators are redesigned, D8), durations, the reference's settings and the preset name.
+ * resonators are redesigned, D8), durations, the reference solver's order and substeps (not
+ * reference.cap, which the plan uses), string.yield and the preset name: the keys the scene's
+ * key table calls light (reissner_scene_key_weight, reissner_scene_heavy_difference).
  * The projections p_j (D6 load projection), output coefficients and the Kirchhoff–Carrier
  * coefficient are recomputed, and in the Volterra runtime the load nodes and output points move.
  * Anything else returns REISSNER_EUNSUP naming the first key that differs (plan a new model).
