@@ -123,7 +123,7 @@ START_TEST(analyze_roundtrip_library)
     ck_assert_int_eq(checked, 10);
     if (getenv("REISSNER_VERBOSE"))
         printf("round trip (library): first 10 excited modes within %.2e cents, T60 within %.2e\n", worst, worst_t);
-    /* stiff fit of the rendered partials: B near the DESIGN figure 3.28e-3 (the law is asymptotic:
+    /* stiff fit of the rendered partials: B near the MATH §4 figure 3.28e-3 (the law is asymptotic:
      * 7e-4 relative at k = 20, so 5 % here) */
     double fr[64], f0, B, rms;
     int used;

@@ -1,11 +1,11 @@
-/* Tests of the jet (Taylor-truncated) operators (DESIGN §5, D1–D5, D7), each against an
+/* Tests of the jet (Taylor-truncated) operators (MATH §5, D1–D5, D7), each against an
  * independent truth:
  *  - the Taylor coefficients of the EXACT pointwise model (operators.h) along the polynomial path,
  *    extracted by Chebyshev interpolation in the amplitude (no jet code involved);
  *  - the explicit linear weak form (order 1), derived by hand in jets.h;
  *  - the scaling law (order-m inputs × c^m ⇒ order-n outputs × c^n);
  *  - the Volterra source structure "u_n := 0" (P_n = linear(u_n) + source);
- *  - DESIGN's hand-expanded D7 (R1, R2, R3 and the order-3 cross term), coded from the text.
+ *  - MATH's hand-expanded D7 (R1, R2, R3 and the order-3 cross term), coded from the text.
  * REISSNER_VERBOSE=1 prints the measured accuracy figures and the timing. */
 #define _POSIX_C_SOURCE 200809L /* clock_gettime */
 #include <string.h>
@@ -464,7 +464,7 @@ START_TEST(jets_homogeneity)
 }
 END_TEST
 
-/* Volterra sources (DESIGN §5, "u_n := 0"): with the order-n coefficients of all five jets
+/* Volterra sources (MATH §5, "u_n := 0"): with the order-n coefficients of all five jets
  * zeroed, orders < n are unchanged, and the order-n output plus the linear map (linear_PQ, no
  * load) of the order-n inputs gives back the full order-n output.  Rounding only: 1e-13 of the
  * block's size. */
@@ -506,7 +506,7 @@ START_TEST(jets_volterra_source)
 }
 END_TEST
 
-/* --- D7 written out from DESIGN §5 (strong form, u = ε u1, dead force f at order 1) --- */
+/* --- D7 written out from MATH §5 (strong form, u = ε u1, dead force f at order 1) --- */
 static void br(const double *x, const double *y, double *o) { reissner_se3_bracket(x, y, o); }
 static void adT(const double *x, const double *y, double *o) { reissner_se3_adT(x, y, o); }
 static void cross3(const double *a, const double *b, double *c)

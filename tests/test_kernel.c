@@ -1,4 +1,4 @@
-/* The order-2 Volterra kernel in the frequency domain (DESIGN §5): a two-tone input must give the
+/* The order-2 Volterra kernel in the frequency domain (MATH §5): a two-tone input must give the
  * time-domain runtime's components at f1 + f2 and f2 − f1 as predicted by
  *   H2(s1, s2) = H1(s1 + s2) · [−projected quadratic form of the order-1 responses to e^{s1 t},
  *   e^{s2 t}],   H1_j(s) = 1/(s² + 2σ_j s + ω_j²).

@@ -1,4 +1,4 @@
-/* Tests of the beam parameters and the linear modal model (DESIGN §2, §4). */
+/* Tests of the beam parameters and the linear modal model (MATH §2, §4). */
 #include <string.h>
 #include "testutil.h"
 #include "reissner/beam.h"
@@ -138,7 +138,7 @@ START_TEST(modal_mass_normalised)
 }
 END_TEST
 
-/* The figures of DESIGN §4 for the steel guitar string. */
+/* The figures of MATH §4 for the steel guitar string. */
 START_TEST(modal_design_figures)
 {
     reissner_beam b = steel(0.5e-3);
@@ -169,7 +169,7 @@ START_TEST(modal_design_figures)
 END_TEST
 
 /* Bending branch = pinned Timoshenko beam with tension on the vibrating length ℓ with
- * ρA → ρA/λ, ρI → ρIa/λ, EI → λ EIa, kGA → λGA − N0, P = N0 (DESIGN §4), written here from the
+ * ρA → ρA/λ, ρI → ρIa/λ, EI → λ EIa, kGA → λGA − N0, P = N0 (MATH §4), written here from the
  * classical Timoshenko equations, for several beams including a thick soft one. */
 static double timoshenko_bending(double rhoA, double rhoI, double EI, double kGA, double P,
                                  double ell, int k)
@@ -230,7 +230,7 @@ START_TEST(modal_stiff_string_asymptotic)
 }
 END_TEST
 
-/* The mode-set rule: parity classes and n·K wavenumbers (DESIGN §5, §6). */
+/* The mode-set rule: parity classes and n·K wavenumbers (MATH §5, §6). */
 START_TEST(modal_modeset_rule)
 {
     reissner_beam b = steel(0.5e-3);

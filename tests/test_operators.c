@@ -1,4 +1,4 @@
-/* Tests of the exact Reissner model (DESIGN §2–§3: D3, D4, D5), each against an independent
+/* Tests of the exact Reissner model (MATH §2–§3: D3, D4, D5), each against an independent
  * computation: Euler's rigid-body equations, the explicit linear operator (D6), finite
  * differences of the centroid position (virtual work), integration by parts (weak vs strong),
  * and the local energy balance ∂e/∂t = T·R + T·W + ∂X(T·Λ). */

@@ -1,4 +1,4 @@
-/* Tests of the exact reference solver (reference.h, DESIGN §3, §6), each against independent
+/* Tests of the exact reference solver (reference.h, MATH §3, §6), each against independent
  * truth: the order-1 synth at tiny amplitude, energy conservation converging at the integrator's
  * order, conservation of the spatial angular momentum about e1 (the sign of the gyroscopic
  * term), the Kirchhoff–Carrier pitch glide, and axial motion at the sums and differences of the

@@ -1,4 +1,4 @@
-/* Tests of the exact one-step resonator map (D8; DESIGN §6, "Resonators" and "Holds").
+/* Tests of the exact one-step resonator map (D8; MATH §6, "Resonators" and "Holds").
  *
  * Every test compares with a truth computed independently of libreissner/src/resonator.c:
  *  - GSL's matrix exponential of the Van Loan augmented matrix (3x3 ZOH, 4x4 FOH);

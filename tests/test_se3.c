@@ -1,4 +1,4 @@
-/* Tests of the SE(3) utilities (DESIGN §1, D1, D2).
+/* Tests of the SE(3) utilities (MATH §1, D1, D2).
  *
  * Every check compares against an independent computation:
  *   - matrix exponentials in long double (64-bit mantissa, eps_L = 1.1e-19) by scaling and
@@ -111,7 +111,7 @@ static void cskew_at(cld M[36], int ro, int co, const cld v[3])
     M[6 * (ro + 2) + co + 0] = -v[1]; M[6 * (ro + 2) + co + 1] = v[0];
 }
 
-/* ad_u = [[skew(a), 0], [skew(b), skew(a)]] (6x6) for complex u (written from DESIGN §1). */
+/* ad_u = [[skew(a), 0], [skew(b), skew(a)]] (6x6) for complex u (written from MATH §1). */
 static void cad(const cld u[6], cld M[36])
 {
     memset(M, 0, sizeof(cld) * 36);
@@ -291,7 +291,7 @@ static ld fser(int n, ld t)
  * definitions: for θ ≤ 3 through f_n (c1 = f2, c2 = f3, c3 = f4, c4 = ½(f4 − 3 f5); and with
  * (1/θ) d f_n/dθ = n f_{n+2} − f_{n+1}: E1 = 2 f4 − f3, E4 = ½(7 f6 − f5 − 15 f7),
  * EE1 = 8 f6 − 5 f5 + f4; the combinations cancel by ≤ 13x: ~1e-18), above 3 by the closed forms
- * of DESIGN D2 and their derivatives (cancellation ≤ 15x there).  DI = (1 − x cot x)/(4x²),
+ * of MATH D2 and their derivatives (cancellation ≤ 15x there).  DI = (1 − x cot x)/(4x²),
  * x = θ/2, as g(x)/(4 f1(x²)) with g = (sin x − x cos x)/x³ = Σ (−1)^m 2(m+1) x^{2m}/(2m+3)!:
  * no cancellation for θ < 2π. */
 static void ref_coefficients(ld th, ld K[9])

@@ -1,4 +1,4 @@
-/* Tests of the order-1 synth (DESIGN §4–§7; D8 resonator bank in libreissner/src/synth.c).
+/* Tests of the order-1 synth (MATH §4–§7; D8 resonator bank in libreissner/src/synth.c).
  *
  * Every test compares with a truth computed independently of synth.c:
  *  - closed-form convolution of a held (ZOH/FOH) input with the analytic damped-sinusoid impulse
@@ -1109,7 +1109,7 @@ START_TEST(retune_light_volterra) { retune_case(2); }
 END_TEST
 
 /* ------------------------------------------------------------------------------------------ */
-/* 12. Modal truncation (DESIGN §6, §8): the distance between renderings at K and at the full    */
+/* 12. Modal truncation (MATH §6, §8): the distance between renderings at K and at the full    */
 /*     cutoff set (64 modes) falls as K grows (4, 8, 16, 32), for a displacement (b2 at 0.3) and */
 /*     the support force (whose modal series converges slowest), on the default strike.         */
 

@@ -1,4 +1,4 @@
-/* Tests of the Volterra runtime (orders 2, 3; DESIGN §5, §6), against independent truth: the
+/* Tests of the Volterra runtime (orders 2, 3; MATH §5, §6), against independent truth: the
  * exact reference solver (same internal rate, same held input, same decimator), the homogeneity
  * law u_n(c f) = cⁿ u_n(f), parity (odd orders transverse, even orders axial) and planarity. */
 #include <string.h>
@@ -82,7 +82,7 @@ END_TEST
 /* Against the exact reference at small amplitudes: the reference is fed the same held input at
  * the internal rate (3 × 48 kHz) and decimated by the same filter.  The relative error of the
  * transverse support force falls as F² for orders 1–2 and F⁴ for order 3; of the axial force
- * as F² for orders 2–3 (DESIGN §5: 2⌈N/2⌉, 2⌊N/2⌋).  Two amplitudes a factor 3 apart: slopes
+ * as F² for orders 2–3 (MATH §5: 2⌈N/2⌉, 2⌊N/2⌋).  Two amplitudes a factor 3 apart: slopes
  * in dB per decade, asserted within ±10 for orders 1, 2 and above 60 for order 3 (measured
  * 40.0, 39.9, 78); order 3 beats order 1 by more than 40 dB at 0.3 N. */
 static void errors(const char *amp, double err[3][2])
@@ -148,7 +148,7 @@ START_TEST(volterra_against_reference)
     if (verbose())
         printf("vs reference at 1 N: order 1 %.1f dB, order 3 %.1f dB (transverse); order 2 axial "
                "%.1f dB; order-3 slope %.1f\n", big[0][0], big[2][0], big[1][1], s3);
-    /* DESIGN §5: the error falls as F^(2⌈N/2⌉) on the transverse output and F^(2⌊N/2⌋) on the
+    /* MATH §5: the error falls as F^(2⌈N/2⌉) on the transverse output and F^(2⌊N/2⌋) on the
      * axial one; fitted exponents (slope in dB/decade over 20) within ±0.1 (measured 2.00, 2.00,
      * 1.99, 1.99 and 3.99) */
     const double dec = log10(3.0);
@@ -201,7 +201,7 @@ END_TEST
 
 /* The Kirchhoff–Carrier convergence indicator: quadratic in the input (the mean slope² of the
  * order-1 state, scaling law to rounding), the same at orders 1 and 3 (it reads order 1 only),
- * and infinite — a warning — for an undamped run (DESIGN §5). */
+ * and infinite — a warning — for an undamped run (MATH §5). */
 static reissner_synth_status kc_run(const char *amp, int order, int undamped)
 {
     reissner_scene s = base(amp, order);
@@ -239,7 +239,7 @@ START_TEST(volterra_convergence_indicator)
 }
 END_TEST
 
-/* The quasi-static modes matter (DESIGN §6, residual flexibility): at 16 kHz (internal 48 kHz)
+/* The quasi-static modes matter (MATH §6, residual flexibility): at 16 kHz (internal 48 kHz)
  * the axial modes above 21.6 kHz are quasi-static; dropping them (synth.quasistatic = off) must
  * break the agreement of the order-2 axial force with the reference, keeping them must not. */
 static double axial_error(int qs_on)
@@ -296,7 +296,7 @@ START_TEST(volterra_quasistatic_modes_matter)
 }
 END_TEST
 
-/* The evaluation strategies agree (DESIGN §6: "all exact for the truncated modal system and
+/* The evaluation strategies agree (MATH §6: "all exact for the truncated modal system and
  * required to agree to ~1e-12"): Gauss–Legendre quadrature against the r2r transforms on the
  * uniform grid, per order, on point loads: a planar strike (string.twist = fixed: the torsion
  * family is absent, so the transforms are exact) and, with twist = free, an oblique force and a

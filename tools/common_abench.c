@@ -1,11 +1,11 @@
-/* reissner-bench --accuracy: the measured speed/accuracy trade of the Volterra knobs (DESIGN §8).
+/* reissner-bench --accuracy: the measured speed/accuracy trade of the Volterra knobs (MATH §8).
  *
  * The scene: a preset (default steel-e2, 48 kHz, its raised-cosine strike at 1/7 of the length),
  * listening to the support force's axial and transverse components (support.f1, support.f2: both
  * parities), the first T = 10 ms (20 ms without --quick) from rest.  The truth: the exact
  * reference solver (reference.h) on the mode set of K = 8 transverse modes (and every wavenumber
  * the orders reach), at the synth's internal rate M·fs, fed the same held input and decimated by
- * the same linear-phase filter (DESIGN §6), cached on disk (keyed by the scene text, M, T and the
+ * the same linear-phase filter (MATH §6), cached on disk (keyed by the scene text, M, T and the
  * library version).  For every strike amplitude, order N ∈ {1, 2, 3}, oversample M ∈ {2, 3},
  * hold of the internal sources (zoh, foh; order ≥ 2), strategy (quadrature, fft) and mode cap
  * (synth.modes = 4: modal truncation against the K = 8 truth; 8): the cost (ns per output sample,

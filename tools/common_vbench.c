@@ -1,4 +1,4 @@
-/* reissner-bench --orders: the cost of Volterra orders 1, 2, 3 (DESIGN §5, §6, §8).
+/* reissner-bench --orders: the cost of Volterra orders 1, 2, 3 (MATH §5, §6, §8).
  *
  * For a scene (default: the default scene, steel-e2 at 48 kHz, its built-in strike), each order
  * N = 1, 2, 3 with every evaluation strategy it accepts (quadrature; fft where exact) and a sweep

@@ -1,4 +1,4 @@
-/* reissner-bench — cost of the order-1 synth (DESIGN §8).
+/* reissner-bench — cost of the order-1 synth (MATH §8).
  *
  *   reissner-bench [--quick] [--csv FILE] [--plot FILE.png] [--help]
  *   reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]   (common_vbench.c)

@@ -243,7 +243,7 @@ int main(int argc, char **argv)
         ref_over = (int)llround(reissner_reference_sample_rate(ref) / scene.sample_rate);
         if (ref_over > 1) {
             /* the reference runs at the synth's internal rate; its outputs come back through
-             * the same linear-phase decimator as the synth's (DESIGN §6) */
+             * the same linear-phase decimator as the synth's (MATH §6) */
             double pass = fmin(reissner_scene_effective_cutoff(&scene), 0.45 * scene.sample_rate);
             if (reissner_decimator_create(ref_over, scene.n_outputs, scene.sample_rate, pass,
                                           120.0, &ref_dec, err))

@@ -1,4 +1,4 @@
-/* libreissner — beam parameters: validation and derived quantities (DESIGN.md §2). */
+/* libreissner — beam parameters: validation and derived quantities (MATH §2). */
 #include <math.h>
 #include <string.h>
 #include "internal.h"

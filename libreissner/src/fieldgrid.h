@@ -38,7 +38,7 @@ void rs_grid_free(rs_grid *g);
 void rs_grid_set_points(rs_grid *g, const double *X);
 
 /* The uniform grid X_i = i L/nint, i = 0..nint, trapezoid weights (L/nint, halved at the ends),
- * with FFTW r2r plans (DESIGN §6 strategy b): fields by DCT-I (cos series) and DST-I (sin series,
+ * with FFTW r2r plans (MATH §6 strategy b): fields by DCT-I (cos series) and DST-I (sin series,
  * zero at the ends), projections by their transposes.  The trapezoid rule integrates
  * cos(pπX/L) exactly for p < 2·nint (p not a nonzero multiple of 2 nint), so it is exact for an
  * integrand that is a cosine series of degree P < 2·nint: every product term keeps the sin/cos

@@ -1,4 +1,4 @@
-/* libreissner — Taylor-truncated ("jet") weak-form operators (DESIGN §5; D1–D5, D7).
+/* libreissner — Taylor-truncated ("jet") weak-form operators (MATH §5; D1–D5, D7).
  *
  * Every kernel carries the lowest order that can be non-zero ("lo") of its operands, so products
  * skip the known-zero coefficients: u has lo = 1 (expansion about H0), (ad_u)^k w has lo ≥ k,

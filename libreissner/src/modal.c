@@ -1,4 +1,4 @@
-/* libreissner — linear modal model (DESIGN.md §4, D6; mode-set rule §6). */
+/* libreissner — linear modal model (MATH §4, D6; mode-set rule §6). */
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

@@ -1,4 +1,4 @@
-/* libreissner — the exact Reissner beam model, pointwise (DESIGN §2–§3, D1, D3–D5). */
+/* libreissner — the exact Reissner beam model, pointwise (MATH §2–§3, D1, D3–D5). */
 #include <math.h>
 #include <string.h>
 #include "reissner/operators.h"

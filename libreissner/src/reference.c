@@ -1,4 +1,4 @@
-/* libreissner — the exact reference solver (DESIGN §3, §6; reference.h).
+/* libreissner — the exact reference solver (MATH §3, §6; reference.h).
  *
  * Exponential Radau collocation, s = 2 nodes c = (1/3, 1) per internal step h (D9):
  *   on [t0, t0 + h] the forcing of mode j is the polynomial g_j(τ) = β0_j + β1_j τ through

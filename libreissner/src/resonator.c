@@ -1,4 +1,4 @@
-/* libreissner — exact discretisation of one modal resonator (D8; DESIGN.md §5, §6).
+/* libreissner — exact discretisation of one modal resonator (D8; MATH §5, §6).
  *
  * Formulation.  In the step-scaled time τ = t/h with state (x, y = h·ẋ) the resonator reads
  *   d/dτ (x, y) = M (x, y) + (0, h² g),   M = [[0, 1], [−w, −2u]],   u = σh, w = (ωh)²,

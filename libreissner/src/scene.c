@@ -1,5 +1,5 @@
 /* libreissner — scenes: presets, the key setter, INI scene files, validation and the writer
- * (DESIGN.md §7; keys, ranges and presets are documented in docs/SCENES.md).
+ * (MATH §7; keys, ranges and presets are documented in docs/SCENES.md).
  *
  * Everything is driven by one key table (keys[] below): the setter, the file loader, the
  * validation of a scene filled in by hand, the writer and the error messages all read their
@@ -28,7 +28,7 @@
 #include "strategy.h"
 #include "reissner/scene.h"
 
-/* The Volterra order of the presets (will become 3 once orders 2 and 3 are in place). */
+/* The Volterra order of the presets (orders 2 and 3 are opt-in: they cost more, see docs/PERFORMANCE.md). */
 #define REISSNER_DEFAULT_ORDER 1
 
 /* ---------------------------------------------------------------------------------------------

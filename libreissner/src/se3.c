@@ -1,4 +1,4 @@
-/* libreissner — SE(3) / se(3) utilities (DESIGN.md §1, D1, D2).
+/* libreissner — SE(3) / se(3) utilities (MATH §1, D1, D2).
  *
  * Everything is expressed through a handful of scalar functions of θ = |a| (t = θ²):
  *   F1 = sin θ/θ,                 C1 = c1 = (1 − cos θ)/θ²,      C2 = c2 = (θ − sin θ)/θ³,

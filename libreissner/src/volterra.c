@@ -1,4 +1,4 @@
-/* libreissner — the Volterra runtime, orders 1..N sample by sample (DESIGN §5, §6).
+/* libreissner — the Volterra runtime, orders 1..N sample by sample (MATH §5, §6).
  *
  * Every order n obeys the same modal resonators, η̈_n + 2σ η̇_n + ω² η_n = g_n (D8), with
  *   g_1 = p F,   g_n,j = −∫ (φ_j·P_n + φ_j′·Q_n) dX − (load term),   n ≥ 2,            (D11)

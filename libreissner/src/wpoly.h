@@ -1,6 +1,6 @@
 /* libreissner — internal: the order-n weak vectors as compiled pointwise polynomials.
  *
- * With u_n := 0 (DESIGN §5), the order-n Taylor coefficients P_n, Q_n of the weak vectors (D5,
+ * With u_n := 0 (MATH §5), the order-n Taylor coefficients P_n, Q_n of the weak vectors (D5,
  * jets.h reissner_jet_weak_vectors, no load) are, at every point, polynomials with constant
  * coefficients (a uniform beam: J, Σ, ξ0, Λ0 do not depend on X) in the pointwise data
  * z_m = (u_m, u′_m, u̇_m, ü_m) of the lower orders m < n, homogeneous of weight n (z_m has weight
@@ -17,7 +17,7 @@
  * formed once per point, instead of monomials in u′ and u that would cancel to ~ε·κs G A.
  * Extraction noise (cancellation of large diagonal values) is dropped below 16 ε times the
  * magnitudes it was computed from.  Only the variables of families reachable at order m (parity
- * classes, DESIGN §5) and the outputs reachable at order n are kept: the others are exactly zero.
+ * classes, MATH §5) and the outputs reachable at order n are kept: the others are exactly zero.
  * Then evaluating the source on np points costs (number of terms) × np multiply-adds, against the
  * generic jets' O(N² · 6²) per point. */
 #ifndef REISSNER_WPOLY_H

@@ -1,4 +1,4 @@
-/* libreissner — beam material, section and prestress (DESIGN.md §2).
+/* libreissner — beam material, section and prestress (MATH §2).
  *
  * The user gives SI parameters (reissner_beam_params); reissner_beam_init validates every one of
  * them and derives the quantities of the model:

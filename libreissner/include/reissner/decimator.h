@@ -1,4 +1,4 @@
-/* libreissner — linear-phase FIR decimator (DESIGN §6, "Aliasing").
+/* libreissner — linear-phase FIR decimator (MATH §6, "Aliasing").
  *
  * The Volterra recursion runs oversampled by M (the order-n sources reach n times the highest
  * order-1 frequency); its outputs, and the reference's for any comparison, come back to the output

@@ -1,4 +1,4 @@
-/* libreissner — Taylor-truncated ("jet") weak-form operators, generic in the order (DESIGN §5).
+/* libreissner — Taylor-truncated ("jet") weak-form operators, generic in the order (MATH §5).
  *
  * A jet is a truncated power series in the amplitude ε: x(ε) = Σ_{n=0}^{N} ε^n x_n, stored as the
  * coefficients x_0..x_N (N ≤ REISSNER_JET_MAX).  Every operation here returns the exact Taylor
@@ -46,7 +46,7 @@ typedef struct {
 
 /* Jets of the field at one point X (each order-0 coefficient is not read: expansion about H0).
  * The five jets are independent inputs pointwise; in a modal run, the order-m coefficients are
- * u_m and its derivatives from the basis and the resonator states (DESIGN §5). */
+ * u_m and its derivatives from the basis and the resonator states (MATH §5). */
 typedef struct {
     reissner_jet6 u;   /* u */
     reissner_jet6 du;  /* u′ = ∂u/∂X */
@@ -56,7 +56,7 @@ typedef struct {
 } reissner_jetpoint;
 
 /* A load density that enters at order 1: the load is ε·(tau, f) (the input is an order-1 jet,
- * DESIGN §5).  follower = 0: dead load (world frame), W = (Rᵀ τ, Rᵀ f) with R = exp(skew a);
+ * MATH §5).  follower = 0: dead load (world frame), W = (Rᵀ τ, Rᵀ f) with R = exp(skew a);
  * follower = 1: W = (τ, f) in the body frame (operators.h). */
 typedef struct {
     double f[3];   /* force per natural length [N/m], order-1 coefficient */
@@ -135,7 +135,7 @@ void reissner_jet_load_wrench(int N, const reissner_jet6 *u, const reissner_jetl
  * The two −½ terms are pointwise a null Lagrangian: φ·ad_{u′}ᵀΛ0 + φ′·ad_uᵀΛ0 = ∂X(Λ0·[u, φ]),
  * which integrates to the boundary term [Λ0·[u, φ]]₀ᴸ = 0 for pinned ends (b = 0, φ_b = 0).
  *
- * Volterra sources (DESIGN §5, "u_n := 0"): the order-n coefficient of P, Q is affine in the
+ * Volterra sources (MATH §5, "u_n := 0"): the order-n coefficient of P, Q is affine in the
  * order-n inputs, P_n = P_1-map(u_n) + s_P,n(u_1..u_{n−1}), because order-n inputs can only
  * multiply order-0 quantities.  To get the order-n source integrand, call this function with
  * the order-n coefficients of ALL FIVE jets (u, u′, u″, u̇, ü) set to zero (u′_n, u″_n are

@@ -1,4 +1,4 @@
-/* libreissner — the order-2 Volterra kernel in the frequency domain (DESIGN §5).
+/* libreissner — the order-2 Volterra kernel in the frequency domain (MATH §5).
  *
  * For a model planned at synth.order ≥ 2 and one of its output channels o, the symmetric
  * order-2 kernel

@@ -1,4 +1,4 @@
-/* libreissner — the linear modal model of the pinned prestressed beam (DESIGN.md §4, §6).
+/* libreissner — the linear modal model of the pinned prestressed beam (MATH §4, §6).
  *
  * Basis per wavenumber k, q = kπ/L on X ∈ [0, L] (natural length):
  *   b1, b2, b3 ∝ sin(qX) (k ≥ 1);  a2, a3 ∝ cos(qX) (k ≥ 0);
@@ -10,7 +10,7 @@
  *   TORSION a1:        ω = q √(G/ρ)  (k = 0 for twist free: rigid spin, ω = 0)
  * Each PLANE block has a main (bending) branch and a shear branch (k = 0: pure shear, a only).
  * Modes are mass-normalised: ∫0^L φ_j·J φ_j dX = 1, so η̈_j + 2σ_j η̇_j + ω_j² η_j = ∫ φ_j·W dX,
- * with the modal loss σ_j = σ0 + σ1 ω_j² (DESIGN §2). */
+ * with the modal loss σ_j = σ0 + σ1 ω_j² (MATH §2). */
 #ifndef REISSNER_MODAL_H
 #define REISSNER_MODAL_H
 #include "beam.h"
@@ -45,7 +45,7 @@ typedef struct {
     int dynamic;    /* 1: a resonator (below the cutoff); 0: quasi-static η = g/ω² */
 } reissner_mode;
 
-/* The mode-set rule of a scene (DESIGN §6): which families are present and their wavenumber
+/* The mode-set rule of a scene (MATH §6): which families are present and their wavenumber
  * limits.  A family carrying the input at order 1 keeps k ≤ K_f, the largest k whose main-branch
  * frequency is below the cutoff (capped by `modes`); a family first reached at order n ≥ 2 keeps
  * k ≤ n·K, K = max K_f over the input families (capped by `cap`). */
@@ -114,7 +114,7 @@ double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load
 
 /* Linear (order-1) output coefficient: the value of output o per unit η_j (o->deriv is ignored:
  * apply it to η_j).  u components and world displacement at o->position read φ_j; the support
- * wrench at X = 0 reads R(0)(Λ0 + Σ ε1) − Λ0 linearised: (Σ ε1)(φ_j) + â × (N0 e1) (DESIGN §7).
+ * wrench at X = 0 reads R(0)(Λ0 + Σ ε1) − Λ0 linearised: (Σ ε1)(φ_j) + â × (N0 e1) (MATH §7).
  * Defined in outputs.c, with the other evaluations of the output quantities. */
 double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o);
 

@@ -1,4 +1,4 @@
-/* libreissner — the exact (untruncated) Reissner beam model, pointwise (DESIGN.md §2, §3).
+/* libreissner — the exact (untruncated) Reissner beam model, pointwise (MATH §2, §3).
  *
  * H(X, t) = H0(X) exp(û(X, t)),  H0 = [[I, λ X e1], [0, 1]].
  *   T  = dexp_{-u} u̇                                    velocity twist (D1)

@@ -1,4 +1,4 @@
-/* libreissner — the exact reference solver: the yardstick of every approximation (DESIGN §3, §6).
+/* libreissner — the exact reference solver: the yardstick of every approximation (MATH §3, §6).
  *
  * The exact weak form (D5), with no Taylor truncation, on the modal basis of the scene's
  * reference mode set (reissner_modeset_rule with [reference] order: every family reached up to

@@ -1,4 +1,4 @@
-/* libreissner — exact discretisation of one modal resonator (DESIGN.md §5, §6).
+/* libreissner — exact discretisation of one modal resonator (MATH §5, §6).
  *
  *   ẍ + 2σ ẋ + ω² x = g(t),   σ ≥ 0, ω ≥ 0,
  *

@@ -1,4 +1,4 @@
-/* libreissner — scenes: everything a rendering needs, from presets and INI files (DESIGN §7).
+/* libreissner — scenes: everything a rendering needs, from presets and INI files (MATH §7).
  *
  * A scene starts from the default preset (steel-e2), or from `preset = NAME` when a file sets it
  * (it must come first, outside any section or in [scene]), and every key then overrides one
@@ -155,7 +155,7 @@ const char *reissner_scene_light_keys_text(char *buf, size_t n);
 /* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
 double reissner_scene_effective_cutoff(const reissner_scene *s);
 
-/* The raised-cosine strike pulse (DESIGN §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
+/* The raised-cosine strike pulse (MATH §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
 double reissner_strike_force(double t, double amplitude, double duration);
 
 /* Render samples [start, start + n) of the scene's built-in excitation at sample rate fs into

@@ -1,4 +1,4 @@
-/* libreissner — SE(3) / se(3) utilities (DESIGN.md §1, D1, D2).
+/* libreissner — SE(3) / se(3) utilities (MATH §1, D1, D2).
  *
  * Twists u = (a, b) ∈ R^6: a = rotation part, b = translation part.
  * hat:  û = [[skew(a), b], [0, 0]] (4x4).

@@ -47,7 +47,7 @@ int reissner_synth_latency(const reissner_synth *s);
 typedef struct {
     unsigned long faults;     /* non-finite values detected and recovered from */
     unsigned long samples;    /* samples processed */
-    /* Convergence margin (DESIGN §5), Kirchhoff–Carrier estimate from the order-1 state at the
+    /* Convergence margin (MATH §5), Kirchhoff–Carrier estimate from the order-1 state at the
      * end of the last block:  ΔN = (EA/2ℓ) ⟨∫ (transverse slope)² dx⟩ (time mean per mode:
      * ½ (η² + η̇²/ω²)), δω_j = q_j² ΔN / (2 λ ρA ω_j), ratio = max_j δω_j/σ_j over the
      * transverse modes (infinite for an undamped mode under way).  Above 1 the series is outside
@@ -59,7 +59,7 @@ typedef struct {
      * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Threshold
      * REISSNER_RHO31_LIMIT, calibrated against the reference (reissner-bench --domain, default
      * scene, 8 modes, 20 ms): order 3 stops improving on order 1 near 5.3 N, where ρ31 ≈ 1.5;
-     * ρ31 = 1 is reached at 4.25 N, 0.8 of that edge (DESIGN §5's prototype: 0.5–0.55). */
+     * ρ31 = 1 is reached at 4.25 N, 0.8 of that edge (MATH §5's prototype: 0.5–0.55). */
     double rho31;             /* at the end of the last block */
     double rho31_max;
     unsigned long rho31_warnings; /* blocks that ended with rho31 > REISSNER_RHO31_LIMIT */
