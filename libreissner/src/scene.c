@@ -28,7 +28,8 @@
 #include "strategy.h"
 #include "reissner/scene.h"
 
-/* The Volterra order of the presets (orders 2 and 3 are opt-in: they cost more, see docs/PERFORMANCE.md). */
+/* The Volterra order of the presets: 1 (orders 2 and 3 are opt-in; their cost:
+ * docs/PERFORMANCE.md). */
 #define REISSNER_DEFAULT_ORDER 1
 
 /* ---------------------------------------------------------------------------------------------
