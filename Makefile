@@ -30,6 +30,8 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 OPT      := -O1 -g
 endif
 CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CFLAGS) $(SANFLAGS)
+# the library objects: only what the public headers mark REISSNER_API is exported (common.h)
+LIB_CFLAGS := -fvisibility=hidden -DREISSNER_BUILD
 LDLIBS  := $(PKG_LIBS) -lm -pthread
 LDFLAGS += $(SANFLAGS)
 # tools only: cairo (reissner-bench --plot) and the flags the bench prints
@@ -64,7 +66,7 @@ deps:
 
 $(BUILD)/obj/%.o: libreissner/src/%.c $(HEADERS) $(wildcard libreissner/src/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(LIB_CFLAGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJ)
 	@mkdir -p $(dir $@)

@@ -62,17 +62,19 @@ typedef struct {
 #define REISSNER_MAX_PRESTRAIN 0.2 /* N0/(EA) above this is outside small-strain elasticity */
 
 /* Fill p with the default steel string (the steel-e2 preset's string and loss). */
-void reissner_beam_params_default(reissner_beam_params *p);
+REISSNER_API void reissner_beam_params_default(reissner_beam_params *p);
 
 /* Validate p and derive b.  On error returns REISSNER_EINVAL and names the parameter, its value
  * and the accepted range in err (NaN, non-positive sizes, tension beyond yield or giving a
  * non-physical pre-stretch, negative losses, ...).  Nothing is clamped. */
-reissner_status reissner_beam_init(reissner_beam *b, const reissner_beam_params *p, char *err);
+REISSNER_API reissner_status reissner_beam_init(reissner_beam *b, const reissner_beam_params *p,
+                                                char *err);
 
 /* Loss coefficients from T60 [s] at two frequencies [Hz]: σ(f) = σ0 + σ1 (2πf)², σ = 3 ln10/T60.
  * Fails (EINVAL, message) if the pair needs σ0 < 0 or σ1 < 0, or on non-positive inputs. */
-reissner_status reissner_loss_from_t60(double t60_low, double f_low, double t60_high,
-                                       double f_high, double *sigma0, double *sigma1, char *err);
+REISSNER_API reissner_status reissner_loss_from_t60(double t60_low, double f_low, double t60_high,
+                                                    double f_high, double *sigma0, double *sigma1,
+                                                    char *err);
 
 #ifdef __cplusplus
 }

@@ -10,6 +10,29 @@
 #define REISSNER_COMMON_H
 #include <stddef.h>
 
+/* REISSNER_API marks what the shared libraries export (as Opus's OPUS_EXPORT does).  The library
+ * objects are compiled with -fvisibility=hidden and -DREISSNER_BUILD: whatever a public header
+ * does not declare with REISSNER_API (the internal rs_* functions) stays inside the library.
+ * On Windows the same mark is __declspec(dllexport) while the library is built and
+ * __declspec(dllimport) for its users (define REISSNER_STATIC when linking the static library).
+ * Every function a public header declares carries it (scripts/add-export-macro.sh puts it in);
+ * `make check` (check-boundaries) checks that libreissner.so exports exactly those. */
+#ifndef REISSNER_API
+#if defined(_WIN32) || defined(__CYGWIN__)
+#if defined(REISSNER_STATIC)
+#define REISSNER_API
+#elif defined(REISSNER_BUILD)
+#define REISSNER_API __declspec(dllexport)
+#else
+#define REISSNER_API __declspec(dllimport)
+#endif
+#elif defined(__GNUC__) && __GNUC__ >= 4
+#define REISSNER_API __attribute__((visibility("default")))
+#else
+#define REISSNER_API
+#endif
+#endif
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -39,10 +62,10 @@ typedef enum {
 } reissner_twist;
 
 /* Library version string, e.g. "0.1.0". */
-const char *reissner_version(void);
+REISSNER_API const char *reissner_version(void);
 
 /* Human-readable name of a status code (never NULL). */
-const char *reissner_strerror(reissner_status st);
+REISSNER_API const char *reissner_strerror(reissner_status st);
 
 #ifdef __cplusplus
 }

@@ -23,26 +23,27 @@ typedef struct reissner_decimator reissner_decimator;
 
 /* Plan a decimator by M (1..64) for `channels` (1..REISSNER_MAX_OUTPUTS-ish, ≥ 1) channels, output
  * rate fs_out > 0, passband edge 0 < pass < fs_out/2, stopband attenuation atten_db in [20, 200]. */
-reissner_status reissner_decimator_create(int M, int channels, double fs_out, double pass,
-                                          double atten_db, reissner_decimator **out, char *err);
-void reissner_decimator_free(reissner_decimator *d);
-void reissner_decimator_reset(reissner_decimator *d);
+REISSNER_API reissner_status reissner_decimator_create(int M, int channels, double fs_out,
+                                                       double pass, double atten_db,
+                                                       reissner_decimator **out, char *err);
+REISSNER_API void reissner_decimator_free(reissner_decimator *d);
+REISSNER_API void reissner_decimator_reset(reissner_decimator *d);
 
 /* Delay in output samples (an integer: D/M) and the filter length 2D + 1 (internal samples). */
-int reissner_decimator_delay(const reissner_decimator *d);
-int reissner_decimator_length(const reissner_decimator *d);
+REISSNER_API int reissner_decimator_delay(const reissner_decimator *d);
+REISSNER_API int reissner_decimator_length(const reissner_decimator *d);
 /* The taps (length entries). */
-const double *reissner_decimator_taps(const reissner_decimator *d);
+REISSNER_API const double *reissner_decimator_taps(const reissner_decimator *d);
 
 /* Declare the internal index (mod M) of the next frame pushed (default 0, and after a reset the
  * value given here): outputs are written for the frames whose index is a multiple of M. */
-void reissner_decimator_align(reissner_decimator *d, int next_index);
+REISSNER_API void reissner_decimator_align(reissner_decimator *d, int next_index);
 
 /* Push one internal-rate frame x[channels] (internal index n, counted from 0 since creation or
  * reset); when n is a multiple of M, writes the output frame y[channels] for output index n/M
  * (which represents internal index n − D, i.e. output time n/M − delay) and returns 1, else 0.
  * Real-time safe (no allocation). */
-int reissner_decimator_push(reissner_decimator *d, const double *x, double *y);
+REISSNER_API int reissner_decimator_push(reissner_decimator *d, const double *x, double *y);
 
 #ifdef __cplusplus
 }

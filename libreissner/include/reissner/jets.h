@@ -68,57 +68,63 @@ typedef struct {
  * linear operations add/scale/axpy, not for the products) --- */
 
 /* out = x + y.  (scalar jets) */
-void reissner_jet_add(int N, const reissner_jet *x, const reissner_jet *y, reissner_jet *out);
+REISSNER_API void reissner_jet_add(int N, const reissner_jet *x, const reissner_jet *y,
+                                   reissner_jet *out);
 /* out = s x. */
-void reissner_jet_scale(int N, double s, const reissner_jet *x, reissner_jet *out);
+REISSNER_API void reissner_jet_scale(int N, double s, const reissner_jet *x, reissner_jet *out);
 /* out = x y: out_n = Σ_{i=0}^{n} x_i y_{n−i} (Cauchy product truncated at N). */
-void reissner_jet_mul(int N, const reissner_jet *x, const reissner_jet *y, reissner_jet *out);
+REISSNER_API void reissner_jet_mul(int N, const reissner_jet *x, const reissner_jet *y,
+                                   reissner_jet *out);
 
 /* out = x + y (6-vector jets). */
-void reissner_jet6_add(int N, const reissner_jet6 *x, const reissner_jet6 *y, reissner_jet6 *out);
+REISSNER_API void reissner_jet6_add(int N, const reissner_jet6 *x, const reissner_jet6 *y,
+                                    reissner_jet6 *out);
 /* out = s x. */
-void reissner_jet6_scale(int N, double s, const reissner_jet6 *x, reissner_jet6 *out);
+REISSNER_API void reissner_jet6_scale(int N, double s, const reissner_jet6 *x, reissner_jet6 *out);
 /* y += s x. */
-void reissner_jet6_axpy(int N, double s, const reissner_jet6 *x, reissner_jet6 *y);
+REISSNER_API void reissner_jet6_axpy(int N, double s, const reissner_jet6 *x, reissner_jet6 *y);
 
 /* out = [x, y] = ad_x y, out_n = Σ_i [x_i, y_{n−i}]  (§1: [x, y] = (ax × ay, ax × by + bx × ay)).
  * Unlike the operators below, these read every coefficient of x and y, order 0 included. */
-void reissner_jet6_bracket(int N, const reissner_jet6 *x, const reissner_jet6 *y,
-                           reissner_jet6 *out);
+REISSNER_API void reissner_jet6_bracket(int N, const reissner_jet6 *x, const reissner_jet6 *y,
+                                        reissner_jet6 *out);
 /* out = ad_xᵀ y, out_n = Σ_i ad_{x_i}ᵀ y_{n−i}  (§1: ad_xᵀ y = (ya × ax + yb × bx, yb × ax)). */
-void reissner_jet6_adT(int N, const reissner_jet6 *x, const reissner_jet6 *y, reissner_jet6 *out);
+REISSNER_API void reissner_jet6_adT(int N, const reissner_jet6 *x, const reissner_jet6 *y,
+                                    reissner_jet6 *out);
 
 /* --- dexp_{-u} on jets (u: order-0 coefficient not read) --- */
 
 /* out = dexp_{-u} w = Σ_k (−ad_u)^k w/(k+1)!   (D1, D2; matrix-free; w read from order 0). */
-void reissner_jet6_dexp_neg(int N, const reissner_jet6 *u, const reissner_jet6 *w,
-                            reissner_jet6 *out);
+REISSNER_API void reissner_jet6_dexp_neg(int N, const reissner_jet6 *u, const reissner_jet6 *w,
+                                         reissner_jet6 *out);
 /* out = dexp_{-u}ᵀ w = Σ_k (−ad_uᵀ)^k w/(k+1)!   (the transpose of D1, used for η = dexp_{-u}φ
  * in D5: φ·P = η·F  ⇔  P = dexp_{-u}ᵀ F). */
-void reissner_jet6_dexp_neg_T(int N, const reissner_jet6 *u, const reissner_jet6 *w,
-                              reissner_jet6 *out);
+REISSNER_API void reissner_jet6_dexp_neg_T(int N, const reissner_jet6 *u, const reissner_jet6 *w,
+                                           reissner_jet6 *out);
 /* Value and tangent along a parameter s (∂s u = du, ∂s w = dw; du's order-0 coefficient is not
  * read, dw may be NULL for ∂s w = 0):
  *   out = dexp_{-u} w,   dout = ∂s(dexp_{-u} w) = D[du] w + dexp_{-u} dw
  * (D[du] = the directional derivative of dexp_{-u}, se3.h reissner_se3_dexp_neg_deriv).
  *   Ṫ  = tangent with (du, w, dw) = (u̇, u̇, ü)                (D1, D4)
  *   Ξ′ = tangent with (du, w, dw) = (u′, ε1, ε1′)             (D3) */
-void reissner_jet6_dexp_neg_tangent(int N, const reissner_jet6 *u, const reissner_jet6 *du,
-                                    const reissner_jet6 *w, const reissner_jet6 *dw,
-                                    reissner_jet6 *out, reissner_jet6 *dout);
+REISSNER_API void reissner_jet6_dexp_neg_tangent(int N, const reissner_jet6 *u,
+                                                 const reissner_jet6 *du, const reissner_jet6 *w,
+                                                 const reissner_jet6 *dw, reissner_jet6 *out,
+                                                 reissner_jet6 *dout);
 /* The same for the transpose: out = dexp_{-u}ᵀ w, dout = D[du]ᵀ w + dexp_{-u}ᵀ dw.
  * With du = u′, dw = NULL: dout = (∂X dexp_{-u})ᵀ w, the second term of P in D5. */
-void reissner_jet6_dexp_neg_T_tangent(int N, const reissner_jet6 *u, const reissner_jet6 *du,
-                                      const reissner_jet6 *w, const reissner_jet6 *dw,
-                                      reissner_jet6 *out, reissner_jet6 *dout);
+REISSNER_API void reissner_jet6_dexp_neg_T_tangent(int N, const reissner_jet6 *u,
+                                                   const reissner_jet6 *du, const reissner_jet6 *w,
+                                                   const reissner_jet6 *dw, reissner_jet6 *out,
+                                                   reissner_jet6 *dout);
 
 /* Body-frame load wrench of an order-1 load ε·(τ, f) (§2):
  *   dead:     W = (Rᵀ τ, Rᵀ f), Rᵀ = exp(−skew a) = Σ_k (−â)^k/k!  (W_n = ((−â)^{n−1}/(n−1)!)(τ, f)
  *             Cauchy-expanded; a = rotation part of the jet u, order 0 not read);
  *   follower: W = (τ, f) at order 1 only.
  * ld = NULL: W = 0. */
-void reissner_jet_load_wrench(int N, const reissner_jet6 *u, const reissner_jetload *ld,
-                              reissner_jet6 *W);
+REISSNER_API void reissner_jet_load_wrench(int N, const reissner_jet6 *u,
+                                           const reissner_jetload *ld, reissner_jet6 *W);
 
 /* --- the beam operators on jets --- */
 
@@ -145,16 +151,18 @@ void reissner_jet_load_wrench(int N, const reissner_jet6 *u, const reissner_jetl
  * Cost (measured, gcc -O2, dead load, one core): ~0.15 µs at N = 1, ~0.4 µs at N = 2,
  * ~0.8 µs at N = 3, ~1.4 µs at N = 4, ~2.2 µs at N = 5 (REISSNER_VERBOSE=1 build/tests/run_tests
  * jets prints it). */
-void reissner_jet_weak_vectors(const reissner_beam *b, int N, const reissner_jetpoint *p,
-                               const reissner_jetload *ld, reissner_jet6 *P, reissner_jet6 *Q);
+REISSNER_API void reissner_jet_weak_vectors(const reissner_beam *b, int N,
+                                            const reissner_jetpoint *p, const reissner_jetload *ld,
+                                            reissner_jet6 *P, reissner_jet6 *Q);
 
 /* The strong residual of D4 along the path, truncated at N (no damping term):
  *   R = J Ṫ − ad_Tᵀ (J T) − Λ′ + ad_Ξᵀ Λ − W,   Λ′ = Σ Ξ′ (Ξ′ by the tangent with du = u′,
  *   w = ε1, dw = ε1′ = u″ + ad_{ξ0} u′).
  * The Taylor coefficients of reissner_exact_strong_residual; R_0 = 0.  For u = ε u_1 (orders ≥ 2
  * of the inputs zero) R_2, R_3 are the R2, R3 of D7. */
-void reissner_jet_strong_residual(const reissner_beam *b, int N, const reissner_jetpoint *p,
-                                  const reissner_jetload *ld, reissner_jet6 *R);
+REISSNER_API void reissner_jet_strong_residual(const reissner_beam *b, int N,
+                                               const reissner_jetpoint *p,
+                                               const reissner_jetload *ld, reissner_jet6 *R);
 
 #ifdef __cplusplus
 }

@@ -41,24 +41,24 @@ typedef struct reissner_kernel reissner_kernel;
 /* Plan the kernel of output channel `output` (0 .. reissner_model_n_outputs − 1) of m, which
  * must outlive it.  EUNSUP if the model was planned at synth.order < 2 (its mode set lacks the
  * families first reached at order 2: plan it with synth.order = 2); EINVAL for a bad output. */
-reissner_status reissner_kernel_create(const reissner_model *m, int output, reissner_kernel **out,
-                                       char *err);
-void reissner_kernel_free(reissner_kernel *k);
+REISSNER_API reissner_status reissner_kernel_create(const reissner_model *m, int output,
+                                                    reissner_kernel **out, char *err);
+REISSNER_API void reissner_kernel_free(reissner_kernel *k);
 
 /* H2(2πi f1, 2πi f2) of the planned output, in output units per N² (or (N·m)² for a torque
  * input); f1, f2 in Hz, finite, either sign.  Writes re and im. */
-reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2, double *re,
-                                   double *im, char *err);
+REISSNER_API reissner_status reissner_kernel_h2(reissner_kernel *k, double f1, double f2,
+                                                double *re, double *im, char *err);
 
 /* 1 if H2 of the planned output is zero by parity (reissner_family_parity): order 2 reaches the
  * classes p_a XOR p_b of the input families a, b only, and the output reads one family (a
  * transverse output of a transverse strike: b2, x2, support.f2, ...).  reissner_kernel_h2 then
  * returns exactly 0 without computing (the computed value is rounding, ~1e-13 relative). */
-int reissner_kernel_vanishes(const reissner_kernel *k);
+REISSNER_API int reissner_kernel_vanishes(const reissner_kernel *k);
 
 /* One-shot convenience: create, evaluate, free. */
-reissner_status reissner_kernel_h2_once(const reissner_model *m, int output, double f1, double f2,
-                                        double *re, double *im, char *err);
+REISSNER_API reissner_status reissner_kernel_h2_once(const reissner_model *m, int output, double f1,
+                                                     double f2, double *re, double *im, char *err);
 
 #ifdef __cplusplus
 }

@@ -44,30 +44,30 @@ typedef struct {
 } reissner_fields;
 
 /* Compute all fields at a point (load may be NULL: no load). (D1, D3, D4) */
-void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
-                           const reissner_load *load, reissner_fields *fl);
+REISSNER_API void reissner_exact_fields(const reissner_beam *b, const reissner_point *p,
+                                        const reissner_load *load, reissner_fields *fl);
 
 /* Pointwise strong residual R (D4), no damping term. */
-void reissner_exact_strong_residual(const reissner_beam *b, const reissner_point *p,
-                                    const reissner_load *load, double R[6]);
+REISSNER_API void reissner_exact_strong_residual(const reissner_beam *b, const reissner_point *p,
+                                                 const reissner_load *load, double R[6]);
 
 /* Weak-form integrand r(φ) (D5) for a test function with value phi and X-derivative dphi. */
-double reissner_exact_weak_integrand(const reissner_beam *b, const reissner_point *p,
-                                     const reissner_load *load, const double phi[6],
-                                     const double dphi[6]);
+REISSNER_API double reissner_exact_weak_integrand(const reissner_beam *b, const reissner_point *p,
+                                                  const reissner_load *load, const double phi[6],
+                                                  const double dphi[6]);
 
 /* The weak integrand as r(φ) = φ·P + φ′·Q for every test function φ (D5):
  *   P = dexp_{-u}ᵀ (J Ṫ − ad_Tᵀ J T − W + ad_Ξᵀ Λ) + (∂X dexp_{-u})ᵀ Λ,   Q = dexp_{-u}ᵀ Λ.
  * This is what a projection onto many modes needs (one pointwise evaluation for all modes). */
-void reissner_exact_weak_vectors(const reissner_beam *b, const reissner_point *p,
-                                 const reissner_load *load, double P[6], double Q[6]);
+REISSNER_API void reissner_exact_weak_vectors(const reissner_beam *b, const reissner_point *p,
+                                              const reissner_load *load, double P[6], double Q[6]);
 
 /* Energy density e (kinetic + elastic, including the prestress energy). */
-double reissner_exact_energy_density(const reissner_beam *b, const reissner_point *p);
+REISSNER_API double reissner_exact_energy_density(const reissner_beam *b, const reissner_point *p);
 
 /* World position of the centroid, λ X e1 + V(a) b, and the rotation R = exp(skew(a)). */
-void reissner_exact_centroid(const reissner_beam *b, double X, const double u[6], double x[3],
-                             double R[9]);
+REISSNER_API void reissner_exact_centroid(const reissner_beam *b, double X, const double u[6],
+                                          double x[3], double R[9]);
 
 #ifdef __cplusplus
 }

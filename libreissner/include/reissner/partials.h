@@ -69,29 +69,30 @@ typedef struct {
     double cluster_bins;  /* partials closer than this (in bins fs/N) are fitted jointly (12) */
 } reissner_partials_config;
 
-void reissner_partials_config_default(reissner_partials_config *c, double fs);
+REISSNER_API void reissner_partials_config_default(reissner_partials_config *c, double fs);
 
 typedef struct reissner_analyzer reissner_analyzer;
 
 /* Plan an analyzer (validates c; FFTW plans).  EINVAL names the field, its value and range. */
-reissner_status reissner_analyzer_create(const reissner_partials_config *c,
-                                         reissner_analyzer **out, char *err);
-void reissner_analyzer_free(reissner_analyzer *a);
-const reissner_partials_config *reissner_analyzer_config(const reissner_analyzer *a);
+REISSNER_API reissner_status reissner_analyzer_create(const reissner_partials_config *c,
+                                                      reissner_analyzer **out, char *err);
+REISSNER_API void reissner_analyzer_free(reissner_analyzer *a);
+REISSNER_API const reissner_partials_config *reissner_analyzer_config(const reissner_analyzer *a);
 
 /* The windowed magnitude spectrum of the frame x[start .. start+N) (N = config window; samples
  * past n are taken as 0): mag[k] = |Σ_m w[m] x[start+m] e^{−2πikm/N}| · 2/Σw, k = 0 .. N/2, so
  * that a steady sinusoid of amplitude a centred on a bin reads a.  mag has N/2 + 1 entries. */
-reissner_status reissner_partials_spectrum(reissner_analyzer *a, const double *x, size_t n,
-                                           size_t start, double *mag, char *err);
+REISSNER_API reissner_status reissner_partials_spectrum(reissner_analyzer *a, const double *x,
+                                                        size_t n, size_t start, double *mag,
+                                                        char *err);
 
 /* Estimate the partials of x[0 .. n) from the frame at `start` (see the method above; the fit
  * uses x[start .. start + M), cut at n).  Writes at most `max` partials, sorted by frequency, into
  * p and their number into *count.  n must be ≥ start + N.  A signal with no peak above the
  * threshold (e.g. all zeros) gives *count = 0 and REISSNER_OK. */
-reissner_status reissner_partials_estimate(reissner_analyzer *a, const double *x, size_t n,
-                                           size_t start, reissner_partial *p, int max, int *count,
-                                           char *err);
+REISSNER_API reissner_status reissner_partials_estimate(reissner_analyzer *a, const double *x,
+                                                        size_t n, size_t start, reissner_partial *p,
+                                                        int max, int *count, char *err);
 
 /* --- partial tracking over time --- */
 
@@ -113,9 +114,10 @@ typedef struct {
  * track of the previous frame within `max_jump_hz` (> 0) — else a new track; at most max_tracks
  * tracks kept (the longest, then loudest), sorted by frequency; tracks shorter than 3 frames are
  * dropped.  *tracks points into the analyzer's storage. */
-reissner_status reissner_partials_track(reissner_analyzer *a, const double *x, size_t n,
-                                        size_t hop, double max_jump_hz, int max_tracks,
-                                        const reissner_track **tracks, int *count, char *err);
+REISSNER_API reissner_status reissner_partials_track(reissner_analyzer *a, const double *x,
+                                                     size_t n, size_t hop, double max_jump_hz,
+                                                     int max_tracks, const reissner_track **tracks,
+                                                     int *count, char *err);
 
 /* --- stiff string, matching, phantoms --- */
 
@@ -127,15 +129,16 @@ reissner_status reissner_partials_track(reissner_analyzer *a, const double *x, s
  * three times.  Needs at least 2 distinct k ≤ kmax.  Outputs: f0 [Hz], B, and the RMS
  * deviation of the used partials from the fitted law in cents (any may be NULL except f0, B);
  * n_used receives the number of partials used. */
-reissner_status reissner_partials_fit_stiff(const double *freq, const int *k, int n, int kmax,
-                                            double *f0, double *B, double *rms_cents,
-                                            int *n_used, char *err);
+REISSNER_API reissner_status reissner_partials_fit_stiff(const double *freq, const int *k, int n,
+                                                         int kmax, double *f0, double *B,
+                                                         double *rms_cents, int *n_used, char *err);
 
 /* For each model frequency model_f[i] (Hz, > 0), the measured partial nearest in cents:
  * match[i] its index (or −1 if none lies within max_cents), cents[i] = 1200 log2(f_meas/f_model)
  * (NAN when unmatched).  Returns the number matched (≥ 0), or a negative status. */
-int reissner_partials_match(const reissner_partial *p, int n, const double *model_f, int nf,
-                            double max_cents, int *match, double *cents, char *err);
+REISSNER_API int reissner_partials_match(const reissner_partial *p, int n, const double *model_f,
+                                         int nf, double max_cents, int *match, double *cents,
+                                         char *err);
 
 /* A combination component: measured partial `index` at f ≈ f_i + f_j (sign +1) or |f_i − f_j|
  * (sign −1) of the primary frequencies i ≤ j. */
@@ -155,12 +158,13 @@ typedef struct {
  * partials themselves are the primaries (a partial is then never explained by a combination
  * involving itself).  Writes at
  * most max entries; *count the number written. */
-reissner_status reissner_partials_phantoms(const reissner_partial *p, int n, const double *primary,
-                                           int n_primary, double tol_cents, reissner_phantom *out,
-                                           int max, int *count, char *err);
+REISSNER_API reissner_status reissner_partials_phantoms(const reissner_partial *p, int n,
+                                                        const double *primary, int n_primary,
+                                                        double tol_cents, reissner_phantom *out,
+                                                        int max, int *count, char *err);
 
 /* T60 = 3 ln 10/σ (INFINITY for σ ≤ 0). */
-double reissner_t60_from_sigma(double sigma);
+REISSNER_API double reissner_t60_from_sigma(double sigma);
 
 #ifdef __cplusplus
 }

@@ -32,38 +32,41 @@ typedef struct reissner_reference reissner_reference;
  * synth.sample_rate times the synth's oversampling (1 at order 1), internal step: that period
  * divided by [reference] substeps (0 = automatic: the highest source frequency, order·cutoff,
  * resolved to ωh ≤ 1). */
-reissner_status reissner_reference_create(const reissner_scene *scene, reissner_reference **out,
-                                          char *err);
-void reissner_reference_free(reissner_reference *r);
-void reissner_reference_reset(reissner_reference *r);
+REISSNER_API reissner_status reissner_reference_create(const reissner_scene *scene,
+                                                       reissner_reference **out, char *err);
+REISSNER_API void reissner_reference_free(reissner_reference *r);
+REISSNER_API void reissner_reference_reset(reissner_reference *r);
 
 /* The reference's modal basis (all modes dynamic), sample rate and internal steps per sample. */
-const reissner_modal *reissner_reference_modal(const reissner_reference *r);
-double reissner_reference_sample_rate(const reissner_reference *r);
-int reissner_reference_substeps(const reissner_reference *r);
-int reissner_reference_n_points(const reissner_reference *r);
+REISSNER_API const reissner_modal *reissner_reference_modal(const reissner_reference *r);
+REISSNER_API double reissner_reference_sample_rate(const reissner_reference *r);
+REISSNER_API int reissner_reference_substeps(const reissner_reference *r);
+REISSNER_API int reissner_reference_n_points(const reissner_reference *r);
 
 /* Process n samples (same contract as reissner_synth_process): in[i] the input force, out[o][i]
  * the exact outputs.  Returns REISSNER_ENUM when the fixed point did not converge or a value went
  * non-finite (the solver then resets to rest). */
-reissner_status reissner_reference_process(reissner_reference *r, const double *in,
-                                           double *const *out, size_t n);
+REISSNER_API reissner_status reissner_reference_process(reissner_reference *r, const double *in,
+                                                        double *const *out, size_t n);
 
 /* Modal state (η, η̇) in the reference's mode order: read or set (for tests). */
-void reissner_reference_get_state(const reissner_reference *r, double *eta, double *etadot);
-void reissner_reference_set_state(reissner_reference *r, const double *eta, const double *etadot);
+REISSNER_API void reissner_reference_get_state(const reissner_reference *r, double *eta,
+                                               double *etadot);
+REISSNER_API void reissner_reference_set_state(reissner_reference *r, const double *eta,
+                                               const double *etadot);
 
 /* Exact energy ∫ e dX (D4's energy, minus the constant prestress energy) by the solver's
  * quadrature, and the spatial angular momentum about the origin ∫ x × ρA ẋ + R J_a ω dX. */
-double reissner_reference_energy(const reissner_reference *r);
-void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3]);
+REISSNER_API double reissner_reference_energy(const reissner_reference *r);
+REISSNER_API void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3]);
 
 /* Diagnostics: total fixed-point iterations and steps so far, and the largest final residual. */
 typedef struct {
     unsigned long steps, iterations, failures;
     double max_residual;
 } reissner_reference_stats;
-void reissner_reference_get_stats(const reissner_reference *r, reissner_reference_stats *st);
+REISSNER_API void reissner_reference_get_stats(const reissner_reference *r,
+                                               reissner_reference_stats *st);
 
 #ifdef __cplusplus
 }

@@ -28,8 +28,9 @@ typedef struct {
 /* Design the exact one-step map (D8) for ω ≥ 0, σ ≥ 0, h > 0, all finite.
  * Returns REISSNER_EINVAL (with a message naming the argument) otherwise, and REISSNER_ENUM when a
  * weight is not representable in double (e.g. h²/2 with ω = σ = 0 and h = 1e300). */
-reissner_status reissner_resonator_design(double omega, double sigma, double h,
-                                          reissner_hold hold, reissner_resonator *r, char *err);
+REISSNER_API reissner_status reissner_resonator_design(double omega, double sigma, double h,
+                                                       reissner_hold hold, reissner_resonator *r,
+                                                       char *err);
 
 /* One exact step of the state (x, v) with start/end input values g0, g1 (g1 ignored by ZOH
  * coefficients since γ1 = 0). */

@@ -34,13 +34,13 @@ extern "C" {
  * must outlive it.  The scratch makes an index usable by one transfer at a time. */
 typedef struct reissner_mode_index reissner_mode_index;
 
-reissner_status reissner_mode_index_create(const reissner_model *m, reissner_mode_index **out,
-                                           char *err);
-void reissner_mode_index_free(reissner_mode_index *ix);
+REISSNER_API reissner_status reissner_mode_index_create(const reissner_model *m,
+                                                        reissner_mode_index **out, char *err);
+REISSNER_API void reissner_mode_index_free(reissner_mode_index *ix);
 
 /* Index of the mode (family f, branch b, wavenumber k) of the index's model, -1 if absent. */
-int reissner_mode_index_find(const reissner_mode_index *ix, reissner_family f, reissner_branch b,
-                             int k);
+REISSNER_API int reissner_mode_index_find(const reissner_mode_index *ix, reissner_family f,
+                                          reissner_branch b, int k);
 
 /* What a transfer did. */
 typedef struct {
@@ -54,16 +54,18 @@ typedef struct {
  * src's model, and the two must be different index objects.  Real-time safe: no allocation, no
  * lock, O(modes).  info may be NULL.  EINVAL on NULL or equal indices; a non-finite src state
  * leaves dst unchanged and returns REISSNER_ENUM. */
-reissner_status reissner_synth_transfer_indexed(reissner_synth *dst, reissner_mode_index *dix,
-                                                const reissner_synth *src,
-                                                reissner_mode_index *six,
-                                                reissner_transfer_info *info);
+REISSNER_API reissner_status reissner_synth_transfer_indexed(reissner_synth *dst,
+                                                             reissner_mode_index *dix,
+                                                             const reissner_synth *src,
+                                                             reissner_mode_index *six,
+                                                             reissner_transfer_info *info);
 
 /* The same for occasional use: builds both indices, transfers, frees them (allocates: not for the
  * audio thread).  dm and sm are the models of dst and src. */
-reissner_status reissner_synth_transfer(reissner_synth *dst, const reissner_model *dm,
-                                        const reissner_synth *src, const reissner_model *sm,
-                                        reissner_transfer_info *info, char *err);
+REISSNER_API reissner_status reissner_synth_transfer(reissner_synth *dst, const reissner_model *dm,
+                                                     const reissner_synth *src,
+                                                     const reissner_model *sm,
+                                                     reissner_transfer_info *info, char *err);
 
 #ifdef __cplusplus
 }
