@@ -18,9 +18,14 @@ OPT     ?= -O2
 SAN     ?=
 VERSION := 0.1.0
 
-PKGS    := gsl fftw3 sndfile inih
+# the library's packages: GSL (modal.c, kernel.c), FFTW (fieldgrid.c), inih (scene.c scene files);
+# libsndfile (sound files) and cairo (plots) are the tools' and the tests' only
+PKGS    := gsl fftw3 inih
 PKG_CFLAGS := $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   := $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+TOOL_PKGS  := sndfile cairo
+TOOL_PKG_CFLAGS := $(shell pkg-config --cflags $(TOOL_PKGS) 2>/dev/null)
+TOOL_PKG_LIBS   := $(shell pkg-config --libs $(TOOL_PKGS) 2>/dev/null)
 CHECK_CFLAGS := $(shell pkg-config --cflags check 2>/dev/null)
 CHECK_LIBS   := $(shell pkg-config --libs check 2>/dev/null)
 
@@ -34,9 +39,10 @@ CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CF
 LIB_CFLAGS := -fvisibility=hidden -DREISSNER_BUILD
 LDLIBS  := $(PKG_LIBS) -lm -pthread
 LDFLAGS += $(SANFLAGS)
-# tools only: cairo (reissner-bench --plot) and the flags the bench prints
-TOOL_CFLAGS = $(shell pkg-config --cflags cairo 2>/dev/null) -DREISSNER_BUILD_FLAGS='"$(CC) $(filter-out -I%,$(CFLAGS))"'
-TOOL_LIBS := $(shell pkg-config --libs cairo 2>/dev/null)
+# tools and tests: libsndfile, cairo (reissner-bench --plot, tests/test_analyze.c reads PNGs back);
+# the tools also get the flags the bench prints
+TOOL_CFLAGS = $(TOOL_PKG_CFLAGS) -DREISSNER_BUILD_FLAGS='"$(CC) $(filter-out -I%,$(CFLAGS))"'
+TOOL_LIBS := $(TOOL_PKG_LIBS)
 
 LIB_SRC := $(wildcard libreissner/src/*.c)
 LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
@@ -94,11 +100,9 @@ $(BUILD)/tests/suites.inc: $(TEST_SRC)
 	@printf '%s\n' $(foreach s,$(SUITES),"SUITE($(s))") > $@.tmp
 	@cmp -s $@.tmp $@ || mv $@.tmp $@; rm -f $@.tmp
 
-# the tests read PNGs back with cairo (tests/test_analyze.c)
-TEST_CAIRO_CFLAGS := $(shell pkg-config --cflags cairo 2>/dev/null)
 $(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(CHECK_CFLAGS) $(TEST_CAIRO_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(CHECK_CFLAGS) $(TOOL_PKG_CFLAGS) -c $< -o $@
 
 # test_pdmsg.c compiles the external's message parser (no Pd dependency) into the suite
 $(BUILD)/tests/test_pdmsg.o: pd_external/reissner_msg.c pd_external/reissner_msg.h
