@@ -1,5 +1,5 @@
 # libreissner — top-level build.  See README.md.
-#   make            static + shared library and the tools
+#   make            static + shared libraries (libreissner, libreissner-analysis) and the tools
 #   make check      install missing packages, then the Check test suite (prints its summary line)
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
@@ -34,10 +34,18 @@ ifeq ($(SAN),1)
 SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
 OPT      := -O1 -g
 endif
-CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include -Ilibreissner/src $(PKG_CFLAGS) $(SANFLAGS)
-# the library objects: only what the public headers mark REISSNER_API is exported (common.h)
+CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include $(PKG_CFLAGS) $(SANFLAGS)
+# the library's private headers: its own sources and the unit tests of internals only
+PRIVATE_CFLAGS := -Ilibreissner/src
+# the library objects (both libraries): only what the public headers mark REISSNER_API is
+# exported (common.h)
 LIB_CFLAGS := -fvisibility=hidden -DREISSNER_BUILD
 LDLIBS  := $(PKG_LIBS) -lm -pthread
+# libreissner-analysis (libreissner/analysis/: signal estimation) uses GSL fitting, FFTW spectra
+# and the public API of libreissner, never its private headers
+ANA_PKGS   := gsl fftw3
+ANA_CFLAGS := $(shell pkg-config --cflags $(ANA_PKGS) 2>/dev/null)
+ANA_LIBS   := $(shell pkg-config --libs $(ANA_PKGS) 2>/dev/null) -lm
 LDFLAGS += $(SANFLAGS)
 # tools and tests: libsndfile, cairo (reissner-bench --plot, tests/test_analyze.c reads PNGs back);
 # the tools also get the flags the bench prints
@@ -49,6 +57,10 @@ LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 LIB_A   := $(BUILD)/lib/libreissner.a
 LIB_SO  := $(BUILD)/lib/libreissner.so
 HEADERS := $(wildcard libreissner/include/reissner/*.h)
+ANA_SRC := $(wildcard libreissner/analysis/*.c)
+ANA_OBJ := $(patsubst libreissner/analysis/%.c,$(BUILD)/obj-analysis/%.o,$(ANA_SRC))
+ANA_A   := $(BUILD)/lib/libreissner-analysis.a
+ANA_SO  := $(BUILD)/lib/libreissner-analysis.so
 
 TOOL_SRC := $(wildcard tools/reissner-*.c)
 TOOLS    := $(patsubst tools/%.c,$(BUILD)/bin/%,$(TOOL_SRC))
@@ -62,7 +74,7 @@ SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
 all: lib tools
 
-lib: $(LIB_A) $(LIB_SO)
+lib: $(LIB_A) $(LIB_SO) $(ANA_A) $(ANA_SO)
 tools: $(TOOLS)
 
 # Missing Debian packages are installed first (fast when all are present; skipped without dpkg).
@@ -72,7 +84,7 @@ deps:
 
 $(BUILD)/obj/%.o: libreissner/src/%.c $(HEADERS) $(wildcard libreissner/src/*.h)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(LIB_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(LIB_CFLAGS) -c $< -o $@
 
 $(LIB_A): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -83,9 +95,23 @@ $(LIB_SO): $(LIB_OBJ)
 	@mkdir -p $(dir $@)
 	$(CC) -shared $(LDFLAGS) -Wl,-soname,libreissner.so.0 -o $@ $^ $(LDLIBS)
 
-$(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(wildcard tools/common_*.c) $(LIB_A)
+$(BUILD)/obj-analysis/%.o: libreissner/analysis/%.c $(HEADERS)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(LIB_A) $(LDLIBS) $(TOOL_LIBS)
+	$(CC) $(CFLAGS) $(ANA_CFLAGS) $(LIB_CFLAGS) -c $< -o $@
+
+$(ANA_A): $(ANA_OBJ)
+	@mkdir -p $(dir $@)
+	rm -f $@
+	ar rcs $@ $^
+
+$(ANA_SO): $(ANA_OBJ) $(LIB_SO)
+	@mkdir -p $(dir $@)
+	$(CC) -shared $(LDFLAGS) -Wl,-soname,libreissner-analysis.so.0 -o $@ $(ANA_OBJ) $(LIB_SO) $(ANA_LIBS)
+
+# every tool links the analysis library (static: only what it calls is pulled in)
+$(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(wildcard tools/common_*.c) $(ANA_A) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(ANA_A) $(LIB_A) $(LDLIBS) $(ANA_LIBS) $(TOOL_LIBS)
 
 # --- the Pure Data external (pd-lib-builder, linked against the static library) ---------------
 # Not under SAN=1: a sanitized external cannot load into the uninstrumented pd (tests/test_pd.c
@@ -102,7 +128,7 @@ $(BUILD)/tests/suites.inc: $(TEST_SRC)
 
 $(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(CHECK_CFLAGS) $(TOOL_PKG_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(ANA_CFLAGS) $(CHECK_CFLAGS) $(TOOL_PKG_CFLAGS) -c $< -o $@
 
 # test_pdmsg.c compiles the external's message parser (no Pd dependency) into the suite
 $(BUILD)/tests/test_pdmsg.o: pd_external/reissner_msg.c pd_external/reissner_msg.h
@@ -111,8 +137,8 @@ $(BUILD)/tests/main.o: tests/main.c $(BUILD)/tests/suites.inc tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(CHECK_CFLAGS) -I$(BUILD)/tests -c $< -o $@
 
-$(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(LIB_A)
-	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(CHECK_LIBS) $(TOOL_LIBS)
+$(TEST_BIN): $(BUILD)/tests/main.o $(TEST_OBJ) $(ANA_A) $(LIB_A)
+	$(CC) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(ANA_LIBS) $(CHECK_LIBS) $(TOOL_LIBS)
 
 # pkg-config flags are read when make starts, so the suite is built by a fresh make after `deps`.
 check: deps
@@ -189,13 +215,17 @@ bench: all
 install: all
 	install -d $(DESTDIR)$(PREFIX)/include/reissner $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/bin
 	install -m 644 $(HEADERS) $(DESTDIR)$(PREFIX)/include/reissner/
-	install -m 644 $(LIB_A) $(DESTDIR)$(PREFIX)/lib/
+	install -m 644 $(LIB_A) $(ANA_A) $(DESTDIR)$(PREFIX)/lib/
 	install -m 755 $(LIB_SO) $(DESTDIR)$(PREFIX)/lib/libreissner.so.$(VERSION)
 	ln -sf libreissner.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libreissner.so.0
 	ln -sf libreissner.so.0 $(DESTDIR)$(PREFIX)/lib/libreissner.so
+	install -m 755 $(ANA_SO) $(DESTDIR)$(PREFIX)/lib/libreissner-analysis.so.$(VERSION)
+	ln -sf libreissner-analysis.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libreissner-analysis.so.0
+	ln -sf libreissner-analysis.so.0 $(DESTDIR)$(PREFIX)/lib/libreissner-analysis.so
 	install -m 755 $(TOOLS) $(DESTDIR)$(PREFIX)/bin/
-	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' reissner.pc.in \
-	  > $(DESTDIR)$(PREFIX)/lib/pkgconfig/reissner.pc
+	for pc in reissner reissner-analysis; do \
+	  sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' $$pc.pc.in \
+	    > $(DESTDIR)$(PREFIX)/lib/pkgconfig/$$pc.pc; done
 
 clean:
 	rm -rf build out

@@ -12,6 +12,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 #include "testutil.h"
+#include "reissner/partials.h"
 #include "reissner/reissner.h"
 
 #define PI 3.14159265358979323846

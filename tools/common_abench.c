@@ -22,6 +22,7 @@
 #include <sys/stat.h>
 #include <time.h>
 #include <cairo.h>
+#include "reissner/partials.h"
 #include "reissner/reissner.h"
 #include "bench_util.h"
 

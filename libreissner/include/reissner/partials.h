@@ -1,5 +1,8 @@
-/* libreissner — partial estimation: damped sinusoids in a signal, partial tracks, the stiff-string
- * fit, matching against model frequencies and combination ("phantom") components.
+/* libreissner-analysis — partial estimation: damped sinusoids in a signal, partial tracks, the
+ * stiff-string fit, matching against model frequencies and combination ("phantom") components.
+ *
+ * A library of its own (libreissner/analysis/): link -lreissner-analysis before -lreissner
+ * (pkg-config reissner-analysis); the umbrella reissner/reissner.h does not include this header.
  *
  * Signal model (time t = n/fs, n = 0 the FIRST SAMPLE OF THE ARRAY passed in):
  *     x[n] = Σ_k a_k e^{−σ_k t} cos(2π f_k t + φ_k),

@@ -1,4 +1,6 @@
-/* libreissner — umbrella header: includes the whole public API. */
+/* libreissner — umbrella header: includes the whole public API of the synthesis library
+ * (libreissner).  The signal analysis (partial estimation) is a library of its own,
+ * libreissner-analysis (pkg-config reissner-analysis): include "reissner/partials.h" for it. */
 #ifndef REISSNER_H
 #define REISSNER_H
 #include "common.h"
@@ -13,6 +15,5 @@
 #include "volterra.h"
 #include "transfer.h"
 #include "reference.h"
-#include "partials.h"
 #include "kernel.h"
 #endif
