@@ -70,7 +70,7 @@ TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
 TEST_BIN := $(BUILD)/tests/run_tests
 SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
-.PHONY: all lib tools check run-check check-long sanitize valgrind fuzz fuzz-build demo bench install clean deps pd
+.PHONY: all lib tools check check-boundaries run-check check-long sanitize valgrind fuzz fuzz-build demo bench install clean deps pd
 
 all: lib tools
 
@@ -149,8 +149,23 @@ PD_FOR_TESTS :=
 else
 PD_FOR_TESTS := pd
 endif
-run-check: $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
+run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
 	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
+
+# The rooms' boundaries (docs/ARCHITECTURE.md): the tools and the fuzz targets compile without the
+# private include path; the shared libraries export only reissner_* symbols; every equation tag
+# and section the code cites is defined in docs/MATH.md.
+check-boundaries: $(LIB_SO) $(ANA_SO)
+	@set -e; for f in tools/*.c fuzz/fuzz_*.c; do \
+	  $(CC) $(WARN) -fsyntax-only -Ilibreissner/include -Ifuzz -Ipd_external \
+	    $(addprefix -I,$(wildcard /usr/include/pd)) $(PKG_CFLAGS) $(TOOL_PKG_CFLAGS) $$f \
+	    || { echo "check-boundaries: $$f needs a private header (libreissner/src)"; exit 1; }; \
+	done
+	@bad=$$(for l in $(LIB_SO) $(ANA_SO); do nm -D --defined-only $$l | \
+	  awk '$$2 ~ /^[TDBRWVi]$$/ && $$3 !~ /^reissner_/ && $$3 !~ /^(_init|_fini|__bss_start|_edata|_end)$$/ {print FILENAME": "$$3}' FILENAME=$$l; done); \
+	  if [ -n "$$bad" ]; then echo "check-boundaries: symbols outside the public API:"; echo "$$bad"; exit 1; fi
+	@bash scripts/check-math-tags.sh
+	@echo "check-boundaries: tools/ and fuzz/ build on public headers only; $(notdir $(LIB_SO)) and $(notdir $(ANA_SO)) export only reissner_* ($$(nm -D --defined-only $(LIB_SO) $(ANA_SO) | grep -c ' reissner_') symbols)"
 
 sanitize:
 	$(MAKE) BUILD=build/san SAN=1 check

@@ -66,60 +66,64 @@ typedef struct {
 } reissner_modal;
 
 /* 1 if component c (0..5 = a1 a2 a3 b1 b2 b3) uses cos(qX) under `twist`, 0 for sin(qX). */
-int reissner_component_is_cos(reissner_twist twist, int c);
+REISSNER_API int reissner_component_is_cos(reissner_twist twist, int c);
 
 /* Family of component c (0..5). */
-reissner_family reissner_component_family(int c);
+REISSNER_API reissner_family reissner_component_family(int c);
 
 /* Parity class of a family under the mirrors x2 → −x2 and x3 → −x3 (bit 0: odd under the first,
  * bit 1: odd under the second).  AXIAL 0, PLANE2 1, PLANE3 2, TORSION 3.  Orders multiply as XOR,
  * so the families reached at order n are the XOR-products of n input classes. */
-int reissner_family_parity(reissner_family f);
+REISSNER_API int reissner_family_parity(reissner_family f);
 /* The parity classes (bit c: class c) reached at order n ≥ 1 by an input on the families
  * input_families (bit f: family f): S_1 the inputs' classes, S_n = S_{n−1} ⊕ S_1 (MATH §5);
  * 0 for n < 1. */
-unsigned reissner_parity_classes(unsigned input_families, int order);
+REISSNER_API unsigned reissner_parity_classes(unsigned input_families, int order);
 
 /* Families that carry an input of a given type and world direction at order 1, as a bit mask
  * (bit f set for family f): force d1 → AXIAL, d2 → PLANE2, d3 → PLANE3; torque d1 → TORSION,
  * d2 → PLANE3, d3 → PLANE2. */
-unsigned reissner_input_families(reissner_load_type type, const double d[3]);
+REISSNER_API unsigned reissner_input_families(reissner_load_type type, const double d[3]);
 
 /* Frequencies of one wavenumber's block, in ascending order: n_out = 1 (AXIAL, TORSION) or 2
  * (PLANE: main then shear; k = 0 has only the shear mode).  Closed forms (D6).  Returns the count. */
-int reissner_block_omegas(const reissner_beam *b, reissner_family f, int k, double omega[2]);
+REISSNER_API int reissner_block_omegas(const reissner_beam *b, reissner_family f, int k,
+                                       double omega[2]);
 
 /* The mode-set rule above.  `order` is the highest Volterra (or reference) order considered,
  * cutoff_hz > 0, modes_cap ≥ 0 (0 = none, caps K_f), cap ≥ 0 (caps n·K, 0 = none);
  * all_families forces every family on with kmax = order·K. */
-reissner_status reissner_modeset_rule(const reissner_beam *b, unsigned input_families, int order,
-                                      double cutoff_hz, int modes_cap, int cap, int all_families,
-                                      reissner_modeset *ms, char *err);
+REISSNER_API reissner_status reissner_modeset_rule(const reissner_beam *b, unsigned input_families,
+                                                   int order, double cutoff_hz, int modes_cap,
+                                                   int cap, int all_families, reissner_modeset *ms,
+                                                   char *err);
 
 /* Build the basis for a mode set: per-wavenumber generalised symmetric eigenproblems (GSL),
  * mass-normalised; mode j is dynamic iff ω_j < set->omega_cut.  Free with reissner_modal_free. */
-reissner_status reissner_modal_build(reissner_modal *mb, const reissner_beam *b,
-                                     const reissner_modeset *set, char *err);
-void reissner_modal_free(reissner_modal *mb);
+REISSNER_API reissner_status reissner_modal_build(reissner_modal *mb, const reissner_beam *b,
+                                                  const reissner_modeset *set, char *err);
+REISSNER_API void reissner_modal_free(reissner_modal *mb);
 
 /* φ_j and its first two X-derivatives at natural coordinate X (6-vectors; any may be NULL). */
-void reissner_mode_eval(const reissner_modal *mb, int j, double X, double phi[6], double dphi[6],
-                        double ddphi[6]);
+REISSNER_API void reissner_mode_eval(const reissner_modal *mb, int j, double X, double phi[6],
+                                     double dphi[6], double ddphi[6]);
 
 /* Projection g_j = ∫ φ_j·W dX of a unit load: force (W = (0, d)) or torque (W = (d, 0)), unit
  * direction d, at fraction xe of the length, raised-cosine window of width w (fraction; 0 = point
  * load) normalised to unit integral. */
-double reissner_mode_project_load(const reissner_modal *mb, int j, reissner_load_type type,
-                                  const double d[3], double xe, double w);
+REISSNER_API double reissner_mode_project_load(const reissner_modal *mb, int j,
+                                               reissner_load_type type, const double d[3],
+                                               double xe, double w);
 
 /* Linear (order-1) output coefficient: the value of output o per unit η_j (o->deriv is ignored:
  * apply it to η_j).  u components and world displacement at o->position read φ_j; the support
  * wrench at X = 0 reads R(0)(Λ0 + Σ ε1) − Λ0 linearised: (Σ ε1)(φ_j) + â × (N0 e1) (MATH §7).
  * Defined in outputs.c, with the other evaluations of the output quantities. */
-double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner_output *o);
+REISSNER_API double reissner_mode_output_coef(const reissner_modal *mb, int j,
+                                              const reissner_output *o);
 
 /* Name of a family ("axial", "plane2", ...). */
-const char *reissner_family_name(reissner_family f);
+REISSNER_API const char *reissner_family_name(reissner_family f);
 
 #ifdef __cplusplus
 }

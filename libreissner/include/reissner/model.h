@@ -17,26 +17,26 @@ extern "C" {
 typedef struct reissner_model reissner_model;
 
 /* Plan a model from a scene (validated first).  The scene is copied. */
-reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
-                                      char *err);
-void reissner_model_free(reissner_model *m);
+REISSNER_API reissner_status reissner_model_create(const reissner_scene *scene,
+                                                   reissner_model **out, char *err);
+REISSNER_API void reissner_model_free(reissner_model *m);
 
 /* The scene the model was planned from (validated copy) and its modal basis. */
-const reissner_scene *reissner_model_scene(const reissner_model *m);
-const reissner_modal *reissner_model_modal(const reissner_model *m);
-int reissner_model_n_outputs(const reissner_model *m);
-double reissner_model_sample_rate(const reissner_model *m);
+REISSNER_API const reissner_scene *reissner_model_scene(const reissner_model *m);
+REISSNER_API const reissner_modal *reissner_model_modal(const reissner_model *m);
+REISSNER_API int reissner_model_n_outputs(const reissner_model *m);
+REISSNER_API double reissner_model_sample_rate(const reissner_model *m);
 
 /* The effective cutoff in Hz (scene value, or min(20 kHz, 0.45 fs)). */
-double reissner_model_cutoff(const reissner_model *m);
+REISSNER_API double reissner_model_cutoff(const reissner_model *m);
 /* Accessors of a NULL model give NULL, 0 or NaN; an index out of range gives NaN. */
 /* Projected unit load p_j of mode j. */
-double reissner_model_projection(const reissner_model *m, int j);
+REISSNER_API double reissner_model_projection(const reissner_model *m, int j);
 /* Linear output coefficient of mode j for output channel o (see reissner_mode_output_coef). */
-double reissner_model_output_coef(const reissner_model *m, int o, int j);
+REISSNER_API double reissner_model_output_coef(const reissner_model *m, int o, int j);
 
 /* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
-void reissner_model_print_summary(const reissner_model *m, FILE *f);
+REISSNER_API void reissner_model_print_summary(const reissner_model *m, FILE *f);
 
 #ifdef __cplusplus
 }

@@ -31,12 +31,12 @@ typedef struct {
     "support.f3 support.m1 support.m2 support.m3"
 
 /* 1 if o is a valid quantity (kind, index and derivative in range), else 0. */
-int reissner_output_valid(const reissner_output *o);
+REISSNER_API int reissner_output_valid(const reissner_output *o);
 
 /* Parse a listen quantity name ("b2", "x1.vel", "support.f1", ...) into o (position untouched). */
-reissner_status reissner_output_parse(const char *name, reissner_output *o, char *err);
+REISSNER_API reissner_status reissner_output_parse(const char *name, reissner_output *o, char *err);
 /* The canonical name of an output quantity into buf (>= 32 bytes). */
-void reissner_output_name(const reissner_output *o, char *buf, size_t n);
+REISSNER_API void reissner_output_name(const reissner_output *o, char *buf, size_t n);
 
 #ifdef __cplusplus
 }

@@ -90,41 +90,42 @@ typedef struct {
 } reissner_scene;
 
 /* Names of the built-in presets, NULL-terminated. */
-const char *const *reissner_preset_names(void);
+REISSNER_API const char *const *reissner_preset_names(void);
 
 /* Fill s with the default scene (preset steel-e2). */
-void reissner_scene_default(reissner_scene *s);
+REISSNER_API void reissner_scene_default(reissner_scene *s);
 
 /* Fill s with preset `name`.  Unknown name: EINVAL, the message lists the known presets. */
-reissner_status reissner_scene_preset(reissner_scene *s, const char *name, char *err);
+REISSNER_API reissner_status reissner_scene_preset(reissner_scene *s, const char *name, char *err);
 
 /* Set one key, "section.key" (e.g. "string.tension") to a textual value, with full validation of
  * that value's type and range (cross-field checks happen in reissner_scene_validate).  Unknown
  * sections/keys, wrong types and out-of-range values give EINVAL with a message naming the key,
  * the value and what is accepted.  `preset` as a key ("scene.preset" or "preset") resets s to that
  * preset. */
-reissner_status reissner_scene_set(reissner_scene *s, const char *key, const char *value,
-                                   char *err);
+REISSNER_API reissner_status reissner_scene_set(reissner_scene *s, const char *key,
+                                                const char *value, char *err);
 
 /* Parse an INI scene file on top of s (normally a default scene); errors name the file and line. */
-reissner_status reissner_scene_load_file(reissner_scene *s, const char *path, char *err);
+REISSNER_API reissner_status reissner_scene_load_file(reissner_scene *s, const char *path,
+                                                      char *err);
 /* The same from a string held in memory (name is used in messages). */
-reissner_status reissner_scene_load_string(reissner_scene *s, const char *text, const char *name,
-                                           char *err);
+REISSNER_API reissner_status reissner_scene_load_string(reissner_scene *s, const char *text,
+                                                        const char *name, char *err);
 
 /* Cross-field validation, then derivation of σ0/σ1 (T60 mode) and the normalised direction; also
  * validates the beam (reissner_beam_init).  Call before planning; planning calls it too. */
-reissner_status reissner_scene_validate(reissner_scene *s, char *err);
+REISSNER_API reissner_status reissner_scene_validate(reissner_scene *s, char *err);
 
 /* Write the complete scene as an INI file that reissner_scene_load_* reads back to an equal scene
  * (every key, full precision).  Used for cache keys and `info`. */
-void reissner_scene_write(const reissner_scene *s, FILE *f);
+REISSNER_API void reissner_scene_write(const reissner_scene *s, FILE *f);
 
 /* The keys, in the order reissner_scene_write gives them (scene.preset first): i = 0 ..
  * reissner_scene_key_count() − 1.  reissner_scene_key_name writes "section.key" of key i into buf
  * (n bytes; "" for an i out of range) and returns buf; 48 bytes hold every name. */
-int reissner_scene_key_count(void);
-const char *reissner_scene_key_name(int i, char *buf, size_t n);
+REISSNER_API int reissner_scene_key_count(void);
+REISSNER_API const char *reissner_scene_key_name(int i, char *buf, size_t n);
 
 /* Light and heavy keys.  A key is light when a change of its value needs no new plan: the planned
  * model (its beam, mode set, families, runtime) does not read it, and a running synth takes it
@@ -141,27 +142,27 @@ typedef enum {
     REISSNER_KEY_LIGHT_POINT = 2 /* light when excite.width = 0 in both scenes, else heavy */
 } reissner_key_weight;
 /* The weight of key i (HEAVY for an i out of range). */
-reissner_key_weight reissner_scene_key_weight(int i);
+REISSNER_API reissner_key_weight reissner_scene_key_weight(int i);
 /* The index of the first key, in key order, whose values differ between a and b and that is
  * not light for these two scenes; -1 if there is none (b runs on a's plan; also for a NULL
  * argument).  Compares every field a key sets, exactly (pass validated scenes: validation derives
  * σ0/σ1 from T60 and normalises the direction).  No allocation: real-time safe. */
-int reissner_scene_heavy_difference(const reissner_scene *a, const reissner_scene *b);
+REISSNER_API int reissner_scene_heavy_difference(const reissner_scene *a, const reissner_scene *b);
 /* The light keys as a line of text into buf (n bytes, truncated to fit), returns buf: sections
  * whose keys are all light as "section.*", the others' light keys as "section.a/b/c". */
-const char *reissner_scene_light_keys_text(char *buf, size_t n);
+REISSNER_API const char *reissner_scene_light_keys_text(char *buf, size_t n);
 
 
 /* The effective cutoff of a scene in Hz: synth.cutoff, or min(20 kHz, 0.45 fs) when it is 0. */
-double reissner_scene_effective_cutoff(const reissner_scene *s);
+REISSNER_API double reissner_scene_effective_cutoff(const reissner_scene *s);
 
 /* The raised-cosine strike pulse (MATH §7): F(t) = A ½ (1 − cos(2π t/T)) for 0 ≤ t ≤ T. */
-double reissner_strike_force(double t, double amplitude, double duration);
+REISSNER_API double reissner_strike_force(double t, double amplitude, double duration);
 
 /* Render samples [start, start + n) of the scene's built-in excitation at sample rate fs into
  * buf (a strike at excite.time; zeros for kind = signal). */
-void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start, size_t n,
-                               double *buf);
+REISSNER_API void reissner_scene_excitation(const reissner_scene *s, double fs, size_t start,
+                                            size_t n, double *buf);
 
 #ifdef __cplusplus
 }

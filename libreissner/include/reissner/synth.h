@@ -22,26 +22,27 @@ extern "C" {
 typedef struct reissner_synth reissner_synth;
 
 /* Create the run state of a model (at rest).  The model must outlive the synth. */
-reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out, char *err);
-void reissner_synth_free(reissner_synth *s);
+REISSNER_API reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **out,
+                                                   char *err);
+REISSNER_API void reissner_synth_free(reissner_synth *s);
 /* Back to rest (all states zero). Real-time safe. */
-void reissner_synth_reset(reissner_synth *s);
+REISSNER_API void reissner_synth_reset(reissner_synth *s);
 
 /* Process n samples: in[i] is the input force (NULL = silence); out[o][i] receives output channel
  * o (reissner_model_n_outputs channels).  Never allocates, locks or prints.  A non-finite input
  * or state resets the synth to silence, increments the fault counter and returns REISSNER_ENUM;
  * n = 0 is a no-op. */
-reissner_status reissner_synth_process(reissner_synth *s, const double *in, double *const *out,
-                                       size_t n);
+REISSNER_API reissner_status reissner_synth_process(reissner_synth *s, const double *in,
+                                                    double *const *out, size_t n);
 
 /* The same, with every order's part separately: out_orders[o * N + k − 1] receives order k of
  * output channel o (N = synth.order); their sum is what reissner_synth_process writes. */
-reissner_status reissner_synth_process_orders(reissner_synth *s, const double *in,
-                                              double *const *out_orders, size_t n);
+REISSNER_API reissner_status reissner_synth_process_orders(reissner_synth *s, const double *in,
+                                                           double *const *out_orders, size_t n);
 
 /* Delay of the outputs in samples: the decimator's D/M for an oversampled run, 0 otherwise.
  * Output sample i represents time (i − latency)/fs. */
-int reissner_synth_latency(const reissner_synth *s);
+REISSNER_API int reissner_synth_latency(const reissner_synth *s);
 
 /* Runtime status: number of recovered faults since creation. */
 typedef struct {
@@ -74,12 +75,12 @@ typedef struct {
 
 /* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */
 #define REISSNER_RHO31_LIMIT 1.0
-void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
+REISSNER_API void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
  * (quasi-static modes report 0).  Arrays of reissner_modal.n entries; either may be NULL. */
-reissner_status reissner_synth_get_state(const reissner_synth *s, int order, double *eta,
-                                         double *etadot);
+REISSNER_API reissner_status reissner_synth_get_state(const reissner_synth *s, int order,
+                                                      double *eta, double *etadot);
 
 /* Light changes without a new plan, applied from the next sample on with the ringing state kept:
  * the differences between `scene` and the planned scene may only be in the excitation position
@@ -94,11 +95,12 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
  * No allocation, no lock; O(modes) work with transcendental functions (about 1 µs per mode):
  * real-time safe for live control.  The model is not changed (other synths of it keep their
  * settings); reissner_synth_scene reports the synth's. */
-reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *scene, char *err);
+REISSNER_API reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *scene,
+                                                   char *err);
 /* The scene of the synth's current light settings (the model's scene until a retune). */
-const reissner_scene *reissner_synth_scene(const reissner_synth *s);
+REISSNER_API const reissner_scene *reissner_synth_scene(const reissner_synth *s);
 /* The model the synth runs. */
-const reissner_model *reissner_synth_model(const reissner_synth *s);
+REISSNER_API const reissner_model *reissner_synth_model(const reissner_synth *s);
 
 /* Where the time goes (for benchmarks): cumulative wall-clock ns per section of the Volterra
  * runtime's internal steps since profiling was switched on.  resonators: the exact modal steps
@@ -115,15 +117,16 @@ typedef struct {
 } reissner_synth_profile;
 /* Switch profiling on (1) or off (0); either clears the counters.  The timer costs two clock
  * reads per section (about 0.1 µs per internal step). */
-reissner_status reissner_synth_set_profiling(reissner_synth *s, int on);
-reissner_status reissner_synth_get_profile(const reissner_synth *s, reissner_synth_profile *p);
+REISSNER_API reissner_status reissner_synth_set_profiling(reissner_synth *s, int on);
+REISSNER_API reissner_status reissner_synth_get_profile(const reissner_synth *s,
+                                                        reissner_synth_profile *p);
 
 /* Set the order-1 modal state (η_j, η̇_j over the model's modes, as reissner_synth_get_state
  * reports it; entries of quasi-static modes are ignored) and zero orders ≥ 2, whose sources
  * restart from it.  For carrying a ringing state into a re-planned model.  Real-time safe.
  * EINVAL for order ≠ 1, NULL arrays or non-finite entries (the state is then left unchanged). */
-reissner_status reissner_synth_set_state(reissner_synth *s, int order, const double *eta,
-                                         const double *etadot);
+REISSNER_API reissner_status reissner_synth_set_state(reissner_synth *s, int order,
+                                                      const double *eta, const double *etadot);
 
 #ifdef __cplusplus
 }
