@@ -125,7 +125,9 @@ reissner_status reissner_analyzer_create(const reissner_partials_config *c,
     bh4(a->wfit, M);
     a->wsum = 0;
     for (size_t m = 0; m < a->N; m++) a->wsum += a->win[m];
+    reissner_fftw_lock(); /* FFTW's planner is not thread-safe: the library-wide lock (common.h) */
     a->plan = fftw_plan_dft_r2c_1d((int)a->N, a->fin, a->fout, FFTW_ESTIMATE);
+    reissner_fftw_unlock();
     if (!a->plan) {
         reissner_analyzer_free(a);
         return seterr(err, "partials: FFTW could not plan a transform of %zu points", a->N),
@@ -138,7 +140,11 @@ reissner_status reissner_analyzer_create(const reissner_partials_config *c,
 void reissner_analyzer_free(reissner_analyzer *a)
 {
     if (!a) return;
-    if (a->plan) fftw_destroy_plan(a->plan);
+    if (a->plan) {
+        reissner_fftw_lock();
+        fftw_destroy_plan(a->plan);
+        reissner_fftw_unlock();
+    }
     fftw_free(a->fin);
     fftw_free(a->fout);
     free(a->win);

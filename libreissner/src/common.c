@@ -1,10 +1,17 @@
 /* libreissner — version, status strings and error helpers. */
 #include <float.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdio.h>
 #include "internal.h"
 
 const char *reissner_version(void) { return "0.1.0"; }
+
+/* The one FFTW planner lock (common.h): fieldgrid.c and libreissner-analysis plan through it. */
+static pthread_mutex_t fftw_planner = PTHREAD_MUTEX_INITIALIZER;
+
+void reissner_fftw_lock(void) { pthread_mutex_lock(&fftw_planner); }
+void reissner_fftw_unlock(void) { pthread_mutex_unlock(&fftw_planner); }
 
 const char *reissner_strerror(reissner_status st)
 {

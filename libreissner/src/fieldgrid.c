@@ -1,6 +1,5 @@
 /* libreissner — internal: modal fields on point sets (fieldgrid.h). */
 #include <math.h>
-#include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
 #include "fieldgrid.h"
@@ -100,9 +99,6 @@ reissner_status rs_grid_init_load(rs_grid *g, const reissner_modal *mb, double p
     return st;
 }
 
-/* FFTW's planner is not thread-safe: every plan made or destroyed by the library goes through it */
-static pthread_mutex_t fftw_lock = PTHREAD_MUTEX_INITIALIZER;
-
 int rs_fft_size(int n)
 {
     for (int m = n > 1 ? n : 1;; m++) {
@@ -146,10 +142,10 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
     }
-    pthread_mutex_lock(&fftw_lock);
+    reissner_fftw_lock(); /* FFTW's planner is not thread-safe (common.h) */
     g->dct = fftw_plan_r2r_1d(np, g->tin, g->tout, FFTW_REDFT00, FFTW_ESTIMATE);
     g->dst = fftw_plan_r2r_1d(nint - 1, g->tin, g->tout, FFTW_RODFT00, FFTW_ESTIMATE);
-    pthread_mutex_unlock(&fftw_lock);
+    reissner_fftw_unlock();
     if (!g->dct || !g->dst) {
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENUM, "fields: FFTW could not plan r2r transforms of %d points",
@@ -161,10 +157,10 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
 void rs_grid_free(rs_grid *g)
 {
     if (g->dct || g->dst) {
-        pthread_mutex_lock(&fftw_lock);
+        reissner_fftw_lock();
         if (g->dct) fftw_destroy_plan(g->dct);
         if (g->dst) fftw_destroy_plan(g->dst);
-        pthread_mutex_unlock(&fftw_lock);
+        reissner_fftw_unlock();
     }
     if (g->tin) fftw_free(g->tin);
     if (g->tout) fftw_free(g->tout);

@@ -67,6 +67,16 @@ REISSNER_API const char *reissner_version(void);
 /* Human-readable name of a status code (never NULL). */
 REISSNER_API const char *reissner_strerror(reissner_status st);
 
+/* The FFTW planner lock.  FFTW's planner is not thread-safe (only fftw_execute is): every FFTW
+ * planner call of libreissner and libreissner-analysis (plan creation and destruction) is made
+ * between reissner_fftw_lock() and reissner_fftw_unlock(), so that models, synths and analyzers
+ * may be created and freed from several threads at once.  An application that plans or destroys
+ * FFTW plans itself, in threads that may run while it creates or frees libreissner objects,
+ * takes the same lock around those calls.  One process-wide mutex, not recursive: never create
+ * or free a libreissner object while holding it. */
+REISSNER_API void reissner_fftw_lock(void);
+REISSNER_API void reissner_fftw_unlock(void);
+
 #ifdef __cplusplus
 }
 #endif

@@ -37,8 +37,10 @@
  *
  * Not real-time safe (allocates in create, FFTW plans are made there; estimate allocates the
  * fit workspace).  An analyzer is not thread-safe; use one per thread.  Creating and freeing
- * analyzers calls FFTW's planner, which is not thread-safe either: do it from one thread at a
- * time.  The refinement switches GSL's error handler off and restores it (as modal.c does). */
+ * analyzers calls FFTW's planner under the library-wide reissner_fftw_lock (common.h), so
+ * analyzers, models and synths may be created and freed from several threads at once.  The
+ * refinement switches GSL's error handler off and restores it (as modal.c does); that handler
+ * is one process-wide variable, and no lock guards it. */
 #ifndef REISSNER_PARTIALS_H
 #define REISSNER_PARTIALS_H
 #include <stddef.h>
