@@ -17,7 +17,7 @@
 #include "fieldgrid.h"
 #include "reissner/partials.h"
 #include "reissner/scene.h"
-#include "reissner/volterra.h"
+#include "reissner/synth.h"
 
 enum { NTHREADS = 4, NITER = 50, NSIG = 4096, NSYNTH = 64 };
 

@@ -1,6 +1,6 @@
 /* libreissner — common definitions: status codes, error buffers, shared enums.
  *
- * Conventions (DESIGN.md §1): a twist is a 6-vector (ω, v), rotation part first; matrices are
+ * Conventions (MATH §1): a twist is a 6-vector (ω, v), rotation part first; matrices are
  * row-major double arrays (3x3 = double[9], 4x4 = double[16], 6x6 = double[36]).
  *
  * Errors: functions that can fail return a reissner_status and, when given a non-NULL
@@ -49,13 +49,13 @@ typedef enum {
     REISSNER_EUNSUP = -6    /* a combination of settings that is not supported */
 } reissner_status;
 
-/* How a sampled signal is reconstructed between samples (DESIGN §6). */
+/* How a sampled signal is reconstructed between samples (MATH §6). */
 typedef enum {
     REISSNER_HOLD_ZOH = 0,  /* zero-order hold: constant over [t_n, t_{n+1}) */
     REISSNER_HOLD_FOH = 1   /* first-order hold: linear between t_n and t_{n+1} */
 } reissner_hold;
 
-/* Twist boundary condition at both ends (DESIGN §2). */
+/* Twist boundary condition at both ends (MATH §2). */
 typedef enum {
     REISSNER_TWIST_FIXED = 0, /* a1 = 0 at the ends: a1 ∝ sin(qX) */
     REISSNER_TWIST_FREE = 1   /* ball joint: a1 ∝ cos(qX), k = 0 is the rigid spin */

@@ -127,7 +127,7 @@ REISSNER_API reissner_status reissner_partials_track(reissner_analyzer *a, const
 /* --- stiff string, matching, phantoms --- */
 
 /* Least-squares fit of the stiff-string law f_k = k f0 √(1 + B k²) to the partials with
- * k ≤ kmax (kmax ≥ 2; the law drifts above k ≈ 20 for a real string, DESIGN §4): in the variables
+ * k ≤ kmax (kmax ≥ 2; the law drifts above k ≈ 20 for a real string, MATH §4): in the variables
  * y = (f_k/k)², x = k² the law is the line y = f0² + f0² B x, fitted by ordinary least squares
  * (exact for exact data).  k[i] gives the partial numbers; k = NULL assigns them: f0 starts at
  * the lowest frequency, B at 0, and k_i = the nearest integer solution of the law, refitted
