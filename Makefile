@@ -149,8 +149,21 @@ PD_FOR_TESTS :=
 else
 PD_FOR_TESTS := pd
 endif
-run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
+# tests/noalloc.c interposes the allocator to count heap calls inside reissner_synth_process: its
+# own executable, not built under SAN=1 (AddressSanitizer replaces the same symbols)
+NOALLOC_BIN := $(BUILD)/tests/noalloc
+$(NOALLOC_BIN): tests/noalloc.c $(HEADERS) $(LIB_A)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -D_GNU_SOURCE $(CHECK_CFLAGS) -o $@ $< $(LIB_A) $(LDLIBS) $(CHECK_LIBS)
+
+ifeq ($(SAN),1)
+NOALLOC_RUN :=
+else
+NOALLOC_RUN := $(NOALLOC_BIN)
+endif
+run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS) $(NOALLOC_RUN)
 	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
+	$(if $(NOALLOC_RUN),$(NOALLOC_BIN))
 
 # The rooms' boundaries (docs/ARCHITECTURE.md): the tools and the fuzz targets compile without the
 # private include path; the shared libraries export only reissner_* symbols; every equation tag

@@ -142,11 +142,16 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
     }
+    g->tx = fftw_malloc(2 * (size_t)nint * sizeof(double));
+    g->tr = fftw_malloc(2 * (size_t)nint * sizeof(double));
+    if (!g->tx || !g->tr) {
+        rs_grid_free(g);
+        return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
+    }
     reissner_fftw_lock(); /* FFTW's planner is not thread-safe (common.h) */
-    g->dct = fftw_plan_r2r_1d(np, g->tin, g->tout, FFTW_REDFT00, FFTW_ESTIMATE);
-    g->dst = fftw_plan_r2r_1d(nint - 1, g->tin, g->tout, FFTW_RODFT00, FFTW_ESTIMATE);
+    g->rfft = fftw_plan_r2r_1d(2 * nint, g->tx, g->tr, FFTW_R2HC, FFTW_ESTIMATE);
     reissner_fftw_unlock();
-    if (!g->dct || !g->dst) {
+    if (!g->rfft) {
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENUM, "fields: FFTW could not plan r2r transforms of %d points",
                         np);
@@ -156,14 +161,15 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
 
 void rs_grid_free(rs_grid *g)
 {
-    if (g->dct || g->dst) {
+    if (g->rfft) {
         reissner_fftw_lock();
-        if (g->dct) fftw_destroy_plan(g->dct);
-        if (g->dst) fftw_destroy_plan(g->dst);
+        fftw_destroy_plan(g->rfft);
         reissner_fftw_unlock();
     }
     if (g->tin) fftw_free(g->tin);
     if (g->tout) fftw_free(g->tout);
+    if (g->tx) fftw_free(g->tx);
+    if (g->tr) fftw_free(g->tr);
     free(g->X);
     free(g->w);
     free(g->S);
@@ -186,6 +192,35 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
                     double *fld)
 {
     rs_grid_fields_some(g, a0, a1, a2, fld, RS_F_ALL);
+}
+
+/* DCT-I of in[0..N] (FFTW's REDFT00: out_k = in_0 + (−1)^k in_N + 2 Σ_{0<j<N} in_j cos(πjk/N))
+ * as the real DFT of the even extension e_j = e_{2N−j} = in_j, out_k = Re E_k. */
+static void dct1(const rs_grid *g, const double *in, double *out)
+{
+    const int N = g->nint;
+    double *restrict x = g->tx;
+    x[0] = in[0];
+    x[N] = in[N];
+    for (int j = 1; j < N; j++) x[j] = x[2 * N - j] = in[j];
+    fftw_execute(g->rfft);
+    memcpy(out, g->tr, (size_t)(N + 1) * sizeof(double));
+}
+
+/* DST-I of in[0..N−2] (FFTW's RODFT00: out_{k−1} = 2 Σ_{0<j<N} in_{j−1} sin(πjk/N)) as the real
+ * DFT of the odd extension o_j = −o_{2N−j} = in_{j−1}, o_0 = o_N = 0: out_{k−1} = −Im O_k, the
+ * half-complex entry 2N − k. */
+static void dst1(const rs_grid *g, const double *in, double *out)
+{
+    const int N = g->nint;
+    double *restrict x = g->tx;
+    x[0] = x[N] = 0;
+    for (int j = 1; j < N; j++) {
+        x[j] = in[j - 1];
+        x[2 * N - j] = -in[j - 1];
+    }
+    fftw_execute(g->rfft);
+    for (int k = 1; k < N; k++) out[k - 1] = -g->tr[2 * N - k];
 }
 
 /* One field row by a transform: dst[i] = Σ_k mult_k a[k] trig(q_k X_i), trig = cos (DCT-I) or
@@ -250,7 +285,7 @@ static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, do
             in[k] = (k == 0 ? 1.0 : 0.5) * m * a[k];
         }
         for (int k = kmax + 1; k <= N; k++) in[k] = 0;
-        fftw_execute_r2r(g->dct, in, g->tout); /* (dst rows need not have FFTW's alignment) */
+        dct1(g, in, g->tout);
         memcpy(dst, g->tout, (size_t)(N + 1) * sizeof(double));
     } else {
         for (int k = 1; k <= kmax; k++) {
@@ -258,7 +293,7 @@ static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, do
             in[k - 1] = 0.5 * m * a[k];
         }
         for (int k = kmax; k < N - 1; k++) in[k] = 0;
-        fftw_execute_r2r(g->dst, in, g->tout);
+        dst1(g, in, g->tout);
         dst[0] = dst[N] = 0;
         memcpy(dst + 1, g->tout, (size_t)(N - 1) * sizeof(double));
     }
@@ -402,11 +437,11 @@ static void fft_proj(const rs_grid *g, const double *y, int cosine, double s0, d
         in[0] = y[0];
         in[N] = y[N];
         for (int i = 1; i < N; i++) in[i] = 0.5 * y[i];
-        fftw_execute_r2r(g->dct, in, out);
+        dct1(g, in, out);
         for (int k = 0; k <= kmax; k++) dst[k] += (s1 != 0 ? s1 * k * dq : s0) * out[k];
     } else {
         for (int i = 1; i < N; i++) in[i - 1] = 0.5 * y[i];
-        fftw_execute_r2r(g->dst, in, out);
+        dst1(g, in, out);
         for (int k = 1; k <= kmax; k++) dst[k] += (s1 != 0 ? s1 * k * dq : s0) * out[k - 1];
     }
 }

@@ -24,8 +24,13 @@ typedef struct {
     double *ecoef;
     /* uniform grid (rs_grid_init_uniform): fields and projections by FFTW r2r transforms */
     int nint;                  /* intervals (0: not uniform); np = nint + 1 points X_i = i L/nint */
-    fftw_plan dct, dst;        /* REDFT00 of nint + 1, RODFT00 of nint − 1 points */
+    /* DCT-I (nint + 1 points) and DST-I (nint − 1 points) as one real DFT (R2HC) of the even or
+     * odd extension, 2 nint points: FFTW's own REDFT00/RODFT00 plans for these sizes allocate a
+     * buffer inside every execute (redft00e-r2hc-pad), the out-of-place R2HC of every
+     * 2^a 3^b 5^c 7^d length does not (tests/noalloc.c) */
+    fftw_plan rfft;
     double *tin, *tout;        /* nint + 1 each (fftw_malloc) */
+    double *tx, *tr;           /* 2 nint each: the extension and its half-complex DFT */
 } rs_grid;
 
 /* Points: Gauss–Legendre with np nodes on [0, L] (X = NULL), or the given nodes and weights. */
@@ -43,8 +48,9 @@ void rs_grid_set_points(rs_grid *g, const double *X);
  * cos(pπX/L) exactly for p < 2·nint (p not a nonzero multiple of 2 nint), so it is exact for an
  * integrand that is a cosine series of degree P < 2·nint: every product term keeps the sin/cos
  * parity, which holds for twist = free and whenever the torsion family is absent.  Requires
- * kmax < nint.  FFTW planning is serialised by a library-wide lock (FFTW_ESTIMATE plans: the
- * same arithmetic on every run). */
+ * kmax < nint.  FFTW planning is serialised by the library-wide lock (reissner_fftw_lock);
+ * FFTW_ESTIMATE plans: the same arithmetic in every process.  Executing the plan allocates
+ * nothing. */
 reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int nint, char *err);
 /* The smallest 2^a 3^b 5^c 7^d ≥ n (FFTW's fast sizes). */
 int rs_fft_size(int n);
