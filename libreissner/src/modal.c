@@ -184,6 +184,7 @@ reissner_status reissner_modeset_rule(const reissner_beam *b, unsigned input_fam
         if (kf > K) K = kf;
     }
     ms->K = K;
+    ms->Kfeed = K;
     for (int f = 0; f < REISSNER_NFAM; f++) {
         if (ms->first_order[f] == 1) continue;
         int n = ms->first_order[f];

@@ -38,6 +38,93 @@ double rs_kc_coef(const reissner_modal *mb, int j, double sigma)
     return sigma > 0 ? c / sigma : INFINITY;
 }
 
+/* |F̂(ω)| of the raised-cosine strike F(t) = ½ (1 − cos(Ωt)), 0 ≤ t ≤ T, Ω = 2π/T, unit
+ * amplitude:  |F̂| = |sin(ωT/2)| Ω² / (ω |ω² − Ω²|)  (T/4 at ω = Ω, T/2 at ω = 0). */
+static double strike_spectrum(double omega, double T)
+{
+    const double W = 2.0 * RS_PI / T;
+    if (omega < 1e-9 * W) return 0.5 * T;
+    if (fabs(omega - W) < 1e-6 * W) return 0.25 * T;
+    return fabs(sin(0.5 * omega * T)) * W * W / (omega * fabs(omega * omega - W * W));
+}
+
+/* The slope energy of mode j after the design excitation (the scene's strike: its duration;
+ * amplitude and the modes' σ cancel in the shares): the free oscillation's amplitude
+ * p_j |F̂(ω_j)|/ω_j times the mode's transverse/axial slope coefficient q_j coef (MATH §6). */
+static double feed_weight(const reissner_modal *mb, int j, double pj, double T)
+{
+    const reissner_mode *md = &mb->modes[j];
+    if (!(md->omega > 0)) return 0.0;
+    double c = 0;
+    for (int i = 0; i < 6; i++) c = fmax(c, fabs(md->coef[i]));
+    const double a = pj * strike_spectrum(md->omega, T) / md->omega * md->q * c;
+    return a * a;
+}
+
+/* The error of the products of orders ≥ 2 on the output, against every mode feeding, lies below
+ * the dropped share of the slope energy by this much: measured on steel-e2 (support.f1 at order
+ * 2, support.f1/f2 at order 3, 0.03-1 N) the error was 22-30 dB below the share (tolerance
+ * -15 ... -60 dB; tests/test_feeding.c checks it on several presets). */
+#define RS_FEED_MARGIN_DB 20.0
+
+/* Choose the feeding set from synth.tolerance (MATH §6): the smallest Kfeed whose predicted
+ * error, the dropped share of the input families' slope energy under the design excitation less
+ * RS_FEED_MARGIN_DB, is within the budget 10^(tolerance/10).  Rebuilds the basis when the families reached at order ≥ 2 shrink to
+ * n·Kfeed.  Fills m->feed_w, m->feed_drop, m->n_feed. */
+static reissner_status feeding_select(reissner_model *m, const reissner_beam *beam,
+                                      reissner_modeset *set, char *err)
+{
+    const reissner_scene *s = &m->scene;
+    reissner_modal *mb = &m->modal;
+    const int K = set->K;
+    double *W = calloc((size_t)K + 2, sizeof *W); /* per wavenumber */
+    if (!W) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
+    double total = 0;
+    for (int j = 0; j < mb->n; j++) {
+        const reissner_mode *md = &mb->modes[j];
+        if (set->first_order[md->family] != 1 || md->k > K) continue;
+        double pj = reissner_mode_project_load(mb, j, s->load_type, s->excite_direction,
+                                               s->excite_position, s->excite_width);
+        double w = feed_weight(mb, j, pj, s->excite_duration);
+        if (!isfinite(w)) w = 0;
+        W[md->k] += w;
+        total += w;
+    }
+    int kf = K;
+    double drop = 0;
+    if (s->order > 1 && s->tolerance != 0 && total > 0) {
+        const double budget = pow(10.0, (s->tolerance + RS_FEED_MARGIN_DB) / 10.0) * total;
+        double tail = 0; /* Σ_{k > kf} W_k */
+        while (kf > 1 && tail + W[kf] <= budget) tail += W[kf--];
+        drop = tail / total;
+    }
+    free(W);
+    if (kf < K) {
+        set->Kfeed = kf;
+        for (int f = 0; f < REISSNER_NFAM; f++) {
+            int n = set->first_order[f];
+            if (n >= 2 && set->kmax[f] > n * kf) set->kmax[f] = n * kf;
+        }
+        reissner_modal_free(mb);
+        reissner_status st = reissner_modal_build(mb, beam, set, err);
+        if (st) return st;
+    }
+    m->feed_drop = drop;
+    m->feed_w = calloc((size_t)(mb->n > 0 ? mb->n : 1), sizeof *m->feed_w);
+    if (!m->feed_w) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
+    m->n_feed = 0;
+    for (int j = 0; j < mb->n; j++) {
+        const reissner_mode *md = &mb->modes[j];
+        if (set->first_order[md->family] != 1) continue;
+        double pj = reissner_mode_project_load(mb, j, s->load_type, s->excite_direction,
+                                               s->excite_position, s->excite_width);
+        double w = feed_weight(mb, j, pj, s->excite_duration);
+        m->feed_w[j] = isfinite(w) ? w : 0;
+        m->n_feed += md->k <= set->Kfeed;
+    }
+    return REISSNER_OK;
+}
+
 void reissner_model_free(reissner_model *m)
 {
     if (!m) return;
@@ -46,6 +133,7 @@ void reissner_model_free(reissner_model *m)
     free(m->outc);
     free(m->res);
     free(m->kc_w);
+    free(m->feed_w);
     free(m);
 }
 
@@ -83,6 +171,7 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
                                     s->all_families, &set, err)))
         goto fail;
     if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
+    if ((st = feeding_select(m, &beam, &set, err))) goto fail;
     if (s->order > 1) {
         /* Families reached only at order n ≥ 2 are driven up to n times the band: their modes
          * are resonators up to the internal band (0.45 of the internal rate), quasi-static only
@@ -189,6 +278,15 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
         }
     }
     if (m->scene.order > 1) {
+        if (m->scene.tolerance != 0)
+            fprintf(f, "feeding: k <= %d, %d modes feed orders >= 2 (synth.tolerance = %g dB); "
+                       "the design strike's slope energy left out %.1f dB, predicted error "
+                       "%.1f dB\n",
+                    mb->set.Kfeed, m->n_feed, m->scene.tolerance,
+                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY,
+                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) - RS_FEED_MARGIN_DB : -INFINITY);
+        else
+            fprintf(f, "feeding: every mode feeds orders >= 2 (synth.tolerance = 0)\n");
         int np;
         const rs_strategy *st = rs_strategy_choose(&m->modal, &m->scene, &np);
         fprintf(f, "strategy: %s (%d points%s%s)\n", st->name, np,
@@ -196,3 +294,10 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
     }
 }
 
+int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db)
+{
+    if (!m) return 0;
+    if (kfeed) *kfeed = m->modal.set.Kfeed;
+    if (dropped_db) *dropped_db = m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY;
+    return m->n_feed;
+}

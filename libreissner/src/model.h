@@ -16,6 +16,12 @@ struct reissner_model {
     double *kc_w;  /* per mode: Σ_transverse (coef_b q)², the weight of its mean slope² */
     double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
     int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
+    /* the feeding set (MATH §6): modes of the input families with k ≤ modal.set.Kfeed feed the
+     * products of orders ≥ 2; feed_w[j] the weight of mode j in the design excitation's slope
+     * energy (0 outside the input families), feed_drop the share of that energy left out */
+    double *feed_w;
+    double feed_drop;
+    int n_feed;    /* modes that feed */
 };
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]

@@ -226,7 +226,7 @@ enum {
     K_EX_DURATION, K_EX_WIDTH, K_EX_TIME, K_EX_HOLD, K_EX_FILE,
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
-    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC,
+    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
     K_COUNT
 };
@@ -360,6 +360,9 @@ static const keydef keys[K_COUNT] = {
     {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL, W_HEAVY},
     {K_SY_QUASISTATIC, S_SYNTH, "quasistatic", T_ENUM, 0, 0, 0, 0, nm_onoff, "",
      "off drops the quasi-static modes (tests only)", W_HEAVY},
+    {K_SY_TOLERANCE, S_SYNTH, "tolerance", T_REAL, OFF(tolerance), -200.0, -10.0, F_ZERO, NULL,
+     "dB", "error budget of the modes feeding orders >= 2, re the output; 0 = every mode feeds",
+     W_HEAVY},
 
     {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL, W_LIGHT},
     {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default",
@@ -537,6 +540,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->strategy = REISSNER_STRATEGY_AUTO;
     s->all_families = 0;
     s->no_quasistatic = 0;
+    s->tolerance = -60.0;
 
     s->ref_order = 3;
     s->ref_cap = 0;

@@ -8,15 +8,20 @@
 #include "strategy.h"
 
 /* Gauss–Legendre: about πP/4 + 9 P^{1/3} points for ~1e-13 (MATH §6), at least 16. */
-static int quadrature_points(int P)
+static int quadrature_points(int P, int kmax)
 {
+    (void)kmax;
     int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt((double)P));
     return np < 16 ? 16 : np;
 }
 
 /* The trapezoid rule on nint intervals is exact for cosine series of degree < 2 nint: nint an
- * FFTW-friendly size above P/2, nint + 1 points. */
-static int uniform_points(int P) { return rs_fft_size(P / 2 + 1) + 1; }
+ * FFTW-friendly size above P/2 (and above kmax: the grid carries every wavenumber of the basis),
+ * nint + 1 points. */
+static int uniform_points(int P, int kmax)
+{
+    return rs_fft_size(P / 2 + 1 > kmax + 1 ? P / 2 + 1 : kmax + 1) + 1;
+}
 
 static reissner_status quadrature_plan(rs_eval *e, int np, char *err)
 {
@@ -105,7 +110,7 @@ int rs_strategy_parity_holds(const reissner_modal *mb)
 const rs_strategy *rs_strategy_choose(const reissner_modal *mb, const reissner_scene *s,
                                       int *npoints)
 {
-    int kmax = 0, K = mb->set.K;
+    int kmax = 0, K = mb->set.Kfeed; /* the wavenumber reach of the feeding modes */
     for (int j = 0; j < mb->n; j++)
         if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
     /* the integrand's wavenumber reach: factors of an order-n source reach n K, the test
@@ -122,7 +127,7 @@ const rs_strategy *rs_strategy_choose(const reissner_modal *mb, const reissner_s
                 break;
             }
     }
-    *npoints = st->points(P);
+    *npoints = st->points(P, kmax);
     return st;
 }
 

@@ -43,8 +43,9 @@ struct rs_strategy {
     const char *rule;        /* for the summary: "uniform grid, DCT-I/DST-I" */
     int max_order;           /* highest order it evaluates */
     int needs_parity;        /* exact only when every term keeps the sin/cos parity */
-    /* points of a rule exact for integrands of wavenumber reach P (MATH §6) */
-    int (*points)(int P);
+    /* points of a rule exact for integrands of wavenumber reach P (MATH §6) on a basis of
+     * wavenumbers up to kmax */
+    int (*points)(int P, int kmax);
     /* build the rule's grid of np points (the runtime then sizes e->fld etc. from it and builds
      * e->wp and e->rows from the grid's components) */
     reissner_status (*plan)(rs_eval *e, int np, char *err);

@@ -198,7 +198,10 @@ static double tensor_source_ops(const rs_eval *e, int n)
     return 3.0 * ((const tensors *)e->data)->ntens;
 }
 
-static int tensor_points(int P) { return rs_fft_size(P / 2 + 1) + 1; }
+static int tensor_points(int P, int kmax)
+{
+    return rs_fft_size(P / 2 + 1 > kmax + 1 ? P / 2 + 1 : kmax + 1) + 1;
+}
 
 const rs_strategy rs_strategy_tensor = {
     REISSNER_STRATEGY_TENSOR, "tensor", "order-2 tensors integrated on a uniform grid", 2, 1,

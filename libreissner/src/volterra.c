@@ -41,6 +41,10 @@ struct rs_volterra {
     double *x, *v, *acc, *gs;       /* N × n_modes: states, accelerations, source at step start */
     double *g1;                     /* n_modes: the order-1 source p F at the step's end */
     double *r;                      /* n_modes: the order-n source g_n being formed */
+    unsigned char *feed;            /* n_modes: 1 if the mode's order-1 state feeds the products
+                                       (k ≤ Kfeed, MATH §6) */
+    int masked;                     /* some order-1 mode does not feed */
+    double *xf;                     /* 3 × n_modes: η, η̇, η̈ of order 1, the feeding modes only */
     const rs_strategy *strat;       /* how the sources are evaluated (strategy.h) */
     rs_eval ev;                     /* its rule, polynomials, field rows and work */
     rs_grid lgrid, ogrid;           /* load nodes, output points */
@@ -120,7 +124,7 @@ void rs_volterra_free(rs_volterra *v)
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++) rs_wpoly_free(&v->ev.wp[k]);
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
-                 v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
+                 v->gs,   v->g1,   v->feed, v->xf,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
@@ -216,6 +220,8 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->acc = calloc(nn, sizeof(double));
     v->gs = calloc(nn, sizeof(double));
     v->g1 = calloc((size_t)n, sizeof(double));
+    v->feed = calloc((size_t)n, 1);
+    v->xf = calloc(3 * (size_t)n, sizeof(double));
     v->amp = calloc((size_t)N * 3 * 6 * v->K1, sizeof(double));
     ev->fld = calloc((size_t)N * 30 * npz, sizeof(double));
     v->lfld = calloc((size_t)N * 30 * nlz, sizeof(double));
@@ -227,16 +233,25 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->ydec = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->outc = calloc((size_t)(v->n_out + 1) * n, sizeof(double));
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
-        !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
+        !v->g1 || !v->feed || !v->xf || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
         !v->ybuf || !v->ydec || !v->outc) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
     ev->PQ = v->PQ;
     ev->Rk = v->Rk;
-    ev->x = v->x;
-    ev->xd = v->v;
-    ev->xa = v->acc;
+    {
+        const reissner_modeset *set = &v->mb->set;
+        for (int j = 0; j < n; j++) {
+            const reissner_mode *md = &v->mb->modes[j];
+            v->feed[j] = set->first_order[md->family] != 1 || md->k <= set->Kfeed;
+            v->masked |= !v->feed[j];
+        }
+    }
+    /* the tensors read the order-1 states the products see */
+    ev->x = v->masked ? v->xf : v->x;
+    ev->xd = v->masked ? v->xf + n : v->v;
+    ev->xa = v->masked ? v->xf + 2 * n : v->acc;
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &v->mb->modes[j];
         v->proj[j] = reissner_model_projection(m, j);
@@ -301,6 +316,14 @@ static void order_amp(rs_volterra *v, int k, unsigned long rows)
     const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
                  *xa = v->acc + (size_t)(k - 1) * nm;
     double *a = v->amp + (size_t)(k - 1) * 18 * K1;
+    if (k == 1 && v->masked) { /* the products see the feeding modes only */
+        double *f = v->xf;
+        for (size_t j = 0; j < nm; j++) {
+            const double w = v->feed[j];
+            f[j] = w * x[j], f[nm + j] = w * xd[j], f[2 * nm + j] = w * xa[j];
+        }
+        x = f, xd = f + nm, xa = f + 2 * nm;
+    }
     if (rows & (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(2)))
         rs_grid_amp(&v->ev.grid, v->mb, x, a);
     if (rows & RS_ROWS_FIELD(3)) rs_grid_amp(&v->ev.grid, v->mb, xd, a + 6 * K1);
@@ -473,6 +496,13 @@ static void outputs(rs_volterra *v, double *y)
         reissner_jetpoint jp;
         jet_at(v->ofld, no, (size_t)o, N, &jp);
         rs_output_jet(b, ou, &jp, N, yo);
+        /* order 1 from every mode (the jets saw the feeding modes only): linear */
+        const double *c = v->outc + (size_t)o * n;
+        const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+        const double *src = d == 0 ? v->x : d == 1 ? v->v : v->acc;
+        double a = 0;
+        for (int j = 0; j < n; j++) a += c[j] * src[j];
+        yo[0] = a;
     }
 }
 

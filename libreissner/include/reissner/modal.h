@@ -53,6 +53,10 @@ typedef struct {
     int first_order[REISSNER_NFAM]; /* order at which the family is first reached, 0 = never */
     int kmax[REISSNER_NFAM];        /* inclusive wavenumber limit, -1 = family absent */
     int K;                          /* max K_f over the families carrying the input */
+    int Kfeed;                      /* the modes that feed the products of orders ≥ 2: the input
+                                       families' k ≤ Kfeed (= K unless synth.tolerance selects
+                                       fewer, MATH §6); the families first reached at order n
+                                       keep k ≤ n·Kfeed */
     double omega_cut;               /* the cutoff [rad/s] */
 } reissner_modeset;
 

@@ -35,6 +35,11 @@ REISSNER_API double reissner_model_projection(const reissner_model *m, int j);
 /* Linear output coefficient of mode j for output channel o (see reissner_mode_output_coef). */
 REISSNER_API double reissner_model_output_coef(const reissner_model *m, int o, int j);
 
+/* The feeding set (MATH §6): the number of modes that feed the products of orders ≥ 2 (0 for a
+ * NULL model), *kfeed their wavenumber limit, *dropped_db the share of the design strike's slope
+ * energy they leave out, in dB (−inf when none is left out).  Either pointer may be NULL. */
+REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db);
+
 /* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
 REISSNER_API void reissner_model_print_summary(const reissner_model *m, FILE *f);
 

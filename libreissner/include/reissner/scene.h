@@ -72,6 +72,8 @@ typedef struct {
     reissner_strategy strategy;
     int all_families;     /* 1: simulate every family even if unreachable (tests) */
     int no_quasistatic;   /* 1 (synth.quasistatic = off): drop the quasi-static modes (tests) */
+    double tolerance;     /* synth.tolerance [dB re the output]: the error budget of the modes
+                             that feed the products of orders >= 2 (MATH §6); 0 = every mode */
 
     /* [reference] */
     int ref_order;        /* families reached up to this order set the reference mode set */
