@@ -1,6 +1,8 @@
 # libreissner — top-level build.  See README.md.
 #   make            static + shared libraries (libreissner, libreissner-analysis) and the tools
-#   make check      install missing packages, then the Check test suite (prints its summary line)
+#   make check      install missing packages, then check-boundaries and the Check test suite
+#   make check-boundaries  the tools and fuzz targets use public headers only; the shared
+#                   libraries export exactly the functions their public headers declare
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
 #   make check-long the long extremes (tests/test_extremes.c with REISSNER_LONG=1)
@@ -35,7 +37,8 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 OPT      := -O1 -g
 endif
 CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include $(PKG_CFLAGS) $(SANFLAGS)
-# the library's private headers: its own sources and the unit tests of internals only
+# the library's private headers: its own sources and the unit tests of internals only (the tools
+# and fuzz targets compile without them: check-boundaries)
 PRIVATE_CFLAGS := -Ilibreissner/src
 # the library objects (both libraries): only what the public headers mark REISSNER_API is
 # exported (common.h)
@@ -57,6 +60,8 @@ LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 LIB_A   := $(BUILD)/lib/libreissner.a
 LIB_SO  := $(BUILD)/lib/libreissner.so
 HEADERS := $(wildcard libreissner/include/reissner/*.h)
+ANA_HEADERS := libreissner/include/reissner/partials.h
+LIB_HEADERS := $(filter-out $(ANA_HEADERS),$(HEADERS))
 ANA_SRC := $(wildcard libreissner/analysis/*.c)
 ANA_OBJ := $(patsubst libreissner/analysis/%.c,$(BUILD)/obj-analysis/%.o,$(ANA_SRC))
 ANA_A   := $(BUILD)/lib/libreissner-analysis.a
@@ -70,7 +75,7 @@ TEST_OBJ := $(patsubst tests/%.c,$(BUILD)/tests/%.o,$(TEST_SRC))
 TEST_BIN := $(BUILD)/tests/run_tests
 SUITES   := $(patsubst tests/test_%.c,%,$(TEST_SRC))
 
-.PHONY: all lib tools check run-check check-long sanitize valgrind fuzz fuzz-build demo bench install clean deps pd
+.PHONY: all lib tools check check-boundaries run-check check-long sanitize valgrind fuzz fuzz-build demo bench install clean deps pd
 
 all: lib tools
 
@@ -111,7 +116,7 @@ $(ANA_SO): $(ANA_OBJ) $(LIB_SO)
 # every tool links the analysis library (static: only what it calls is pulled in)
 $(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(wildcard tools/common_*.c) $(ANA_A) $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(ANA_A) $(LIB_A) $(LDLIBS) $(ANA_LIBS) $(TOOL_LIBS)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(ANA_A) $(LIB_A) $(LDLIBS) $(ANA_LIBS) $(TOOL_LIBS)
 
 # --- the Pure Data external (pd-lib-builder, linked against the static library) ---------------
 # Not under SAN=1: a sanitized external cannot load into the uninstrumented pd (tests/test_pd.c
@@ -149,8 +154,16 @@ PD_FOR_TESTS :=
 else
 PD_FOR_TESTS := pd
 endif
-run-check: $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
+run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS)
 	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
+
+# The boundaries (scripts/check-boundaries.sh): every tools/*.c and fuzz/fuzz_*.c compiles without
+# -Ilibreissner/src and includes nothing from it; libreissner.so and libreissner-analysis.so
+# export only reissner_* symbols, exactly the functions their public headers declare.
+check-boundaries: $(LIB_SO) $(ANA_SO)
+	@CC='$(CC)' CFLAGS='$(CFLAGS) $(ANA_CFLAGS) $(TOOL_PKG_CFLAGS)' sh scripts/check-boundaries.sh \
+	  --syntax $(wildcard tools/*.c) $(FUZZ_SRC) \
+	  --exports $(LIB_SO) $(LIB_HEADERS) --exports $(ANA_SO) $(ANA_HEADERS)
 
 sanitize:
 	$(MAKE) BUILD=build/san SAN=1 check
