@@ -1,6 +1,8 @@
 # libreissner — top-level build.  See README.md.
 #   make            static + shared libraries (libreissner, libreissner-analysis) and the tools
-#   make check      install missing packages, then the Check test suite (prints its summary line)
+#   make check      install missing packages, then check-boundaries and the Check test suite
+#   make check-boundaries  the tools and fuzz targets use public headers only; the shared
+#                   libraries export exactly the functions their public headers declare
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
 #   make check-long the long extremes (tests/test_extremes.c with REISSNER_LONG=1)
@@ -35,7 +37,8 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 OPT      := -O1 -g
 endif
 CFLAGS  += $(WARN) $(OPT) -fPIC -Ilibreissner/include $(PKG_CFLAGS) $(SANFLAGS)
-# the library's private headers: its own sources and the unit tests of internals only
+# the library's private headers: its own sources and the unit tests of internals only (the tools
+# and fuzz targets compile without them: check-boundaries)
 PRIVATE_CFLAGS := -Ilibreissner/src
 # the library objects (both libraries): only what the public headers mark REISSNER_API is
 # exported (common.h)
@@ -57,6 +60,8 @@ LIB_OBJ := $(patsubst libreissner/src/%.c,$(BUILD)/obj/%.o,$(LIB_SRC))
 LIB_A   := $(BUILD)/lib/libreissner.a
 LIB_SO  := $(BUILD)/lib/libreissner.so
 HEADERS := $(wildcard libreissner/include/reissner/*.h)
+ANA_HEADERS := libreissner/include/reissner/partials.h
+LIB_HEADERS := $(filter-out $(ANA_HEADERS),$(HEADERS))
 ANA_SRC := $(wildcard libreissner/analysis/*.c)
 ANA_OBJ := $(patsubst libreissner/analysis/%.c,$(BUILD)/obj-analysis/%.o,$(ANA_SRC))
 ANA_A   := $(BUILD)/lib/libreissner-analysis.a
@@ -111,7 +116,7 @@ $(ANA_SO): $(ANA_OBJ) $(LIB_SO)
 # every tool links the analysis library (static: only what it calls is pulled in)
 $(BUILD)/bin/%: tools/%.c $(wildcard tools/*.h) $(wildcard tools/common_*.c) $(ANA_A) $(LIB_A)
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(ANA_A) $(LIB_A) $(LDLIBS) $(ANA_LIBS) $(TOOL_LIBS)
+	$(CC) $(CFLAGS) $(TOOL_CFLAGS) $(LDFLAGS) -o $@ $< $(filter-out $<,$(wildcard tools/common_*.c)) $(ANA_A) $(LIB_A) $(LDLIBS) $(ANA_LIBS) $(TOOL_LIBS)
 
 # --- the Pure Data external (pd-lib-builder, linked against the static library) ---------------
 # Not under SAN=1: a sanitized external cannot load into the uninstrumented pd (tests/test_pd.c
@@ -165,20 +170,15 @@ run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS) $(NOALLOC_RUN)
 	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
 	$(if $(NOALLOC_RUN),$(NOALLOC_BIN))
 
-# The rooms' boundaries (docs/ARCHITECTURE.md): the tools and the fuzz targets compile without the
-# private include path; the shared libraries export only reissner_* symbols; every equation tag
-# and section the code cites is defined in docs/MATH.md.
+# The boundaries (scripts/check-boundaries.sh): every tools/*.c and fuzz/fuzz_*.c compiles without
+# -Ilibreissner/src and includes nothing from it; libreissner.so and libreissner-analysis.so
+# export only reissner_* symbols, exactly the functions their public headers declare; every
+# equation tag and section the code cites is defined in docs/MATH.md (docs/ARCHITECTURE.md).
 check-boundaries: $(LIB_SO) $(ANA_SO)
-	@set -e; for f in tools/*.c fuzz/fuzz_*.c; do \
-	  $(CC) $(WARN) -fsyntax-only -Ilibreissner/include -Ifuzz -Ipd_external \
-	    $(addprefix -I,$(wildcard /usr/include/pd)) $(PKG_CFLAGS) $(TOOL_PKG_CFLAGS) $$f \
-	    || { echo "check-boundaries: $$f needs a private header (libreissner/src)"; exit 1; }; \
-	done
-	@bad=$$(for l in $(LIB_SO) $(ANA_SO); do nm -D --defined-only $$l | \
-	  awk '$$2 ~ /^[TDBRWVi]$$/ && $$3 !~ /^reissner_/ && $$3 !~ /^(_init|_fini|__bss_start|_edata|_end)$$/ {print FILENAME": "$$3}' FILENAME=$$l; done); \
-	  if [ -n "$$bad" ]; then echo "check-boundaries: symbols outside the public API:"; echo "$$bad"; exit 1; fi
+	@CC='$(CC)' CFLAGS='$(CFLAGS) $(ANA_CFLAGS) $(TOOL_PKG_CFLAGS)' sh scripts/check-boundaries.sh \
+	  --syntax $(wildcard tools/*.c) $(FUZZ_SRC) \
+	  --exports $(LIB_SO) $(LIB_HEADERS) --exports $(ANA_SO) $(ANA_HEADERS)
 	@bash scripts/check-math-tags.sh
-	@echo "check-boundaries: tools/ and fuzz/ build on public headers only; $(notdir $(LIB_SO)) and $(notdir $(ANA_SO)) export only reissner_* ($$(nm -D --defined-only $(LIB_SO) $(ANA_SO) | grep -c ' reissner_') symbols)"
 
 sanitize:
 	$(MAKE) BUILD=build/san SAN=1 check
