@@ -11,6 +11,15 @@ static inline double bu_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* CPU time of the calling thread in seconds (CLOCK_THREAD_CPUTIME_ID): what a shared machine's
+ * other jobs do not inflate. */
+static inline double bu_cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
 /* qsort comparison of doubles, ascending. */
 static inline int bu_cmp_double(const void *a, const void *b)
 {

@@ -20,26 +20,28 @@
 int vbench_orders(const char *preset, int quick, FILE *csv);
 
 typedef struct {
-    double ns, rt, split[5], ops[5];
-    int modes, dyn, points, latency;
+    double ns, cpu_ns, rt, split[5], ops[5];
+    int modes, dyn, points, latency, feed;
     char strategy[16];
 } vb_row;
 
-/* Render `len` samples of the scene's strike from rest; seconds of wall time, or < 0. */
+/* Render `len` samples of the scene's strike from rest; seconds of wall time, or < 0; *cpu
+ * receives the thread's CPU seconds. */
 static double vb_render(reissner_synth *sy, const reissner_scene *sc, int nout, size_t len,
-                        double *sink)
+                        double *sink, double *cpu)
 {
     enum { B = 256 };
     double in[B], buf[8][B], *out[8];
     for (int o = 0; o < nout && o < 8; o++) out[o] = buf[o];
     reissner_synth_reset(sy);
-    double t0 = bu_now();
+    double t0 = bu_now(), c0 = bu_cpu_now();
     for (size_t pos = 0; pos < len; pos += B) {
         size_t n = len - pos < B ? len - pos : B;
         reissner_scene_excitation(sc, sc->sample_rate, pos, n, in);
         if (reissner_synth_process(sy, in, out, n) != REISSNER_OK) return -1;
         *sink += out[0][n - 1];
     }
+    *cpu = bu_cpu_now() - c0;
     return bu_now() - t0;
 }
 
@@ -64,7 +66,7 @@ static int vb_case(const reissner_scene *base, int order, const char *strategy, 
     const reissner_modal *mb = reissner_model_modal(m);
     const int nout = reissner_model_n_outputs(m);
     const size_t len = (size_t)(dur * sc.sample_rate);
-    double sink = 0, *t = malloc((size_t)reps * sizeof *t);
+    double sink = 0, *t = malloc(2 * (size_t)reps * sizeof *t), *c = t ? t + reps : NULL;
     if (!t || nout > 8) {
         free(t);
         reissner_synth_free(sy);
@@ -72,20 +74,24 @@ static int vb_case(const reissner_scene *base, int order, const char *strategy, 
         snprintf(err, REISSNER_ERRLEN, "bench: out of memory or more than 8 outputs");
         return -1;
     }
-    for (int i = 0; i < reps; i++) t[i] = vb_render(sy, &sc, nout, len, &sink);
+    for (int i = 0; i < reps; i++) t[i] = vb_render(sy, &sc, nout, len, &sink, &c[i]);
     qsort(t, (size_t)reps, sizeof *t, bu_cmp_double);
-    double med = t[reps / 2];
+    qsort(c, (size_t)reps, sizeof *c, bu_cmp_double);
+    double med = t[reps / 2], cmed = c[reps / 2];
     free(t);
     memset(r, 0, sizeof *r);
     r->ns = 1e9 * med / (double)len;
+    r->cpu_ns = 1e9 * cmed / (double)len;
     r->rt = (double)len / sc.sample_rate / med;
     r->modes = mb->n;
+    r->feed = order > 1 ? reissner_model_feeding(m, NULL, NULL) : 0;
     r->dyn = mb->n_dynamic;
     r->latency = reissner_synth_latency(sy);
     snprintf(r->strategy, sizeof r->strategy, "%s", order == 1 && sc.oversample <= 1 ? "bank" : strategy);
     /* the split, from one more (profiled) run */
     reissner_synth_set_profiling(sy, 1);
-    vb_render(sy, &sc, nout, len, &sink);
+    double cpu_prof;
+    vb_render(sy, &sc, nout, len, &sink, &cpu_prof);
     reissner_synth_profile p;
     reissner_synth_get_profile(sy, &p);
     double M = p.steps > 0 ? (double)p.steps / (double)len : 1.0; /* internal steps per sample */
@@ -119,12 +125,13 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
            preset, base.sample_rate, 1e3 * dur, reps);
     printf("ns/sample split: resonators / fields / sources / outputs / decimation (a profiled run); "
            "ops: the plan's estimated flops per output sample\n\n");
-    printf("%-5s %-10s %5s %6s %5s %11s %9s  %-42s %10s\n", "order", "strategy", "cap", "modes",
-           "dyn", "ns/sample", "x realtime", "split [ns/sample]", "ops/sample");
+    printf("%-5s %-10s %5s %6s %5s %5s %10s %10s %9s  %-42s %10s\n", "order", "strategy", "cap",
+           "modes", "dyn", "feed", "wall ns", "cpu ns", "x rt(cpu)", "split [ns/sample]",
+           "ops/sample");
     if (csv)
         fprintf(csv, "scene,order,strategy,modes_cap,modes,dynamic,ns_per_sample,rt_factor,"
                      "resonators_ns,fields_ns,sources_ns,outputs_ns,decimation_ns,ops_per_sample,"
-                     "latency\n");
+                     "latency,cpu_ns_per_sample,feeding_modes\n");
     for (int order = 1; order <= 3; order++)
         for (int si = 0; si < 2; si++) {
             if (order == 1 && si == 1) continue;
@@ -148,17 +155,19 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
                          r.split[1], r.split[2], r.split[3], r.split[4]);
                 snprintf(cap, sizeof cap, "%s", caps[ci] ? "" : "full");
                 if (caps[ci]) snprintf(cap, sizeof cap, "%d", caps[ci]);
-                printf("%-5d %-10s %5s %6d %5d %11.0f %9.3g  %-42s %10.3g\n", order, r.strategy,
-                       cap, r.modes, r.dyn, r.ns, r.rt, split, ops);
+                printf("%-5d %-10s %5s %6d %5d %5d %10.0f %10.0f %9.3g  %-42s %10.3g\n", order,
+                       r.strategy, cap, r.modes, r.dyn, r.feed, r.ns, r.cpu_ns,
+                       1e9 / (r.cpu_ns * base.sample_rate), split, ops);
                 if (csv)
-                    fprintf(csv, "%s,%d,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d\n",
+                    fprintf(csv,
+                            "%s,%d,%s,%d,%d,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%d,%.6g,%d\n",
                             preset, order, r.strategy, caps[ci], r.modes, r.dyn, r.ns, r.rt,
                             r.split[0], r.split[1], r.split[2], r.split[3], r.split[4], ops,
-                            r.latency);
+                            r.latency, r.cpu_ns, r.feed);
                 fflush(stdout);
             }
         }
-    printf("\ntargets (issue #5, default scene, 48 kHz, one core): order 2 >= 5x real time, "
-           "order 3 >= 1x\n");
+    printf("\ntargets (default scene, 48 kHz, one core, CPU time): order 2 >= 10x real time "
+           "(<= 2.1 us per sample), order 3 >= 2x (<= 10 us)\n");
     return 0;
 }

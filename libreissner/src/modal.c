@@ -58,6 +58,14 @@ unsigned reissner_parity_classes(unsigned input_families, int order)
     return order >= 1 ? sn : 0u;
 }
 
+int reissner_mode_reached(const reissner_modal *mb, unsigned input_families, int j, int order)
+{
+    if (!mb || j < 0 || j >= mb->n || order < 1) return 0;
+    const reissner_mode *md = &mb->modes[j];
+    const unsigned cls = 1u << reissner_family_parity(md->family);
+    return (reissner_parity_classes(input_families, order) & cls) && md->k <= order * mb->set.Kfeed;
+}
+
 const char *reissner_family_name(reissner_family f)
 {
     static const char *names[] = {"axial", "plane2", "plane3", "torsion"};

@@ -172,13 +172,18 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
         goto fail;
     if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
     if ((st = feeding_select(m, &beam, &set, err))) goto fail;
+    /* Internal rate: synth.oversample, or the order (auto).  Running the recursion at fs when the
+     * feeding band allows it (MATH §6's alternative) was measured and not taken as the default:
+     * steel-e2, 8 modes, 0.03 N, support.f1 against the reference at the same rate, -65 dB at
+     * M = 1 (axial modes quasi-static above 0.45 fs; -50 dB with all of them resonators) against
+     * -81 dB at M = 2: the first-order hold of the internal sources at fs leaves the floor. */
+    m->M = s->oversample > 0 ? s->oversample : s->order;
     if (s->order > 1) {
         /* Families reached only at order n ≥ 2 are driven up to n times the band: their modes
          * are resonators up to the internal band (0.45 of the internal rate), quasi-static only
          * beyond.  (Quasi-static axial modes just above the output band left a −60 dB floor on
          * the order-2 axial force against the reference; dynamic ones follow the F² law.) */
-        int over = s->oversample > 0 ? s->oversample : s->order;
-        double wint = 2.0 * RS_PI * 0.45 * m->fs * over;
+        double wint = 2.0 * RS_PI * 0.45 * m->fs * m->M;
         m->modal.n_dynamic = 0;
         for (int j = 0; j < m->modal.n; j++) {
             reissner_mode *md = &m->modal.modes[j];
@@ -251,7 +256,7 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
     if (!m || !f) return;
     const reissner_modal *mb = &m->modal;
     const reissner_beam *b = &mb->beam;
-    int over = m->scene.oversample > 0 ? m->scene.oversample : m->scene.order;
+    int over = m->M;
     fprintf(f, "scene: preset %s, order %d, %g Hz (internal %g Hz), cutoff %g Hz\n",
             m->scene.preset, m->scene.order, m->fs, m->fs * over, m->cutoff);
     fprintf(f, "beam: L = %.6g m (vibrating %.6g m), lambda = 1 + %.3e, kappa = %.6g N\n", b->L,
@@ -301,3 +306,5 @@ int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_
     if (dropped_db) *dropped_db = m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY;
     return m->n_feed;
 }
+
+int reissner_model_oversample(const reissner_model *m) { return m ? m->M : 0; }

@@ -22,6 +22,7 @@ struct reissner_model {
     double *feed_w;
     double feed_drop;
     int n_feed;    /* modes that feed */
+    int M;         /* internal steps per output sample (synth.oversample, or auto: MATH §6) */
 };
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]

@@ -111,8 +111,11 @@ const rs_strategy *rs_strategy_choose(const reissner_modal *mb, const reissner_s
                                       int *npoints)
 {
     int kmax = 0, K = mb->set.Kfeed; /* the wavenumber reach of the feeding modes */
-    for (int j = 0; j < mb->n; j++)
-        if (mb->modes[j].k > kmax) kmax = mb->modes[j].k;
+    const unsigned fam_in = reissner_input_families(s->load_type, s->excite_direction);
+    for (int j = 0; j < mb->n; j++) /* the modes the runtime carries (MATH §6) */
+        for (int k = 1; k <= s->order; k++)
+            if (mb->modes[j].k > kmax && reissner_mode_reached(mb, fam_in, j, k))
+                kmax = mb->modes[j].k;
     /* the integrand's wavenumber reach: factors of an order-n source reach n K, the test
      * function kmax (MATH §6) */
     const int P = s->order * (K > 0 ? K : 1) + kmax;

@@ -22,7 +22,11 @@ struct reissner_synth {
     double fprev;                    /* previous input sample */
     reissner_synth_status status;
     void *block;                     /* one allocation holding every array */
-    rs_volterra *vol;                /* orders >= 2 or oversampled: the Volterra runtime */
+    rs_volterra *vol;                /* orders >= 2 or oversampled: the Volterra runtime, for
+                                        orders 2..N (order 1 is this bank, every mode, at fs) */
+    double *dl;                      /* n_out × dlen: the bank's outputs delayed by the runtime's
+                                        latency (its decimator's delay), a ring */
+    int dlen, dpos;
     /* the light settings in force (reissner_synth_retune): per mode p_j, σ_j, output
      * coefficients (n_out × n), and the Kirchhoff–Carrier coefficient */
     double *proj, *sig, *outc, kc_c;
@@ -34,6 +38,7 @@ void reissner_synth_free(reissner_synth *s)
 {
     if (!s) return;
     rs_volterra_free(s->vol);
+    free(s->dl);
     free(s->block);
     free(s->proj);
     free(s->sig);
@@ -116,6 +121,14 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
             free(s);
             return st;
         }
+        s->dlen = rs_volterra_latency(s->vol);
+        s->dl = calloc((size_t)(s->n_out > 0 ? s->n_out : 1) * (size_t)(s->dlen > 0 ? s->dlen : 1),
+                       sizeof(double));
+        if (!s->dl) {
+            rs_volterra_free(s->vol);
+            free(s);
+            return rs_error(err, REISSNER_ENOMEM, "synth: out of memory");
+        }
     }
     int nd = 0;
     for (int j = 0; j < m->modal.n; j++) nd += m->modal.modes[j].dynamic;
@@ -174,6 +187,8 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.spin = s->status.spin_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
+    if (s->dl) memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
+    s->dpos = 0;
     s->fprev = 0;
 }
 
@@ -187,14 +202,8 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
 {
     if (!s || order < 1 || order > s->m->scene.order) return REISSNER_EINVAL;
     int n = s->m->modal.n;
-    if (s->vol) { /* the runtime keeps every order over all modes (quasi-static: η = g/ω²) */
-        const double *x, *v;
-        rs_volterra_order1(s->vol, &x, &v);
-        for (int j = 0; j < n; j++) {
-            const int dyn = s->m->modal.modes[j].dynamic;
-            if (eta) eta[j] = dyn ? x[(size_t)(order - 1) * n + j] : 0.0;
-            if (etadot) etadot[j] = dyn ? v[(size_t)(order - 1) * n + j] : 0.0;
-        }
+    if (order >= 2) { /* the runtime's orders (quasi-static modes report 0) */
+        rs_volterra_get_state(s->vol, order, eta, etadot);
         return REISSNER_OK;
     }
     if (eta) memset(eta, 0, (size_t)n * sizeof(double));
@@ -251,7 +260,7 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
     }
     s->kc_c = kc;
     s->light = t;
-    if (s->vol) return rs_volterra_retune(s->vol, &t, s->proj, s->outc, s->sig, err);
+    if (s->vol && (st = rs_volterra_retune(s->vol, &t, s->proj, s->outc, s->sig, err))) return st;
     return bank_fill(s, NULL, err); /* the fast bank: its resonators at fs, every coefficient */
 }
 
@@ -298,13 +307,10 @@ reissner_status reissner_synth_set_state(reissner_synth *s, int order, const dou
     const int n = s->m->modal.n;
     for (int j = 0; j < n; j++)
         if (!isfinite(eta[j]) || !isfinite(etadot[j])) return REISSNER_EINVAL;
-    if (s->vol) {
-        rs_volterra_set_order1(s->vol, eta, etadot);
-    } else {
-        for (int i = 0; i < s->nd; i++) {
-            s->x[i] = eta[s->idx[i]];
-            s->v[i] = etadot[s->idx[i]];
-        }
+    if (s->vol) rs_volterra_set_order1(s->vol, eta, etadot);
+    for (int i = 0; i < s->nd; i++) {
+        s->x[i] = eta[s->idx[i]];
+        s->v[i] = etadot[s->idx[i]];
     }
     return REISSNER_OK;
 }
@@ -404,26 +410,14 @@ static double bank_step_any(const reissner_synth *s, double f0, double f1, int f
 static void update_kc(reissner_synth *s)
 {
     const reissner_model *m = s->m;
-    if (s->vol) {
-        const double *x, *v;
-        rs_volterra_order1(s->vol, &x, &v);
-        s->status.kc_ratio = rs_kc_ratio(m, s->kc_c, x, v, NULL, m->modal.n);
-    } else {
-        s->status.kc_ratio = rs_kc_ratio(m, s->kc_c, s->x, s->v, s->idx, s->nd);
-    }
+    s->status.kc_ratio = rs_kc_ratio(m, s->kc_c, s->x, s->v, s->idx, s->nd);
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
     if (s->status.rho31 > REISSNER_RHO31_LIMIT) s->status.rho31_warnings++;
-    if (m->spin_j >= 0) { /* the rigid spin's angle: a1 = coef · η (a constant mode shape) */
-        const double *x = s->x, *xd;
-        int i = s->spin_i;
-        if (s->vol) {
-            rs_volterra_order1(s->vol, &x, &xd);
-            i = m->spin_j;
-        }
-        s->status.spin = fabs(m->modal.modes[m->spin_j].coef[0] * x[i]);
+    if (m->spin_j >= 0 && s->spin_i >= 0) { /* the rigid spin's angle: a1 = coef · η */
+        s->status.spin = fabs(m->modal.modes[m->spin_j].coef[0] * s->x[s->spin_i]);
         if (s->status.spin > s->status.spin_max) s->status.spin_max = s->status.spin;
         if (s->status.spin > 1.0) s->status.spin_warnings++;
     }
@@ -434,23 +428,22 @@ int reissner_synth_latency(const reissner_synth *s)
     return s && s->vol ? rs_volterra_latency(s->vol) : 0;
 }
 
+static reissner_status process_chunks(reissner_synth *s, const double *in, double *const *out,
+                                      double *const *out_orders, size_t n);
+
 reissner_status reissner_synth_process_orders(reissner_synth *s, const double *in,
                                               double *const *out_orders, size_t n)
 {
     if (!s || (!out_orders && n > 0)) return REISSNER_EINVAL;
-    if (s->vol) {
-        for (int o = 0; o < s->n_out * s->m->scene.order && n > 0; o++)
-            if (!out_orders[o]) return REISSNER_EINVAL;
-        reissner_status st = rs_volterra_process(s->vol, in, NULL, out_orders, n, &s->status.faults);
-        s->status.samples += n;
-        if (n > 0) update_kc(s);
-        return st;
-    }
-    return reissner_synth_process(s, in, out_orders, n); /* order 1: one part per channel */
+    if (!s->vol) return reissner_synth_process(s, in, out_orders, n); /* one part per channel */
+    const int N = s->m->scene.order;
+    for (int o = 0; o < s->n_out * N && n > 0; o++)
+        if (!out_orders[o]) return REISSNER_EINVAL;
+    double *first[REISSNER_MAX_OUTPUTS]; /* order 1 of each channel */
+    for (int o = 0; o < s->n_out; o++) first[o] = out_orders[(size_t)o * N];
+    return process_chunks(s, in, first, out_orders, n);
 }
 
-static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
-                                     size_t n);
 
 /* Blocks longer than this are processed in pieces, so that the per-block checks (non-finite
  * values, the flush of decayed states before they turn subnormal) run at least this often. */
@@ -462,27 +455,54 @@ reissner_status reissner_synth_process(reissner_synth *s, const double *in, doub
     if (!s || (!out && n > 0)) return REISSNER_EINVAL;
     for (int o = 0; o < s->n_out && n > 0; o++)
         if (!out[o]) return REISSNER_EINVAL;
-    if (n <= RS_MAX_BLOCK) return process_block(s, in, out, n);
+    return process_chunks(s, in, out, NULL, n);
+}
+
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     double *const *out_orders, size_t n);
+
+/* Blocks of at most RS_MAX_BLOCK samples: out receives the sum of the orders (or, with
+ * out_orders, order 1, the other orders going to out_orders). */
+static reissner_status process_chunks(reissner_synth *s, const double *in, double *const *out,
+                                      double *const *out_orders, size_t n)
+{
+    if (n <= RS_MAX_BLOCK) return process_block(s, in, out, out_orders, n);
     reissner_status st = REISSNER_OK;
-    double *op[REISSNER_MAX_OUTPUTS];
+    const int N = s->m->scene.order;
+    double *op[REISSNER_MAX_OUTPUTS], *oq[REISSNER_MAX_OUTPUTS * 3];
     for (size_t pos = 0; pos < n; pos += RS_MAX_BLOCK) {
         size_t len = n - pos < RS_MAX_BLOCK ? n - pos : RS_MAX_BLOCK;
         for (int o = 0; o < s->n_out; o++) op[o] = out[o] + pos;
-        reissner_status r = process_block(s, in ? in + pos : NULL, op, len);
+        if (out_orders)
+            for (int q = 0; q < s->n_out * N; q++) oq[q] = out_orders[q] + pos;
+        reissner_status r = process_block(s, in ? in + pos : NULL, op, out_orders ? oq : NULL, len);
         if (r != REISSNER_OK) st = r;
     }
     return st;
 }
 
-static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
-                                     size_t n)
+/* The bank's outputs delayed by the runtime's latency (a ring of dlen samples per channel), so
+ * that order 1 lines up with the decimated orders 2..N. */
+static void delay_outputs(reissner_synth *s, double *const *out, size_t n)
 {
-    if (s->vol) {
-        reissner_status st = rs_volterra_process(s->vol, in, out, NULL, n, &s->status.faults);
-        s->status.samples += n;
-        if (n > 0) update_kc(s);
-        return st;
+    const int D = s->dlen;
+    if (D <= 0) return;
+    for (int o = 0; o < s->n_out; o++) {
+        double *ring = s->dl + (size_t)o * (size_t)D, *y = out[o];
+        int pos = s->dpos;
+        for (size_t t = 0; t < n; t++) {
+            double d = ring[pos];
+            ring[pos] = y[t];
+            y[t] = d;
+            if (++pos == D) pos = 0;
+        }
     }
+    s->dpos = (int)((s->dpos + n) % (size_t)D);
+}
+
+static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
+                                     double *const *out_orders, size_t n)
+{
     const size_t nn = (size_t)(s->nd > 0 ? s->nd : 1);
     const int n_out = s->n_out;
     /* γ1 = 0 for every mode under a zero-order hold: skip those terms */
@@ -491,14 +511,16 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
      * are loaded once per call rather than once per sample */
     const reissner_synth bank = *s;
     double fprev = s->fprev;
-    int bad_input = 0;
+    unsigned long bad_input = 0;
     for (size_t t = 0; t < n; t++) {
         double f = in ? in[t] : 0.0;
-        if (!isfinite(f)) { /* volterra.h: reset to silence, count, report REISSNER_ENUM */
-            reissner_synth_reset(s);
+        if (!isfinite(f)) { /* synth.h: reset to silence, count, report REISSNER_ENUM (the
+                               runtime of orders ≥ 2 sees the same sample and resets itself) */
+            memset(s->x, 0, (size_t)s->nd * sizeof(double));
+            memset(s->v, 0, (size_t)s->nd * sizeof(double));
             fprev = f = 0.0;
             s->status.faults++;
-            bad_input = 1;
+            bad_input++;
         }
         double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
         fprev = f;
@@ -509,6 +531,20 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
     }
     s->fprev = fprev;
     s->status.samples += n;
+    reissner_status vst = REISSNER_OK;
+    if (s->vol && n > 0) { /* orders 2..N, added to the delayed order 1 */
+        delay_outputs(s, out, n);
+        unsigned long vf = 0; /* its faults, less the input samples counted above */
+        vst = rs_volterra_process(s->vol, in, out_orders ? NULL : out, out_orders, n, &vf);
+        if (vf > bad_input) { /* the runtime recovered from a fault: the whole synth does */
+            s->status.faults += vf - bad_input;
+            memset(s->x, 0, (size_t)s->nd * sizeof(double));
+            memset(s->v, 0, (size_t)s->nd * sizeof(double));
+            memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
+            for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
+            s->fprev = 0;
+        }
+    }
     /* Per block: detect non-finite states (recover to silence) and flush states that decayed
      * far below any audible level, so that they never become denormal. */
     const double sum = rs_flush_tiny(s->x, s->v, NULL, (size_t)s->nd, 1e-200);
@@ -522,5 +558,5 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
         return REISSNER_ENUM;
     }
     if (n > 0) update_kc(s);
-    return bad_input ? REISSNER_ENUM : REISSNER_OK;
+    return bad_input || vst != REISSNER_OK ? REISSNER_ENUM : REISSNER_OK;
 }

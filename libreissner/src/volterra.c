@@ -28,12 +28,18 @@
 
 struct rs_volterra {
     const reissner_model *m;
-    const reissner_modal *mb;
+    const reissner_modal *mb;       /* the runtime's basis: &rb */
+    reissner_modal rb;              /* the model's modes that take part at some order (MATH §6):
+                                       order-1 families' k ≤ n·Kfeed where order n reaches them,
+                                       the families first reached at order n ≥ 2 */
+    int *full;                      /* n_modes: the model's index of runtime mode i */
+    int n_model;                    /* the model's modes */
+    int *act[4], nact[4];           /* per order k = 1..N: the runtime modes active at order k */
     const reissner_scene *sc;
     reissner_beam beam;
     int N;                          /* synth.order: orders 1..N */
     int M;                          /* oversampling: internal steps per output sample */
-    int n_modes;                    /* modes of the model (dynamic and quasi-static) */
+    int n_modes;                    /* runtime modes (dynamic and quasi-static) */
     int n_out;                      /* output channels */
     double fsi, hi;                 /* internal rate M·fs and its step */
     reissner_resonator *res1, *resn; /* per mode at hi: input hold (order 1), synth hold */
@@ -41,10 +47,6 @@ struct rs_volterra {
     double *x, *v, *acc, *gs;       /* N × n_modes: states, accelerations, source at step start */
     double *g1;                     /* n_modes: the order-1 source p F at the step's end */
     double *r;                      /* n_modes: the order-n source g_n being formed */
-    unsigned char *feed;            /* n_modes: 1 if the mode's order-1 state feeds the products
-                                       (k ≤ Kfeed, MATH §6) */
-    int masked;                     /* some order-1 mode does not feed */
-    double *xf;                     /* 3 × n_modes: η, η̇, η̈ of order 1, the feeding modes only */
     const rs_strategy *strat;       /* how the sources are evaluated (strategy.h) */
     rs_eval ev;                     /* its rule, polynomials, field rows and work */
     rs_grid lgrid, ogrid;           /* load nodes, output points */
@@ -86,11 +88,12 @@ void rs_volterra_opcount(const rs_volterra *v, double *ops)
 {
     const int N = v->N;
     const rs_grid *g = &v->ev.grid;
-    int ndyn = 0;
-    for (int j = 0; j < v->n_modes; j++) ndyn += v->mb->modes[j].dynamic;
     for (int i = 0; i < RS_PROF_N; i++) ops[i] = 0;
-    /* resonators: 4 state coefficients + 4 input coefficients + the acceleration (D8) */
-    ops[RS_PROF_RESONATORS] = N * (20.0 * ndyn + 2.0 * (v->n_modes - ndyn));
+    /* resonators: 4 state coefficients + 4 input coefficients + the acceleration (D8), per
+     * active mode and order */
+    for (int k = 1; k <= N; k++)
+        for (int q = 0; q < v->nact[k]; q++)
+            ops[RS_PROF_RESONATORS] += v->mb->modes[v->act[k][q]].dynamic ? 20.0 : 2.0;
     for (int m = 1; m <= N; m++) {
         if (m < N) ops[RS_PROF_FIELDS] += v->strat->field_ops(&v->ev, v->ev.rows[m]);
         if (m >= 2) ops[RS_PROF_SOURCES] += v->strat->source_ops(&v->ev, m);
@@ -122,9 +125,11 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->lgrid);
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
-    for (int k = 0; k < 4; k++) rs_wpoly_free(&v->ev.wp[k]);
+    for (int k = 0; k < 4; k++) rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]);
+    free(v->rb.modes);
+    free(v->full);
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
-                 v->gs,   v->g1,   v->feed, v->xf,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
+                 v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
@@ -150,10 +155,18 @@ double rs_volterra_rho31(const rs_volterra *v)
 
 int rs_volterra_latency(const rs_volterra *v) { return reissner_decimator_delay(v->dec); }
 
-void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd)
+void rs_volterra_get_state(const rs_volterra *v, int order, double *x, double *xd)
 {
-    *x = v->x;
-    *xd = v->v;
+    const size_t nm = (size_t)v->n_modes, o = (size_t)(order - 1);
+    for (int j = 0; j < v->n_model; j++) {
+        if (x) x[j] = 0.0;
+        if (xd) xd[j] = 0.0;
+    }
+    for (size_t i = 0; i < nm; i++) {
+        if (!v->mb->modes[i].dynamic) continue;
+        if (x) x[v->full[i]] = v->x[o * nm + i];
+        if (xd) xd[v->full[i]] = v->v[o * nm + i];
+    }
 }
 
 void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
@@ -163,13 +176,49 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
     memset(v->v, 0, nn * sizeof(double));
     memset(v->acc, 0, nn * sizeof(double));
     memset(v->gs, 0, nn * sizeof(double));
-    for (int j = 0; j < v->n_modes; j++) {
-        const reissner_mode *md = &v->mb->modes[j];
+    for (int q = 0; q < v->nact[1]; q++) {
+        const int i = v->act[1][q], j = v->full[i];
+        const reissner_mode *md = &v->mb->modes[i];
         if (!md->dynamic) continue;
-        v->x[j] = x[j];
-        v->v[j] = xd[j];
-        v->acc[j] = -2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
+        v->x[i] = x[j];
+        v->v[i] = xd[j];
+        v->acc[i] = -2.0 * v->sig[i] * xd[j] - md->omega * md->omega * x[j];
     }
+}
+
+/* The runtime's basis (MATH §6): mode j of the model takes part at order k when its family's
+ * parity class is reached at order k and k_j ≤ k·Kfeed (the products of the feeding modes reach
+ * no higher wavenumber); the runtime keeps the modes that take part at some order. */
+static reissner_status runtime_basis(rs_volterra *v, const reissner_modal *mbm, char *err)
+{
+    const reissner_scene *s = v->sc;
+    const unsigned fam_in = reissner_input_families(s->load_type, s->excite_direction);
+    const int N = v->N;
+    v->n_model = mbm->n;
+    v->rb = *mbm;
+    v->rb.modes = calloc((size_t)(mbm->n > 0 ? mbm->n : 1), sizeof *v->rb.modes);
+    v->full = calloc((size_t)(mbm->n > 0 ? mbm->n : 1), sizeof *v->full);
+    for (int k = 1; k <= N; k++) v->act[k] = calloc((size_t)(mbm->n > 0 ? mbm->n : 1), sizeof(int));
+    if (!v->rb.modes || !v->full || !v->act[1] || (N >= 2 && !v->act[2]) || (N >= 3 && !v->act[3]))
+        return rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes)", mbm->n);
+    int nr = 0, ndyn = 0;
+    for (int j = 0; j < mbm->n; j++) {
+        const reissner_mode *md = &mbm->modes[j];
+        int any = 0;
+        for (int k = 1; k <= N; k++)
+            if (reissner_mode_reached(mbm, fam_in, j, k)) {
+                v->act[k][v->nact[k]++] = nr;
+                any = 1;
+            }
+        if (!any) continue;
+        v->rb.modes[nr] = *md;
+        v->full[nr] = j;
+        ndyn += md->dynamic;
+        nr++;
+    }
+    v->rb.n = nr;
+    v->rb.n_dynamic = ndyn;
+    return REISSNER_OK;
 }
 
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err)
@@ -179,12 +228,13 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     rs_volterra *v = calloc(1, sizeof *v);
     if (!v) return rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
     v->m = m;
-    v->mb = reissner_model_modal(m);
     v->sc = reissner_model_scene(m);
-    v->beam = v->mb->beam;
     const reissner_scene *s = v->sc;
     v->N = s->order;
-    v->M = s->oversample > 0 ? s->oversample : s->order;
+    v->M = reissner_model_oversample(m);
+    if ((st = runtime_basis(v, reissner_model_modal(m), err))) goto fail;
+    v->mb = &v->rb;
+    v->beam = v->mb->beam;
     v->n_modes = v->mb->n;
     v->n_out = s->n_outputs;
     v->fsi = s->sample_rate * v->M;
@@ -220,8 +270,6 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->acc = calloc(nn, sizeof(double));
     v->gs = calloc(nn, sizeof(double));
     v->g1 = calloc((size_t)n, sizeof(double));
-    v->feed = calloc((size_t)n, 1);
-    v->xf = calloc(3 * (size_t)n, sizeof(double));
     v->amp = calloc((size_t)N * 3 * 6 * v->K1, sizeof(double));
     ev->fld = calloc((size_t)N * 30 * npz, sizeof(double));
     v->lfld = calloc((size_t)N * 30 * nlz, sizeof(double));
@@ -233,30 +281,22 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->ydec = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->outc = calloc((size_t)(v->n_out + 1) * n, sizeof(double));
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
-        !v->g1 || !v->feed || !v->xf || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
+        !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
         !v->ybuf || !v->ydec || !v->outc) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
     ev->PQ = v->PQ;
     ev->Rk = v->Rk;
-    {
-        const reissner_modeset *set = &v->mb->set;
-        for (int j = 0; j < n; j++) {
-            const reissner_mode *md = &v->mb->modes[j];
-            v->feed[j] = set->first_order[md->family] != 1 || md->k <= set->Kfeed;
-            v->masked |= !v->feed[j];
-        }
-    }
-    /* the tensors read the order-1 states the products see */
-    ev->x = v->masked ? v->xf : v->x;
-    ev->xd = v->masked ? v->xf + n : v->v;
-    ev->xa = v->masked ? v->xf + 2 * n : v->acc;
+    ev->x = v->x;
+    ev->xd = v->v;
+    ev->xa = v->acc;
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &v->mb->modes[j];
-        v->proj[j] = reissner_model_projection(m, j);
+        v->proj[j] = reissner_model_projection(m, v->full[j]);
         v->sig[j] = md->sigma;
-        for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = reissner_model_output_coef(m, o, j);
+        for (int o = 0; o < v->n_out; o++)
+            v->outc[(size_t)o * n + j] = reissner_model_output_coef(m, o, v->full[j]);
         if (!md->dynamic) continue;
         if ((st = reissner_resonator_design(md->omega, md->sigma, v->hi, s->excite_hold,
                                             &v->res1[j], err)) ||
@@ -316,14 +356,7 @@ static void order_amp(rs_volterra *v, int k, unsigned long rows)
     const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
                  *xa = v->acc + (size_t)(k - 1) * nm;
     double *a = v->amp + (size_t)(k - 1) * 18 * K1;
-    if (k == 1 && v->masked) { /* the products see the feeding modes only */
-        double *f = v->xf;
-        for (size_t j = 0; j < nm; j++) {
-            const double w = v->feed[j];
-            f[j] = w * x[j], f[nm + j] = w * xd[j], f[2 * nm + j] = w * xa[j];
-        }
-        x = f, xd = f + nm, xa = f + 2 * nm;
-    }
+
     if (rows & (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(2)))
         rs_grid_amp(&v->ev.grid, v->mb, x, a);
     if (rows & RS_ROWS_FIELD(3)) rs_grid_amp(&v->ev.grid, v->mb, xd, a + 6 * K1);
@@ -401,16 +434,18 @@ reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, con
 {
     const int n = v->n_modes;
     /* σ_j ≥ 0 and finite (checked by the caller): the designs cannot fail */
+    const int nm = v->n_model;
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &v->mb->modes[j];
-        v->proj[j] = proj[j];
-        v->sig[j] = sig[j];
-        for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = outc[(size_t)o * n + j];
+        const int jm = v->full[j];
+        v->proj[j] = proj[jm];
+        v->sig[j] = sig[jm];
+        for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = outc[(size_t)o * nm + jm];
         if (!md->dynamic) continue;
         reissner_status st;
-        if ((st = reissner_resonator_design(md->omega, sig[j], v->hi, v->sc->excite_hold,
+        if ((st = reissner_resonator_design(md->omega, sig[jm], v->hi, v->sc->excite_hold,
                                             &v->res1[j], err)) ||
-            (st = reissner_resonator_design(md->omega, sig[j], v->hi, v->sc->synth_hold,
+            (st = reissner_resonator_design(md->omega, sig[jm], v->hi, v->sc->synth_hold,
                                             &v->resn[j], err)))
             return st;
     }
@@ -431,13 +466,18 @@ reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, con
 void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
                            const double *xa, double F, double *g)
 {
-    const size_t nm = (size_t)v->n_modes;
-    memcpy(v->x, x, (size_t)(nord - 1) * nm * sizeof(double));
-    memcpy(v->v, xd, (size_t)(nord - 1) * nm * sizeof(double));
-    memcpy(v->acc, xa, (size_t)(nord - 1) * nm * sizeof(double));
+    const size_t nm = (size_t)v->n_modes, nf = (size_t)v->n_model;
+    for (int k = 1; k < nord; k++)
+        for (int q = 0; q < v->nact[k]; q++) {
+            const size_t i = (size_t)v->act[k][q], j = (size_t)v->full[i], o = (size_t)(k - 1);
+            v->x[o * nm + i] = x[o * nf + j];
+            v->v[o * nm + i] = xd[o * nf + j];
+            v->acc[o * nm + i] = xa[o * nf + j];
+        }
     for (int k = 1; k < nord; k++) order_grid(v, k, 1);
     source(v, nord, F);
-    memcpy(g, v->r, nm * sizeof(double));
+    for (size_t j = 0; j < nf; j++) g[j] = 0.0;
+    for (size_t i = 0; i < nm; i++) g[v->full[i]] = v->r[i];
     rs_volterra_reset(v);
 }
 
@@ -448,7 +488,9 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
     const size_t nm = (size_t)v->n_modes;
     double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
            *xa = v->acc + (size_t)(k - 1) * nm;
-    for (size_t j = 0; j < nm; j++) {
+    const int *act = v->act[k];
+    for (int q = 0; q < v->nact[k]; q++) {
+        const int j = act[q];
         const reissner_mode *md = &v->mb->modes[j];
         if (md->dynamic) {
             reissner_resonator_step(&res[j], &x[j], &xd[j], g0[j], g1[j]);
@@ -484,7 +526,8 @@ static void outputs(rs_volterra *v, double *y)
         double *yo = y + (size_t)o * N;
         if (ou->kind == REISSNER_OUT_U) {
             const double *c = v->outc + (size_t)o * n;
-            for (int k = 1; k <= N; k++) {
+            yo[0] = 0.0; /* order 1 is the synth's bank (every mode, at fs) */
+            for (int k = 2; k <= N; k++) {
                 const double *src = ou->deriv == 0 ? v->x : ou->deriv == 1 ? v->v : v->acc;
                 src += (size_t)(k - 1) * n;
                 double a = 0;
@@ -496,13 +539,7 @@ static void outputs(rs_volterra *v, double *y)
         reissner_jetpoint jp;
         jet_at(v->ofld, no, (size_t)o, N, &jp);
         rs_output_jet(b, ou, &jp, N, yo);
-        /* order 1 from every mode (the jets saw the feeding modes only): linear */
-        const double *c = v->outc + (size_t)o * n;
-        const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
-        const double *src = d == 0 ? v->x : d == 1 ? v->v : v->acc;
-        double a = 0;
-        for (int j = 0; j < n; j++) a += c[j] * src[j];
-        yo[0] = a;
+        yo[0] = 0.0; /* order 1 is the synth's bank (every mode, at fs) */
     }
 }
 
@@ -532,7 +569,10 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double Fout = sub == M ? f : Fb;
             /* order 1 */
             double *gs1 = v->gs;
-            for (int j = 0; j < nm; j++) gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
+            for (int q = 0; q < v->nact[1]; q++) {
+                const int j = v->act[1][q];
+                gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
+            }
             bank_advance(v, 1, v->res1, gs1, g1);
             PROF_MARK(RS_PROF_RESONATORS);
             order_grid(v, 1, N > 1);
@@ -557,7 +597,8 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
              * internal sources from their right limits (the FOH of g_n joins the right limit at
              * the step's start to the left limit at its end). */
             if (Fout != Fb) {
-                for (int j = 0; j < nm; j++) {
+                for (int q = 0; q < v->nact[1]; q++) {
+                    const int j = v->act[1][q];
                     const reissner_mode *md = &v->mb->modes[j];
                     double d = v->proj[j] * (Fout - Fb);
                     if (md->dynamic) v->acc[j] += d;
@@ -569,9 +610,10 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                     source(v, k, Fout);
                     double *gsk = v->gs + (size_t)(k - 1) * nm, *x = v->x + (size_t)(k - 1) * nm,
                            *xd = v->v + (size_t)(k - 1) * nm, *xa = v->acc + (size_t)(k - 1) * nm;
-                    for (int j = 0; j < nm; j++) {
+                    memcpy(gsk, v->r, (size_t)nm * sizeof(double));
+                    for (int q = 0; q < v->nact[k]; q++) {
+                        const int j = v->act[k][q];
                         const reissner_mode *md = &v->mb->modes[j];
-                        gsk[j] = v->r[j];
                         if (md->dynamic)
                             xa[j] = v->r[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
                         else
@@ -593,12 +635,12 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             if (reissner_decimator_push(v->dec, v->ybuf, v->ydec)) {
                 for (int o = 0; o < v->n_out; o++) {
                     double sum = 0;
-                    for (int k = 0; k < N; k++) {
+                    for (int k = 1; k < N; k++) {
                         double y = v->ydec[(size_t)o * N + k];
                         sum += y;
                         if (out_orders) out_orders[(size_t)o * N + k][t] = y;
                     }
-                    if (out) out[o][t] = sum;
+                    if (out) out[o][t] += sum;
                 }
             }
             PROF_MARK(RS_PROF_DECIMATION);

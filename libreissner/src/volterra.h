@@ -8,13 +8,15 @@
 
 typedef struct rs_volterra rs_volterra;
 
-/* Light changes in place (reissner_synth_retune): new p_j, output coefficients (n_out × n_modes) and
- * σ_j; the load nodes and output points moved to s2's positions.  No allocation. */
+/* Light changes in place (reissner_synth_retune): new p_j, output coefficients and σ_j over the
+ * model's modes (outc: n_out × the model's modes); the load nodes and output points moved to
+ * s2's positions.  No allocation. */
 reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, const double *proj,
                                    const double *outc, const double *sig, char *err);
 
-/* The order-nord source g (n_modes entries, D11) that the runtime computes from given
- * lower-order states (x, xd, xa: N × n_modes arrays, orders 1..nord−1 read) and input F, through the same fields,
+/* The order-nord source g (over the model's modes, D11) that the runtime computes from given
+ * lower-order states (x, xd, xa: N × (the model's modes) arrays, orders 1..nord−1 read, as far
+ * as the runtime carries them: the feeding modes at order 1) and input F, through the same fields,
  * polynomials and projections as a step (for tests); the runtime is left at rest. */
 void rs_volterra_source_at(rs_volterra *v, int nord, const double *x, const double *xd,
                            const double *xa, double F, double *g);
@@ -33,17 +35,21 @@ void rs_volterra_opcount(const rs_volterra *v, double *ops);
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err);
 void rs_volterra_free(rs_volterra *v);
 void rs_volterra_reset(rs_volterra *v);
-/* n_samples output samples; out_orders: n_out × N channel pointers (channel o, order k at
- * o*N + k − 1), or NULL; out: the sum over orders, or NULL. */
+/* n_samples output samples of orders 2..N (order 1 is the synth's bank at fs, every mode):
+ * out_orders: n_out × N channel pointers (channel o, order k at o*N + k − 1; the order-1 slots
+ * are not written), or NULL; out: orders 2..N are ADDED to it, or NULL.  The outputs are
+ * latency samples late (the decimator's delay). */
 reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *const *out,
                                     double *const *out_orders, size_t n_samples,
                                     unsigned long *faults);
 int rs_volterra_latency(const rs_volterra *v);
 /* ρ31 = √(⟨E3⟩/⟨E1⟩) of the leaky-averaged modal energy norms (0 if N < 3 or at rest). */
 double rs_volterra_rho31(const rs_volterra *v);
-/* The states: N × n_modes arrays (order k at (k − 1)·n_modes), the order-1 state first. */
-void rs_volterra_order1(const rs_volterra *v, const double **x, const double **xd);
-/* Set the order-1 state of the dynamic modes (η, η̇ over the model's modes; quasi-static entries
- * ignored) and zero orders ≥ 2 (their sources restart from the new order-1 state). */
+/* The state of order `order` (1..N) over the model's modes (η, η̇; 0 for modes the runtime does
+ * not carry and for quasi-static modes); either array may be NULL. */
+void rs_volterra_get_state(const rs_volterra *v, int order, double *x, double *xd);
+/* Set the order-1 state of the feeding modes (η, η̇ over the model's modes; quasi-static and
+ * non-feeding entries ignored) and zero orders ≥ 2 (their sources restart from the new order-1
+ * state). */
 void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd);
 #endif

@@ -83,6 +83,11 @@ REISSNER_API int reissner_family_parity(reissner_family f);
  * input_families (bit f: family f): S_1 the inputs' classes, S_n = S_{n−1} ⊕ S_1 (MATH §5);
  * 0 for n < 1. */
 REISSNER_API unsigned reissner_parity_classes(unsigned input_families, int order);
+/* 1 if mode j takes part at order n ≥ 1 of a run driven on input_families: its family's parity
+ * class is reached at order n and k_j ≤ n·Kfeed (the products of the feeding modes reach no
+ * higher wavenumber, MATH §6); 0 otherwise. */
+REISSNER_API int reissner_mode_reached(const reissner_modal *mb, unsigned input_families, int j,
+                                       int order);
 
 /* Families that carry an input of a given type and world direction at order 1, as a bit mask
  * (bit f set for family f): force d1 → AXIAL, d2 → PLANE2, d3 → PLANE3; torque d1 → TORSION,

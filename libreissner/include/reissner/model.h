@@ -40,6 +40,10 @@ REISSNER_API double reissner_model_output_coef(const reissner_model *m, int o, i
  * energy they leave out, in dB (−inf when none is left out).  Either pointer may be NULL. */
 REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db);
 
+/* Internal steps per output sample of the recursion: synth.oversample, or for 0 (auto) the order
+ * (MATH §6); 0 for a NULL model. */
+REISSNER_API int reissner_model_oversample(const reissner_model *m);
+
 /* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
 REISSNER_API void reissner_model_print_summary(const reissner_model *m, FILE *f);
 
