@@ -95,16 +95,18 @@ typedef struct {
     unsigned long last_faults, faults_total, faults_reported;
     long fault_hold;          /* samples before the next fault report (at most one a second) */
     int kc_over;
+    int feed_over;            /* the feeding share is above the plan's budget */
 
     /* events for the clock callback */
     t_clock *clk;
-    int ev_swap, ev_fault, ev_kc, ev_load, load_warned;
+    int ev_swap, ev_fault, ev_kc, ev_load, ev_feed, load_warned;
     double load;              /* perform time / block duration, smoothed over ~1 s */
     double load_last;
     rslot *errslot;
     reissner_transfer_info tinfo;
     int tinfo_valid;
     double ev_kc_ratio;
+    double ev_feed_share, ev_feed_budget;
 
     /* shared with the worker */
     _Atomic(rreq *) req;
@@ -385,6 +387,14 @@ static t_int *reissner_perform(t_int *w)
             clock_delay(x->clk, 0);
         }
         x->kc_over = over;
+        int fover = st.feed_share > st.feed_budget;
+        if (fover && !x->feed_over) {
+            x->ev_feed = 1;
+            x->ev_feed_share = st.feed_share;
+            x->ev_feed_budget = st.feed_budget;
+            clock_delay(x->clk, 0);
+        }
+        x->feed_over = fover;
     }
     x->fault_hold -= n;
     if (x->faults_total != x->faults_reported && x->fault_hold <= 0) {
@@ -491,6 +501,18 @@ static void reissner_tick(t_reissner *x)
         double v[1] = {x->load};
         out_status(x, "load", 1, v);
     }
+    if (x->ev_feed) {
+        x->ev_feed = 0;
+        post("reissner~: warning: the input put %.1f dB of the order-1 slope energy outside the "
+             "modes that feed orders >= 2 (the plan allows %.1f dB): the products miss more than "
+             "synth.tolerance; set a lower synth.tolerance (0: every mode feeds) or the strike "
+             "you play",
+             10 * log10(x->ev_feed_share), 10 * log10(x->ev_feed_budget));
+        reissner_synth_status st;
+        reissner_synth_get_status(x->cur->synth, &st);
+        double v[2] = {10 * log10(x->ev_feed_share), (double)st.feed_warnings};
+        out_status(x, "feeding", 2, v);
+    }
     if (x->ev_kc) {
         x->ev_kc = 0;
         post("reissner~: warning: convergence: Kirchhoff-Carrier pitch-glide ratio %g > 1: the "
@@ -531,6 +553,11 @@ static void print_info(t_reissner *x)
          "Kirchhoff-Carrier ratio %g (max %g, %lu blocks above 1), rho31 %g",
          x->nouts, x->cur->latency, x->cur->plan_ms, x->faults_total, st.kc_ratio,
          st.kc_ratio_max, st.kc_warnings, st.rho31);
+    if (reissner_model_scene(x->cur->model)->order > 1)
+        post("reissner~: feeding: %.1f dB of the order-1 slope energy outside the feeding modes "
+             "(max %.1f, budget %.1f dB, %lu blocks above)",
+             10 * log10(st.feed_share + 1e-300), 10 * log10(st.feed_share_max + 1e-300),
+             10 * log10(st.feed_budget), st.feed_warnings);
     post("reissner~: cost: %.2f%% of real time (smoothed over about 1 s; last block %.2f%%)",
          100 * x->load, 100 * x->load_last);
     post("reissner~: plans: %lu made, %lu coalesced (superseded), %lu failed; %ld alive; "

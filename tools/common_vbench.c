@@ -84,7 +84,7 @@ static int vb_case(const reissner_scene *base, int order, const char *strategy, 
     r->cpu_ns = 1e9 * cmed / (double)len;
     r->rt = (double)len / sc.sample_rate / med;
     r->modes = mb->n;
-    r->feed = order > 1 ? reissner_model_feeding(m, NULL, NULL) : 0;
+    r->feed = order > 1 ? reissner_model_feeding(m, NULL, NULL, NULL) : 0;
     r->dyn = mb->n_dynamic;
     r->latency = reissner_synth_latency(sy);
     snprintf(r->strategy, sizeof r->strategy, "%s", order == 1 && sc.oversample <= 1 ? "bank" : strategy);

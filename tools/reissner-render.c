@@ -344,6 +344,15 @@ int main(int argc, char **argv)
                     "excite.amplitude, add loss, or check against synth.engine = reference\n",
                     ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
         }
+        if (ss.feed_warnings)
+            fprintf(stderr,
+                    "reissner-render: warning: the input put %.1f dB of the order-1 slope energy "
+                    "outside the modes that feed orders >= 2 (the plan allows %.1f dB for "
+                    "synth.tolerance = %g dB, %lu blocks above): the products miss more than the "
+                    "tolerance; lower synth.tolerance (0: every mode feeds) or plan for the strike "
+                    "you play (excite.duration)\n",
+                    10 * log10(ss.feed_share_max), 10 * log10(ss.feed_budget),
+                    sc->tolerance, ss.feed_warnings);
         if (ss.spin_warnings)
             fprintf(stderr,
                     "reissner-render: warning: the torque turns the whole string (string.twist = "

@@ -61,67 +61,31 @@ static double feed_weight(const reissner_modal *mb, int j, double pj, double T)
     return a * a;
 }
 
-/* The error of the products of orders ≥ 2 on the output, against every mode feeding, lies below
- * the dropped share of the slope energy by this much: measured on steel-e2 (support.f1 at order
- * 2, support.f1/f2 at order 3, 0.03-1 N) the error was 22-30 dB below the share (tolerance
- * -15 ... -60 dB; tests/test_feeding.c checks it on several presets). */
-#define RS_FEED_MARGIN_DB 20.0
-
-/* Choose the feeding set from synth.tolerance (MATH §6): the smallest Kfeed whose predicted
- * error, the dropped share of the input families' slope energy under the design excitation less
- * RS_FEED_MARGIN_DB, is within the budget 10^(tolerance/10).  Rebuilds the basis when the families reached at order ≥ 2 shrink to
- * n·Kfeed.  Fills m->feed_w, m->feed_drop, m->n_feed. */
-static reissner_status feeding_select(reissner_model *m, const reissner_beam *beam,
-                                      reissner_modeset *set, char *err)
+/* The design strike's slope energy outside the feeding set k ≤ Kfeed, as a share of the input
+ * families' (MATH §6), and the runtime's budget for it: 10 dB above the design strike's share
+ * (an input with more energy in the modes that do not feed is not what the set was measured
+ * for).  Fills m->feed_w, m->feed_drop, m->feed_budget, m->n_feed. */
+static reissner_status feeding_share(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
-    reissner_modal *mb = &m->modal;
-    const int K = set->K;
-    double *W = calloc((size_t)K + 2, sizeof *W); /* per wavenumber */
-    if (!W) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
-    double total = 0;
-    for (int j = 0; j < mb->n; j++) {
-        const reissner_mode *md = &mb->modes[j];
-        if (set->first_order[md->family] != 1 || md->k > K) continue;
-        double pj = reissner_mode_project_load(mb, j, s->load_type, s->excite_direction,
-                                               s->excite_position, s->excite_width);
-        double w = feed_weight(mb, j, pj, s->excite_duration);
-        if (!isfinite(w)) w = 0;
-        W[md->k] += w;
-        total += w;
-    }
-    int kf = K;
-    double drop = 0;
-    if (s->order > 1 && s->tolerance != 0 && total > 0) {
-        const double budget = pow(10.0, (s->tolerance + RS_FEED_MARGIN_DB) / 10.0) * total;
-        double tail = 0; /* Σ_{k > kf} W_k */
-        while (kf > 1 && tail + W[kf] <= budget) tail += W[kf--];
-        drop = tail / total;
-    }
-    free(W);
-    if (kf < K) {
-        set->Kfeed = kf;
-        for (int f = 0; f < REISSNER_NFAM; f++) {
-            int n = set->first_order[f];
-            if (n >= 2 && set->kmax[f] > n * kf) set->kmax[f] = n * kf;
-        }
-        reissner_modal_free(mb);
-        reissner_status st = reissner_modal_build(mb, beam, set, err);
-        if (st) return st;
-    }
-    m->feed_drop = drop;
+    const reissner_modal *mb = &m->modal;
+    const reissner_modeset *set = &mb->set;
+    free(m->feed_w);
     m->feed_w = calloc((size_t)(mb->n > 0 ? mb->n : 1), sizeof *m->feed_w);
     if (!m->feed_w) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
+    double total = 0, out = 0;
     m->n_feed = 0;
     for (int j = 0; j < mb->n; j++) {
         const reissner_mode *md = &mb->modes[j];
         if (set->first_order[md->family] != 1) continue;
-        double pj = reissner_mode_project_load(mb, j, s->load_type, s->excite_direction,
-                                               s->excite_position, s->excite_width);
-        double w = feed_weight(mb, j, pj, s->excite_duration);
+        double w = feed_weight(mb, j, m->proj[j], s->excite_duration);
         m->feed_w[j] = isfinite(w) ? w : 0;
-        m->n_feed += md->k <= set->Kfeed;
+        total += m->feed_w[j];
+        if (md->k <= set->Kfeed) m->n_feed++;
+        else out += m->feed_w[j];
     }
+    m->feed_drop = total > 0 ? out / total : 0;
+    m->feed_budget = m->feed_drop > 0 ? 10.0 * m->feed_drop : INFINITY;
     return REISSNER_OK;
 }
 
@@ -137,41 +101,18 @@ void reissner_model_free(reissner_model *m)
     free(m);
 }
 
-reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
-                                      char *err)
+/* Everything of the plan that follows from the basis (MATH §4-§6): the internal rate, which
+ * modes are resonators, the rigid spin, the projections, the output coefficients, the order-1
+ * resonators at fs and the Kirchhoff-Carrier coefficients.  Frees what a previous call made. */
+static reissner_status model_arrays(reissner_model *m, char *err)
 {
-    reissner_status st;
-    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
-    *out = NULL;
-    reissner_model *m = calloc(1, sizeof *m);
-    if (!m) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
-    m->scene = *scene;
-    if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
+    reissner_status st = REISSNER_OK;
     const reissner_scene *s = &m->scene;
-    if (s->order > 3) {
-        st = rs_error(err, REISSNER_EUNSUP, "synth.order = %d is out of range (accepted: 1 to 3)",
-                      s->order);
-        goto fail;
-    }
-    if ((st = rs_strategy_check_order(s, err))) goto fail;
-    reissner_beam beam;
-    if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
-    m->fs = s->sample_rate;
-    m->cutoff = reissner_scene_effective_cutoff(s);
-    if (m->cutoff >= 0.5 * m->fs) {
-        st = rs_error(err, REISSNER_EINVAL,
-                      "synth.cutoff = %g Hz is at or above the Nyquist frequency %g Hz of "
-                      "synth.sample_rate = %g Hz (accepted: below %g Hz)",
-                      m->cutoff, 0.5 * m->fs, m->fs, 0.5 * m->fs);
-        goto fail;
-    }
-    unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
-    reissner_modeset set;
-    if ((st = reissner_modeset_rule(&beam, fam, s->order, m->cutoff, s->modes, s->ref_cap,
-                                    s->all_families, &set, err)))
-        goto fail;
-    if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
-    if ((st = feeding_select(m, &beam, &set, err))) goto fail;
+    const reissner_modeset set = m->modal.set;
+    free(m->proj), free(m->outc), free(m->res), free(m->kc_w);
+    m->proj = m->outc = m->kc_w = NULL;
+    m->res = NULL;
+    m->kc_c = 0;
     /* Internal rate: synth.oversample, or the order (auto).  Running the recursion at fs when the
      * feeding band allows it (MATH §6's alternative) was measured and not taken as the default:
      * steel-e2, 8 modes, 0.03 N, support.f1 against the reference at the same rate, -65 dB at
@@ -204,23 +145,21 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     m->res = calloc((size_t)(n > 0 ? n : 1), sizeof *m->res);
     m->kc_w = calloc((size_t)(n > 0 ? n : 1), sizeof *m->kc_w);
     if (!m->proj || !m->outc || !m->res || !m->kc_w) {
-        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (%d modes)", n);
-        goto fail;
+        return rs_error(err, REISSNER_ENOMEM, "model: out of memory (%d modes)", n);
     }
     for (int j = 0; j < n; j++) {
         const reissner_mode *md = &m->modal.modes[j];
         m->proj[j] = reissner_mode_project_load(&m->modal, j, s->load_type, s->excite_direction,
                                                 s->excite_position, s->excite_width);
         if (!isfinite(m->proj[j])) {
-            st = rs_error(err, REISSNER_ENUM, "model: projection of mode %d is not finite", j);
-            goto fail;
+            return rs_error(err, REISSNER_ENUM, "model: projection of mode %d is not finite", j);
         }
         for (int o = 0; o < m->n_out; o++)
             m->outc[(size_t)o * n + j] = reissner_mode_output_coef(&m->modal, j, &s->outputs[o]);
         if (md->dynamic &&
             (st = reissner_resonator_design(md->omega, md->sigma, 1.0 / m->fs, s->excite_hold,
                                             &m->res[j], err)))
-            goto fail;
+            return st;
         if (md->family == REISSNER_FAM_PLANE2 || md->family == REISSNER_FAM_PLANE3) {
             double cb = md->coef[4] + md->coef[5]; /* one of them is zero */
             m->kc_w[j] = cb * cb * md->q * md->q;
@@ -228,6 +167,55 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
             if (c > m->kc_c) m->kc_c = c;
         }
     }
+    return st;
+}
+
+reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
+                               char *err)
+{
+    reissner_status st;
+    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
+    *out = NULL;
+    reissner_model *m = calloc(1, sizeof *m);
+    if (!m) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    m->scene = *scene;
+    if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
+    const reissner_scene *s = &m->scene;
+    if (s->order > 3) {
+        st = rs_error(err, REISSNER_EUNSUP, "synth.order = %d is out of range (accepted: 1 to 3)",
+                      s->order);
+        goto fail;
+    }
+    if ((st = rs_strategy_check_order(s, err))) goto fail;
+    reissner_beam beam;
+    if ((st = reissner_beam_init(&beam, &s->beam, err))) goto fail;
+    m->fs = s->sample_rate;
+    m->cutoff = reissner_scene_effective_cutoff(s);
+    if (m->cutoff >= 0.5 * m->fs) {
+        st = rs_error(err, REISSNER_EINVAL,
+                      "synth.cutoff = %g Hz is at or above the Nyquist frequency %g Hz of "
+                      "synth.sample_rate = %g Hz (accepted: below %g Hz)",
+                      m->cutoff, 0.5 * m->fs, m->fs, 0.5 * m->fs);
+        goto fail;
+    }
+    unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
+    reissner_modeset set;
+    if ((st = reissner_modeset_rule(&beam, fam, s->order, m->cutoff, s->modes, s->ref_cap,
+                                    s->all_families, &set, err)))
+        goto fail;
+    if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
+    if (kfeed > 0 && kfeed < set.K) { /* the families first reached at order n keep k ≤ n·Kfeed */
+        set.Kfeed = kfeed;
+        for (int f = 0; f < REISSNER_NFAM; f++) {
+            const int n = set.first_order[f];
+            if (n >= 2 && set.kmax[f] > n * kfeed) set.kmax[f] = n * kfeed;
+        }
+        reissner_modal_free(&m->modal);
+        if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
+    }
+    if ((st = model_arrays(m, err))) goto fail;
+    m->feed_err_db = -INFINITY;
+    if ((st = feeding_share(m, err))) goto fail;
     *out = m;
     return REISSNER_OK;
 fail:
@@ -285,11 +273,10 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
     if (m->scene.order > 1) {
         if (m->scene.tolerance != 0)
             fprintf(f, "feeding: k <= %d, %d modes feed orders >= 2 (synth.tolerance = %g dB); "
-                       "the design strike's slope energy left out %.1f dB, predicted error "
-                       "%.1f dB\n",
+                       "the design strike's slope energy left out %.1f dB; error measured "
+                       "against every mode feeding %.1f dB re the output\n",
                     mb->set.Kfeed, m->n_feed, m->scene.tolerance,
-                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY,
-                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) - RS_FEED_MARGIN_DB : -INFINITY);
+                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY, m->feed_err_db);
         else
             fprintf(f, "feeding: every mode feeds orders >= 2 (synth.tolerance = 0)\n");
         int np;
@@ -299,11 +286,14 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
     }
 }
 
-int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db)
+int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db,
+                           double *predicted_db)
 {
     if (!m) return 0;
+    const double d = m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY;
     if (kfeed) *kfeed = m->modal.set.Kfeed;
-    if (dropped_db) *dropped_db = m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY;
+    if (dropped_db) *dropped_db = d;
+    if (predicted_db) *predicted_db = m->feed_err_db;
     return m->n_feed;
 }
 

@@ -22,8 +22,16 @@ struct reissner_model {
     double *feed_w;
     double feed_drop;
     int n_feed;    /* modes that feed */
+    double feed_budget; /* the share of slope energy the runtime accepts outside them */
+    double feed_err_db; /* the feeding set's error measured at plan time, dB re the output */
     int M;         /* internal steps per output sample (synth.oversample, or auto: MATH §6) */
 };
+
+/* Plan the model of a scene with the input families' modes k ≤ kfeed feeding the products
+ * (kfeed ≤ 0 or ≥ K: every mode feeds); the families first reached at order n keep
+ * k ≤ n·kfeed.  reissner_model_create (plan.c) chooses kfeed. */
+reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
+                               char *err);
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
  * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */

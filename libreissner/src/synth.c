@@ -32,6 +32,10 @@ struct reissner_synth {
     double *proj, *sig, *outc, kc_c;
     reissner_scene light;            /* the scene of the light settings */
     int spin_i;                      /* dynamic index of the rigid spin, -1: none */
+    /* per dynamic mode of the input families: its slope weight q² c² (0 elsewhere) and whether it
+     * feeds the products (the feeding share of the status) */
+    double *sw;
+    unsigned char *feeds;
 };
 
 void reissner_synth_free(reissner_synth *s)
@@ -39,6 +43,8 @@ void reissner_synth_free(reissner_synth *s)
     if (!s) return;
     rs_volterra_free(s->vol);
     free(s->dl);
+    free(s->sw);
+    free(s->feeds);
     free(s->block);
     free(s->proj);
     free(s->sig);
@@ -174,6 +180,21 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     s->spin_i = -1; /* the rigid spin's index among the dynamic modes */
     for (int i = 0; i < s->nd; i++)
         if (s->idx[i] == m->spin_j) s->spin_i = i;
+    s->sw = calloc(nn, sizeof *s->sw);
+    s->feeds = calloc(nn, 1);
+    if (!s->sw || !s->feeds) {
+        reissner_synth_free(s);
+        return rs_error(err, REISSNER_ENOMEM, "synth: out of memory (%d modes)", nd);
+    }
+    for (int i = 0; i < s->nd; i++) {
+        const reissner_mode *md = &m->modal.modes[s->idx[i]];
+        if (m->modal.set.first_order[md->family] != 1 || !(md->omega > 0)) continue;
+        double c = 0;
+        for (int q = 0; q < 6; q++) c = fmax(c, fabs(md->coef[q]));
+        s->sw[i] = md->q * md->q * c * c;
+        s->feeds[i] = md->k <= m->modal.set.Kfeed;
+    }
+    s->status.feed_budget = m->feed_budget;
     *out = s;
     return REISSNER_OK;
 }
@@ -185,6 +206,7 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.kc_ratio = s->status.kc_ratio_max = 0;
     s->status.rho31 = s->status.rho31_max = 0;
     s->status.spin = s->status.spin_max = 0;
+    s->status.feed_share = s->status.feed_share_max = 0;
     memset(s->x, 0, (size_t)s->nd * sizeof(double));
     memset(s->v, 0, (size_t)s->nd * sizeof(double));
     if (s->dl) memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
@@ -416,6 +438,20 @@ static void update_kc(reissner_synth *s)
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
     if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
     if (s->status.rho31 > REISSNER_RHO31_LIMIT) s->status.rho31_warnings++;
+    if (s->vol) { /* the share of the order-1 slope energy outside the feeding set */
+        double all = 0, out = 0;
+        for (int i = 0; i < s->nd; i++) {
+            if (s->sw[i] == 0) continue;
+            const double w = m->modal.modes[s->idx[i]].omega, a = s->v[i] / w;
+            const double e = s->sw[i] * (s->x[i] * s->x[i] + a * a);
+            all += e;
+            if (!s->feeds[i]) out += e;
+        }
+        s->status.feed_share = all > 0 ? out / all : 0.0;
+        if (s->status.feed_share > s->status.feed_share_max)
+            s->status.feed_share_max = s->status.feed_share;
+        if (s->status.feed_share > s->status.feed_budget) s->status.feed_warnings++;
+    }
     if (m->spin_j >= 0 && s->spin_i >= 0) { /* the rigid spin's angle: a1 = coef · η */
         s->status.spin = fabs(m->modal.modes[m->spin_j].coef[0] * s->x[s->spin_i]);
         if (s->status.spin > s->status.spin_max) s->status.spin_max = s->status.spin;

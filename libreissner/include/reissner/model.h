@@ -37,8 +37,12 @@ REISSNER_API double reissner_model_output_coef(const reissner_model *m, int o, i
 
 /* The feeding set (MATH §6): the number of modes that feed the products of orders ≥ 2 (0 for a
  * NULL model), *kfeed their wavenumber limit, *dropped_db the share of the design strike's slope
- * energy they leave out, in dB (−inf when none is left out).  Either pointer may be NULL. */
-REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db);
+ * energy they leave out, in dB (−inf when none is left out), *predicted_db the error the plan
+ * measured for the set: the outputs' orders ≥ 2 against every mode feeding, over the design
+ * strike and 20 ms after it, relative to the output (≤ synth.tolerance; −inf when every mode
+ * feeds).  Any pointer may be NULL. */
+REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db,
+                                        double *predicted_db);
 
 /* Internal steps per output sample of the recursion: synth.oversample, or for 0 (auto) the order
  * (MATH §6); 0 for a NULL model. */

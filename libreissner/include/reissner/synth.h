@@ -64,6 +64,15 @@ typedef struct {
     double rho31;             /* at the end of the last block */
     double rho31_max;
     unsigned long rho31_warnings; /* blocks that ended with rho31 > REISSNER_RHO31_LIMIT */
+    /* The feeding set (orders ≥ 2, MATH §6): the share of the order-1 slope energy
+     * Σ q_j² c_j² (η_j² + η̇_j²/ω_j²) that lies in the modes that do not feed the products, at the
+     * end of the last block (0 at order 1 or when every mode feeds).  Above feed_budget (the
+     * plan's, from synth.tolerance) the input is not what the feeding set was chosen for (a
+     * shorter strike, another signal): the products miss more than the tolerance. */
+    double feed_share;
+    double feed_share_max;
+    double feed_budget;
+    unsigned long feed_warnings; /* blocks that ended with feed_share > feed_budget */
     /* Rigid spin (string.twist = free: the k = 0 torsion mode, ω = 0, no restoring force).  A
      * torque about e1 turns the whole string; the angle settles at p ∫F dt / (2σ0), and grows
      * without bound when σ0 = 0.  A free rotation, not a fault, and exact at order 1; but the

@@ -1,0 +1,122 @@
+/* libreissner — reissner_model_create (reissner/model.h): the plan of a scene, with the feeding
+ * set chosen by measurement (MATH §6).  It sits above the synth: it builds the model with every
+ * mode feeding (model.c), runs the synth on the design strike to measure candidate feeding sets,
+ * then builds the model of the chosen one. */
+#include <math.h>
+#include <stdlib.h>
+#include "internal.h"
+#include "model.h"
+#include "reissner/synth.h"
+
+/* The error of a feeding set, measured (MATH §6): the model's synth with modes k ≤ kf feeding,
+ * against every mode feeding (ref, the outputs' orders ≥ 2 and their totals, n_out × ns each),
+ * over the design strike and its first ring-out; max over the outputs of ‖Δ(orders ≥ 2)‖ / ‖output‖.
+ * With ref NULL: render the reference into nl, tot instead. */
+static reissner_status feeding_trial(reissner_model *m, int kf, const double *in, size_t ns,
+                                     double *nl, double *tot, const double *ref_nl,
+                                     const double *ref_tot, double *errmax, char *err)
+{
+    const int N = m->scene.order, no = m->n_out;
+    m->modal.set.Kfeed = kf;
+    reissner_synth *sy;
+    reissner_status st = reissner_synth_create(m, &sy, err);
+    if (st) return st;
+    double *parts = malloc((size_t)no * N * ns * sizeof *parts);
+    double *op[REISSNER_MAX_OUTPUTS * 3];
+    if (!parts) {
+        reissner_synth_free(sy);
+        return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
+    }
+    for (int q = 0; q < no * N; q++) op[q] = parts + (size_t)q * ns;
+    reissner_synth_process_orders(sy, in, op, ns);
+    reissner_synth_free(sy);
+    double emax = 0;
+    for (int o = 0; o < no; o++) {
+        double e = 0, a = 0;
+        for (size_t i = 0; i < ns; i++) {
+            double y = 0, t = parts[(size_t)(o * N) * ns + i];
+            for (int k = 2; k <= N; k++) y += parts[(size_t)(o * N + k - 1) * ns + i];
+            t += y;
+            if (ref_nl) {
+                const double d = y - ref_nl[(size_t)o * ns + i];
+                e += d * d;
+                a += ref_tot[(size_t)o * ns + i] * ref_tot[(size_t)o * ns + i];
+            } else {
+                nl[(size_t)o * ns + i] = y;
+                tot[(size_t)o * ns + i] = t;
+            }
+        }
+        if (ref_nl && a > 0 && sqrt(e / a) > emax) emax = sqrt(e / a);
+        if (ref_nl && !(e == e)) emax = INFINITY; /* a non-finite trial never qualifies */
+    }
+    free(parts);
+    *errmax = emax;
+    return REISSNER_OK;
+}
+
+/* Choose the feeding set from synth.tolerance by measurement (MATH §6): the smallest Kfeed whose
+ * error on the outputs, against every mode feeding, is within 10^(tolerance/20) over the design
+ * strike (the scene's: its amplitude, duration, position) and the 20 ms after it; bisection on
+ * Kfeed.  An energy-share rule with a fixed margin was tried first and failed: the margin that
+ * held for steel-e2 (22-30 dB at order 2) left -41.5 dB for a -60 dB tolerance on nylon-g3,
+ * whose axial modes are resonant in the band.  *kf receives the choice, m->feed_err_db its
+ * measured error. */
+static reissner_status feeding_measure(reissner_model *m, int *kf, char *err)
+{
+    const reissner_scene *s = &m->scene;
+    const int K = m->modal.set.K, no = m->n_out;
+    const size_t ns = (size_t)ceil(s->excite_duration * m->fs) + (size_t)ceil(0.02 * m->fs);
+    double *in = malloc(ns * sizeof *in), *buf = malloc(2 * (size_t)no * ns * sizeof *buf);
+    reissner_status st = REISSNER_OK;
+    if (!in || !buf) {
+        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
+        goto done;
+    }
+    for (size_t i = 0; i < ns; i++)
+        in[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
+    double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
+    if ((st = feeding_trial(m, K, in, ns, rnl, rtot, NULL, NULL, &e, err))) goto done;
+    const double tol = pow(10.0, s->tolerance / 20.0);
+    int lo = 1, hi = K;
+    double ehi = 0;
+    while (lo < hi) {
+        const int mid = (lo + hi) / 2;
+        if ((st = feeding_trial(m, mid, in, ns, NULL, NULL, rnl, rtot, &e, err))) goto done;
+        if (e <= tol) hi = mid, ehi = e;
+        else lo = mid + 1;
+    }
+    *kf = hi;
+    m->feed_err_db = ehi > 0 ? 20.0 * log10(ehi) : -INFINITY;
+done:
+    m->modal.set.Kfeed = K;
+    free(in);
+    free(buf);
+    return st;
+}
+
+reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
+                                      char *err)
+{
+    if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
+    reissner_model *m;
+    reissner_status st = rs_model_build(scene, 0, &m, err);
+    if (st) return st;
+    const reissner_scene *s = &m->scene;
+    if (s->order < 2 || s->tolerance == 0) {
+        *out = m;
+        return REISSNER_OK;
+    }
+    int kf = 0;
+    if ((st = feeding_measure(m, &kf, err))) {
+        reissner_model_free(m);
+        return st;
+    }
+    const double measured = m->feed_err_db;
+    if (kf < m->modal.set.K) {
+        reissner_model_free(m);
+        if ((st = rs_model_build(scene, kf, &m, err))) return st;
+    }
+    m->feed_err_db = measured;
+    *out = m;
+    return REISSNER_OK;
+}

@@ -1,0 +1,269 @@
+/* The feeding set (MATH §6): which modes feed the products of orders >= 2, chosen at plan time
+ * from synth.tolerance and the design strike.
+ *
+ * - the key: default -60 dB, 0 = every mode feeds, out-of-range values refused by name;
+ * - the selection: a tighter tolerance never feeds fewer modes; at 0 every input-family mode
+ *   feeds; the predicted share is within the budget;
+ * - accuracy, the promise itself: on the full mode set the capped run is within its tolerance of
+ *   the run where every mode feeds, on support.f1 and support.f2, orders 2 and 3, at 0.03, 0.3
+ *   and 1 N, on three presets (a steel string, the nylon string, a bar), over 60 ms; and within
+ *   3 dB of the error the plan measured (scene amplitude, strike + 20 ms);
+ * - the runtime report: the design strike stays within the budget, a click (far richer in high
+ *   modes than the 1 ms strike) is counted in feed_warnings;
+ * - determinism: two renders in separate processes (fft strategy, order 2) give the same samples
+ *   bit for bit (FFTW_ESTIMATE plans: the same arithmetic in every process). */
+#define _POSIX_C_SOURCE 200809L
+#include <math.h>
+#include <sndfile.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include "reissner/reissner.h"
+#include "testutil.h"
+
+static void set(reissner_scene *s, const char *k, const char *v)
+{
+    char err[REISSNER_ERRLEN];
+    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
+}
+
+START_TEST(tolerance_key)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    ck_assert_close(s.tolerance, -60.0, 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.tolerance", "-5", err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.tolerance"));
+    ck_assert_ptr_nonnull(strstr(err, "-5"));
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.tolerance", "-300", err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.tolerance"));
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.tolerance", "nan", err), REISSNER_EINVAL);
+    set(&s, "synth.tolerance", "0");
+    set(&s, "synth.tolerance", "-200");
+    set(&s, "synth.tolerance", "-10");
+}
+END_TEST
+
+/* Feeding modes of the default scene at order 2 for a tolerance (Kfeed into *kf). */
+static int feeding(const char *tol, int *kf, double *drop_db, int *K)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    set(&s, "synth.order", "2");
+    set(&s, "synth.tolerance", tol);
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    int n = reissner_model_feeding(m, kf, drop_db, NULL);
+    if (K) *K = reissner_model_modal(m)->set.K;
+    reissner_model_free(m);
+    return n;
+}
+
+START_TEST(feeding_selection)
+{
+    int kf0, kf40, kf60, kf80, K;
+    double d0, d40, d60, d80;
+    feeding("0", &kf0, &d0, &K);
+    feeding("-40", &kf40, &d40, NULL);
+    feeding("-60", &kf60, &d60, NULL);
+    feeding("-80", &kf80, &d80, NULL);
+    ck_assert_int_eq(kf0, K);      /* every mode feeds */
+    ck_assert(isinf(d0) && d0 < 0);
+    ck_assert_int_lt(kf60, K);     /* the default strike needs fewer than the 64 that ring */
+    ck_assert_int_le(kf40, kf60);  /* tighter: never fewer */
+    ck_assert_int_le(kf60, kf80);
+    /* the error the plan measured is within the tolerance */
+    double p40, p60, p80;
+    reissner_scene sc;
+    char err[REISSNER_ERRLEN];
+    const char *tols[3] = {"-40", "-60", "-80"};
+    double *pp[3] = {&p40, &p60, &p80};
+    for (int i = 0; i < 3; i++) {
+        reissner_scene_default(&sc);
+        set(&sc, "synth.order", "2");
+        set(&sc, "synth.tolerance", tols[i]);
+        reissner_model *m;
+        ck_assert_msg(reissner_model_create(&sc, &m, err) == 0, "%s", err);
+        reissner_model_feeding(m, NULL, NULL, pp[i]);
+        reissner_model_free(m);
+    }
+    ck_assert(p40 <= -40 && p60 <= -60 && p80 <= -80);
+}
+END_TEST
+
+#define NS 2880 /* 60 ms at 48 kHz */
+
+/* Render a preset's strike at order N, amplitude A, tolerance tol: y[c] the output of channel c
+ * (support.f2, support.f1), nl[c] its orders >= 2; *pred_db the summary's predicted error. */
+static void render(const char *preset, int order, double amp, const char *tol, double *y,
+                   double *nl, double *pred_db)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN], v[32];
+    ck_assert_int_eq(reissner_scene_preset(&s, preset, err), 0);
+    snprintf(v, sizeof v, "%d", order);
+    set(&s, "synth.order", v);
+    snprintf(v, sizeof v, "%g", amp);
+    set(&s, "excite.amplitude", v);
+    set(&s, "synth.tolerance", tol);
+    set(&s, "listen.quantity", "support.f2 support.f1");
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    reissner_model_feeding(m, NULL, NULL, pred_db);
+    static double in[NS], parts[6][NS];
+    reissner_scene_excitation(reissner_model_scene(m), reissner_model_sample_rate(m), 0, NS, in);
+    double *out[6];
+    for (int q = 0; q < 2 * order; q++) out[q] = parts[q];
+    ck_assert_int_eq(reissner_synth_process_orders(sy, in, out, NS), 0);
+    for (int c = 0; c < 2; c++)
+        for (int i = 0; i < NS; i++) {
+            double a = 0;
+            for (int k = 2; k <= order; k++) a += parts[c * order + k - 1][i];
+            nl[c * NS + i] = a;
+            y[c * NS + i] = a + parts[c * order][i];
+        }
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+static double rel_db(const double *y, const double *r, const double *ref, size_t n)
+{
+    double e = 0, a = 0;
+    for (size_t i = 0; i < n; i++) e += (y[i] - r[i]) * (y[i] - r[i]), a += ref[i] * ref[i];
+    return a > 0 ? 10 * log10(e / a + 1e-300) : -300;
+}
+
+START_TEST(capped_within_tolerance)
+{
+    static const char *const presets[] = {"steel-e2", "nylon-g3", "steel-bar"};
+    static const double amps[] = {0.03, 0.3, 1.0};
+    static double y[2 * NS], r[2 * NS], ny[2 * NS], nr[2 * NS];
+    const int np = tu_quick() ? 1 : 3;
+    for (int p = 0; p < np; p++)
+        for (int order = 2; order <= 3; order++)
+            for (int a = 0; a < 3; a++) {
+                double pred, pred0;
+                render(presets[p], order, amps[a], "0", r, nr, &pred0);
+                render(presets[p], order, amps[a], "-60", y, ny, &pred);
+                for (int c = 0; c < 2; c++) {
+                    /* against the output (the tolerance's reference) and against the orders
+                     * >= 2 themselves (the prediction's) */
+                    double e = rel_db(y + c * NS, r + c * NS, r + c * NS, NS);
+                    double enl = rel_db(ny + c * NS, nr + c * NS, nr + c * NS, NS);
+                    if (getenv("REISSNER_VERBOSE"))
+                        fprintf(stderr, "feeding: %s order %d %g N %s: error %.1f dB re the "
+                                        "output (tolerance -60), %.1f dB re orders >= 2 "
+                                        "(predicted %.1f)\n",
+                                presets[p], order, amps[a], c ? "support.f1" : "support.f2", e,
+                                enl, pred);
+                    ck_assert_msg(e <= -60.0, "%s order %d %g N channel %d: %.1f dB > -60",
+                                  presets[p], order, amps[a], c, e);
+                    /* the plan measured the error at the scene's amplitude over the strike and
+                     * 20 ms: 60 ms and other amplitudes stay within 3 dB of it */
+                    ck_assert_msg(e <= pred + 3.0, "%s order %d %g N channel %d: %.1f dB above "
+                                                   "the plan's measured %.1f dB",
+                                  presets[p], order, amps[a], c, e, pred);
+                }
+            }
+}
+END_TEST
+
+START_TEST(runtime_report)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    set(&s, "synth.order", "2");
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    static double in[NS], y0[NS], y1[NS];
+    double *out[2] = {y0, y1};
+    reissner_scene_excitation(reissner_model_scene(m), reissner_model_sample_rate(m), 0, NS, in);
+    for (size_t i = 0; i < NS; i += 256)
+        reissner_synth_process(sy, in + i, (double *[]){y0 + i, y1 + i}, NS - i < 256 ? NS - i : 256);
+    reissner_synth_status st;
+    reissner_synth_get_status(sy, &st);
+    ck_assert_uint_eq(st.feed_warnings, 0); /* the design strike */
+    ck_assert(st.feed_share_max > 0 && st.feed_share_max <= st.feed_budget);
+    reissner_synth_reset(sy);
+    memset(in, 0, sizeof in);
+    in[10] = 1.0; /* a click: its spectrum is flat, the strike's falls above 1 kHz */
+    ck_assert_int_eq(reissner_synth_process(sy, in, out, NS), 0);
+    reissner_synth_get_status(sy, &st);
+    ck_assert_uint_gt(st.feed_warnings, 0);
+    ck_assert(st.feed_share_max > st.feed_budget);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+END_TEST
+
+static const char *bin(void)
+{
+    const char *b = getenv("REISSNER_BIN");
+    return b && *b ? b : "build/bin";
+}
+
+/* The sample data of a sound file (all channels interleaved) into a malloc'd buffer. */
+static double *read_samples(const char *path, sf_count_t *n)
+{
+    SF_INFO info;
+    memset(&info, 0, sizeof info);
+    SNDFILE *f = sf_open(path, SFM_READ, &info);
+    ck_assert_msg(f != NULL, "%s: %s", path, sf_strerror(NULL));
+    *n = info.frames * info.channels;
+    double *y = malloc((size_t)*n * sizeof *y);
+    ck_assert(y != NULL);
+    ck_assert_int_eq(sf_read_double(f, y, *n), *n);
+    sf_close(f);
+    return y;
+}
+
+START_TEST(renders_deterministic)
+{
+    char dir[] = "/tmp/reissner-feed-XXXXXX", cmd[1024], a[128], b[128];
+    ck_assert(mkdtemp(dir) != NULL);
+    snprintf(a, sizeof a, "%s/a.wav", dir);
+    snprintf(b, sizeof b, "%s/b.wav", dir);
+    for (int i = 0; i < 2; i++) {
+        snprintf(cmd, sizeof cmd,
+                 "%s/reissner-render --quiet --set synth.order=2 --set synth.strategy=fft "
+                 "--set synth.duration=0.05 --format float -o %s",
+                 bin(), i ? b : a);
+        ck_assert_int_eq(system(cmd), 0);
+    }
+    sf_count_t na, nb;
+    double *ya = read_samples(a, &na), *yb = read_samples(b, &nb);
+    ck_assert_int_eq(na, nb);
+    ck_assert_int_gt(na, 1000);
+    ck_assert(memcmp(ya, yb, (size_t)na * sizeof *ya) == 0);
+    double peak = 0;
+    for (sf_count_t i = 0; i < na; i++) peak = fmax(peak, fabs(ya[i]));
+    ck_assert(peak > 0);
+    free(ya);
+    free(yb);
+    snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+    ck_assert_int_eq(system(cmd), 0);
+}
+END_TEST
+
+Suite *feeding_suite(void)
+{
+    Suite *s = suite_create("feeding");
+    TCase *tc = tcase_create("feeding");
+    tcase_set_timeout(tc, 300);
+    tcase_add_test(tc, tolerance_key);
+    tcase_add_test(tc, feeding_selection);
+    tcase_add_test(tc, capped_within_tolerance);
+    tcase_add_test(tc, runtime_report);
+    tcase_add_test(tc, renders_deterministic);
+    suite_add_tcase(s, tc);
+    return s;
+}
