@@ -136,6 +136,7 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
     free(w);
     if (st) return st;
     g->nint = nint;
+    g->direct_max = (int)(2.5 * log2(2.0 * nint)); /* use_direct */
     g->tin = fftw_malloc((size_t)np * sizeof(double));
     g->tout = fftw_malloc((size_t)np * sizeof(double));
     if (!g->tin || !g->tout) {
@@ -251,7 +252,7 @@ static void direct_row(const rs_grid *g, const double *c, int kn, const double *
  * 2.5 n log2 n for the doubled length, against 2 per wavenumber and point). */
 static int use_direct(const rs_grid *g, int kn)
 {
-    return kn + 1 <= (int)(2.5 * log2(2.0 * g->nint));
+    return kn + 1 <= g->direct_max;
 }
 
 static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, double s2,

@@ -24,6 +24,7 @@ typedef struct {
     double *ecoef;
     /* uniform grid (rs_grid_init_uniform): fields and projections by FFTW r2r transforms */
     int nint;                  /* intervals (0: not uniform); np = nint + 1 points X_i = i L/nint */
+    int direct_max;            /* rows of at most this many wavenumbers take table sums */
     /* DCT-I (nint + 1 points) and DST-I (nint − 1 points) as one real DFT (R2HC) of the even or
      * odd extension, 2 nint points: FFTW's own REDFT00/RODFT00 plans for these sizes allocate a
      * buffer inside every execute (redft00e-r2hc-pad), the out-of-place R2HC of every
