@@ -28,12 +28,6 @@ typedef struct {
     int quick;          /* Q: part of make check; LONG: make check-long only */
 } xcase;
 
-static int verbose(void)
-{
-    const char *v = getenv("REISSNER_VERBOSE");
-    return v && *v && *v != '0';
-}
-
 static int long_run(void)
 {
     const char *v = getenv("REISSNER_LONG");
@@ -299,7 +293,7 @@ START_TEST(extremes_table)
         xresult r;
         run_case(c, &r);
         ran++;
-        if (verbose())
+        if (tu_verbose())
             fprintf(stderr,
                     "extremes: %-44s %-5s st %2d modes %4d peak %-10.3g kc %-9.3g warn %3lu "
                     "spin %-8.3g faults %lu  %.2f s%s%s\n",

@@ -23,12 +23,6 @@
 #include "reissner/reissner.h"
 #include "testutil.h"
 
-static void set(reissner_scene *s, const char *k, const char *v)
-{
-    char err[REISSNER_ERRLEN];
-    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
-}
-
 START_TEST(tolerance_key)
 {
     reissner_scene s;
@@ -41,9 +35,9 @@ START_TEST(tolerance_key)
     ck_assert_int_eq(reissner_scene_set(&s, "synth.tolerance", "-300", err), REISSNER_EINVAL);
     ck_assert_ptr_nonnull(strstr(err, "synth.tolerance"));
     ck_assert_int_eq(reissner_scene_set(&s, "synth.tolerance", "nan", err), REISSNER_EINVAL);
-    set(&s, "synth.tolerance", "0");
-    set(&s, "synth.tolerance", "-200");
-    set(&s, "synth.tolerance", "-10");
+    tu_set(&s, "synth.tolerance", "0");
+    tu_set(&s, "synth.tolerance", "-200");
+    tu_set(&s, "synth.tolerance", "-10");
 }
 END_TEST
 
@@ -53,8 +47,8 @@ static int feeding(const char *tol, int *kf, double *drop_db, int *K)
     reissner_scene s;
     char err[REISSNER_ERRLEN];
     reissner_scene_default(&s);
-    set(&s, "synth.order", "2");
-    set(&s, "synth.tolerance", tol);
+    tu_set(&s, "synth.order", "2");
+    tu_set(&s, "synth.tolerance", tol);
     reissner_model *m;
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
     int n = reissner_model_feeding(m, kf, drop_db, NULL);
@@ -84,8 +78,8 @@ START_TEST(feeding_selection)
     double *pp[3] = {&p40, &p60, &p80};
     for (int i = 0; i < 3; i++) {
         reissner_scene_default(&sc);
-        set(&sc, "synth.order", "2");
-        set(&sc, "synth.tolerance", tols[i]);
+        tu_set(&sc, "synth.order", "2");
+        tu_set(&sc, "synth.tolerance", tols[i]);
         reissner_model *m;
         ck_assert_msg(reissner_model_create(&sc, &m, err) == 0, "%s", err);
         reissner_model_feeding(m, NULL, NULL, pp[i]);
@@ -106,11 +100,11 @@ static void render(const char *preset, int order, double amp, const char *tol, d
     char err[REISSNER_ERRLEN], v[32];
     ck_assert_int_eq(reissner_scene_preset(&s, preset, err), 0);
     snprintf(v, sizeof v, "%d", order);
-    set(&s, "synth.order", v);
+    tu_set(&s, "synth.order", v);
     snprintf(v, sizeof v, "%g", amp);
-    set(&s, "excite.amplitude", v);
-    set(&s, "synth.tolerance", tol);
-    set(&s, "listen.quantity", "support.f2 support.f1");
+    tu_set(&s, "excite.amplitude", v);
+    tu_set(&s, "synth.tolerance", tol);
+    tu_set(&s, "listen.quantity", "support.f2 support.f1");
     reissner_model *m;
     reissner_synth *sy;
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
@@ -179,7 +173,7 @@ START_TEST(runtime_report)
     reissner_scene s;
     char err[REISSNER_ERRLEN];
     reissner_scene_default(&s);
-    set(&s, "synth.order", "2");
+    tu_set(&s, "synth.order", "2");
     reissner_model *m;
     reissner_synth *sy;
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);

@@ -37,12 +37,6 @@
 #define FIT_TOL 2e-7
 #define FIT_FLOOR 1e-4
 
-static int verbose(void)
-{
-    const char *v = getenv("REISSNER_VERBOSE");
-    return v && *v && *v != '0';
-}
-
 static reissner_beam make_beam(double radius, double tension)
 {
     reissner_beam_params p;
@@ -272,7 +266,7 @@ START_TEST(jets_taylor_vs_exact)
                                   N, lk, w);
                     worst_all[1] = fmax(worst_all[1], w);
                 }
-    if (verbose())
+    if (tu_verbose())
         fprintf(stderr, "jets_taylor_vs_exact: worst rel err weak %.3g, strong %.3g\n",
                 worst_all[0], worst_all[1]);
 }
@@ -327,7 +321,7 @@ START_TEST(jets_series_vs_exact)
         ck_assert_msg(w <= FIT_TOL, "load: N %d rel err %.3g", N, w);
         worst = fmax(worst, w);
     }
-    if (verbose()) fprintf(stderr, "jets_series_vs_exact: worst rel err %.3g\n", worst);
+    if (tu_verbose()) fprintf(stderr, "jets_series_vs_exact: worst rel err %.3g\n", worst);
 }
 END_TEST
 
@@ -668,7 +662,7 @@ START_TEST(jets_d7_strong_pieces)
                 }
             }
         }
-    if (verbose())
+    if (tu_verbose())
         fprintf(stderr, "jets_d7_strong_pieces: D7 vs exact fit %.3g, D7 vs jets %.3g\n",
                 worst_fit, worst_jet);
 }
@@ -738,7 +732,7 @@ START_TEST(jets_timing)
         }
         clock_gettime(CLOCK_MONOTONIC, &t1);
         double ns = ((t1.tv_sec - t0.tv_sec) * 1e9 + (t1.tv_nsec - t0.tv_nsec)) / reps;
-        if (verbose())
+        if (tu_verbose())
             fprintf(stderr, "jets_timing: N = %d: %.0f ns per reissner_jet_weak_vectors (dead)\n",
                     N, ns);
     }

@@ -10,14 +10,6 @@
 
 #define PI 3.14159265358979323846
 
-static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
-
-static void set(reissner_scene *s, const char *k, const char *v)
-{
-    char err[REISSNER_ERRLEN];
-    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
-}
-
 static double rel_db(const double *y, const double *r, size_t n)
 {
     double e = 0, s = 0;
@@ -35,11 +27,11 @@ START_TEST(reference_tiny_equals_linear)
 {
     reissner_scene s;
     reissner_scene_default(&s);
-    set(&s, "synth.modes", "8");
-    set(&s, "excite.amplitude", "0.003");
-    set(&s, "listen.quantity", "support.f2,b2,x2.vel");
-    set(&s, "listen.position", "0,0.3,0.55");
-    set(&s, "reference.substeps", "2");
+    tu_set(&s, "synth.modes", "8");
+    tu_set(&s, "excite.amplitude", "0.003");
+    tu_set(&s, "listen.quantity", "support.f2,b2,x2.vel");
+    tu_set(&s, "listen.position", "0,0.3,0.55");
+    tu_set(&s, "reference.substeps", "2");
     char err[REISSNER_ERRLEN];
     reissner_model *m;
     reissner_synth *sy;
@@ -55,7 +47,7 @@ START_TEST(reference_tiny_equals_linear)
     reissner_reference_process(r, in, zo, N);
     for (int c = 0; c < 3; c++) {
         double d = rel_db(y[c], z[c], N);
-        if (verbose()) printf("tiny: channel %d: %.1f dB\n", c, d);
+        if (tu_verbose()) printf("tiny: channel %d: %.1f dB\n", c, d);
         ck_assert_msg(d < -100, "channel %d: reference vs linear %.1f dB", c, d);
     }
     reissner_reference_stats st;
@@ -80,16 +72,16 @@ START_TEST(reference_energy_order)
         /* the soft thick bar: every mode (shear and axial included) resolved by the step */
         reissner_scene s;
         reissner_scene_default(&s);
-        set(&s, "preset", "rubber-bar");
-        set(&s, "synth.modes", "4");
-        set(&s, "synth.sample_rate", "8000");
-        set(&s, "loss.sigma0", "0");
-        set(&s, "loss.sigma1", "0");
-        set(&s, "excite.amplitude", "50");
-        set(&s, "excite.duration", "0.002");
+        tu_set(&s, "preset", "rubber-bar");
+        tu_set(&s, "synth.modes", "4");
+        tu_set(&s, "synth.sample_rate", "8000");
+        tu_set(&s, "loss.sigma0", "0");
+        tu_set(&s, "loss.sigma1", "0");
+        tu_set(&s, "excite.amplitude", "50");
+        tu_set(&s, "excite.duration", "0.002");
         char sub[8];
         snprintf(sub, sizeof sub, "%d", subs[t]);
-        set(&s, "reference.substeps", sub);
+        tu_set(&s, "reference.substeps", sub);
         char err[REISSNER_ERRLEN];
         reissner_reference *r;
         ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
@@ -102,7 +94,7 @@ START_TEST(reference_energy_order)
         reissner_reference_process(r, in + NS, yo, N - NS);
         double e1 = reissner_reference_energy(r);
         drift[t] = fabs(e1 - e0) / e0;
-        if (verbose()) {
+        if (tu_verbose()) {
             const reissner_modal *mb = reissner_reference_modal(r);
             double wmax = 0;
             for (int j = 0; j < mb->n; j++) wmax = fmax(wmax, mb->modes[j].omega);
@@ -112,7 +104,7 @@ START_TEST(reference_energy_order)
         reissner_reference_free(r);
     }
     double p1 = log2(drift[0] / drift[1]), p2 = log2(drift[1] / drift[2]);
-    if (verbose()) printf("energy: observed orders %.2f %.2f\n", p1, p2);
+    if (tu_verbose()) printf("energy: observed orders %.2f %.2f\n", p1, p2);
     ck_assert_msg(p1 >= 2.8 && p2 >= 2.8, "observed orders %.2f %.2f (drifts %.3e %.3e %.3e)", p1,
                   p2, drift[0], drift[1], drift[2]);
 }
@@ -137,17 +129,17 @@ static double momentum_drift(int modes, double *other)
 {
     reissner_scene s;
     reissner_scene_default(&s);
-    set(&s, "preset", "rubber-bar");
+    tu_set(&s, "preset", "rubber-bar");
     char md[8];
     snprintf(md, sizeof md, "%d", modes);
-    set(&s, "synth.modes", md);
-    set(&s, "synth.sample_rate", "8000");
-    set(&s, "synth.families", "all");
-    set(&s, "string.twist", "free");
-    set(&s, "excite.direction", "0 0.6 0.8");
-    set(&s, "loss.sigma0", "0");
-    set(&s, "loss.sigma1", "0");
-    set(&s, "reference.substeps", "4");
+    tu_set(&s, "synth.modes", md);
+    tu_set(&s, "synth.sample_rate", "8000");
+    tu_set(&s, "synth.families", "all");
+    tu_set(&s, "string.twist", "free");
+    tu_set(&s, "excite.direction", "0 0.6 0.8");
+    tu_set(&s, "loss.sigma0", "0");
+    tu_set(&s, "loss.sigma1", "0");
+    tu_set(&s, "reference.substeps", "4");
     char err[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
@@ -177,7 +169,7 @@ static double momentum_drift(int modes, double *other)
     reissner_reference_process(r, NULL, yo, N);
     reissner_reference_angular_momentum(r, L1);
     double nL = sqrt(L0[0] * L0[0] + L0[1] * L0[1] + L0[2] * L0[2]);
-    if (verbose())
+    if (tu_verbose())
         printf("momentum: modes %d: L0 = (%.9e %.9e %.9e), L1 = (%.9e %.9e %.9e)\n", modes,
                L0[0], L0[1], L0[2], L1[0], L1[1], L1[2]);
     ck_assert_msg(fabs(L0[0]) > 0.02 * nL, "L1 too small to test: %g of %g", L0[0], nL);
@@ -190,7 +182,7 @@ START_TEST(reference_angular_momentum)
 {
     double o3, o6;
     double d3 = momentum_drift(3, &o3), d6 = momentum_drift(6, &o6);
-    if (verbose()) printf("momentum: drift %.3e (K = 3) %.3e (K = 6), L2/L3 change %.3e\n", d3, d6, o6);
+    if (tu_verbose()) printf("momentum: drift %.3e (K = 3) %.3e (K = 6), L2/L3 change %.3e\n", d3, d6, o6);
     ck_assert_msg(d6 < 0.1 * d3, "L1 drift %.3e, %.3e does not fall with the truncation", d3, d6);
     ck_assert_msg(d6 < 1e-5 * o6, "L1 drift %.3e not small beside the L2, L3 change %.3e", d6, o6);
 }
@@ -207,10 +199,10 @@ static double glide(double a, double *predicted)
 {
     reissner_scene s;
     reissner_scene_default(&s);
-    set(&s, "synth.modes", "1");
-    set(&s, "synth.sample_rate", "8000");
-    set(&s, "loss.sigma0", "0");
-    set(&s, "loss.sigma1", "3.6e-8"); /* damps the axial and shear modes, not mode 1 (σ ≈ 0.01) */
+    tu_set(&s, "synth.modes", "1");
+    tu_set(&s, "synth.sample_rate", "8000");
+    tu_set(&s, "loss.sigma0", "0");
+    tu_set(&s, "loss.sigma1", "3.6e-8"); /* damps the axial and shear modes, not mode 1 (σ ≈ 0.01) */
     char err[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
@@ -249,7 +241,7 @@ START_TEST(reference_pitch_glide)
 {
     double p1, p2;
     double d1 = glide(1e-3, &p1), d2 = glide(0.5e-3, &p2);
-    if (verbose())
+    if (tu_verbose())
         printf("glide: a = 1 mm: %.6f rad/s (KC %.6f); 0.5 mm: %.6f (KC %.6f); ratio %.4f\n", d1,
                p1, d2, p2, d1 / d2);
     ck_assert_msg(d1 > 0, "pitch must rise with amplitude (shift %g)", d1);
@@ -267,11 +259,11 @@ START_TEST(reference_phantom_partials)
 {
     reissner_scene s;
     reissner_scene_default(&s);
-    set(&s, "preset", "rubber-bar"); /* every mode resolved at a few substeps: fast */
-    set(&s, "synth.modes", "2");
-    set(&s, "synth.sample_rate", "8000");
-    set(&s, "listen.quantity", "support.f1");
-    set(&s, "listen.position", "0");
+    tu_set(&s, "preset", "rubber-bar"); /* every mode resolved at a few substeps: fast */
+    tu_set(&s, "synth.modes", "2");
+    tu_set(&s, "synth.sample_rate", "8000");
+    tu_set(&s, "listen.quantity", "support.f1");
+    tu_set(&s, "listen.position", "0");
     char err[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
@@ -299,7 +291,7 @@ START_TEST(reference_phantom_partials)
         }
         lev[c] = 10 * log10(re * re + im * im + 1e-300);
     }
-    if (verbose())
+    if (tu_verbose())
         printf("phantom: f1 %.2f f2 %.2f: 2f1 %.1f, f2-f1 %.1f, f1+f2 %.1f, 2f2 %.1f, at f1 %.1f, f2 "
                "%.1f dB\n", f1, f2, lev[0], lev[1], lev[2], lev[3], lev[4], lev[5]);
     double floor_ = fmax(lev[4], lev[5]);

@@ -15,15 +15,7 @@
 #include "reissner/scene.h"
 #include "reissner/synth.h"
 
-static int verbose(void)
-{
-    const char *v = getenv("REISSNER_VERBOSE");
-    return v && *v && *v != '0';
-}
-#define REPORT(...) \
-    do { \
-        if (verbose()) fprintf(stderr, __VA_ARGS__); \
-    } while (0)
+#define REPORT TU_REPORT
 
 #define NS 256 /* samples rendered per comparison */
 

@@ -20,16 +20,7 @@
 
 #define PI_D 3.14159265358979323846
 
-/* Print measured errors (REISSNER_VERBOSE=1). */
-static int verbose(void)
-{
-    const char *v = getenv("REISSNER_VERBOSE");
-    return v && *v && *v != '0';
-}
-#define REPORT(...) \
-    do { \
-        if (verbose()) fprintf(stderr, __VA_ARGS__); \
-    } while (0)
+#define REPORT TU_REPORT
 
 /* ------------------------------------------------------------------------------------------ */
 /* Scene and rig helpers                                                                        */

@@ -9,26 +9,18 @@
 #include "strategy.h"
 #include "volterra.h"
 
-static int verbose(void) { return getenv("REISSNER_VERBOSE") != NULL; }
-
-static void set(reissner_scene *s, const char *k, const char *v)
-{
-    char err[REISSNER_ERRLEN];
-    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
-}
-
 static reissner_scene base(const char *amp, int order)
 {
     reissner_scene s;
     reissner_scene_default(&s);
-    set(&s, "synth.modes", "8");
-    set(&s, "synth.oversample", "3");
-    set(&s, "excite.amplitude", amp);
+    tu_set(&s, "synth.modes", "8");
+    tu_set(&s, "synth.oversample", "3");
+    tu_set(&s, "excite.amplitude", amp);
     char o[16];
     snprintf(o, sizeof o, "%d", order);
-    set(&s, "synth.order", o);
-    set(&s, "listen.quantity", "support.f2,support.f1");
-    set(&s, "listen.position", "0,0");
+    tu_set(&s, "synth.order", o);
+    tu_set(&s, "listen.quantity", "support.f2,support.f1");
+    tu_set(&s, "listen.position", "0,0");
     return s;
 }
 
@@ -70,7 +62,7 @@ START_TEST(volterra_homogeneity)
                 pk = fmax(pk, fabs(b[o][k][t]));
                 e = fmax(e, fabs(b[o][k][t] - c * a[o][k][t]));
             }
-            if (verbose()) printf("homogeneity: channel %d order %d: peak %.3e, err %.3e\n", o, k + 1, pk, e);
+            if (tu_verbose()) printf("homogeneity: channel %d order %d: peak %.3e, err %.3e\n", o, k + 1, pk, e);
             /* parity: support.f2 (transverse) has only odd orders, support.f1 only even */
             int zero = (o == 0) == (k == 1);
             if (zero) ck_assert_msg(pk < 1e-12 * 0.3, "channel %d order %d must vanish: %g", o, k + 1, pk);
@@ -94,7 +86,7 @@ static void errors(const char *amp, double err[3][2])
         reissner_scene sn = s;
         char o[16];
         snprintf(o, sizeof o, "%d", N);
-        set(&sn, "synth.order", o);
+        tu_set(&sn, "synth.order", o);
         run_orders(&sn, y[N - 1], &lat);
     }
     /* reference at the internal rate, held input replicated, same decimator */
@@ -137,7 +129,7 @@ START_TEST(volterra_against_reference)
     const char *nm[2] = {"support.f2", "support.f1"};
     for (int N = 1; N <= 3; N++)
         for (int o = 0; o < 2; o++)
-            if (verbose())
+            if (tu_verbose())
                 printf("vs reference: order %d %s: %.1f dB at 0.1 N, %.1f dB at 0.3 N (slope %.1f "
                        "dB/decade)\n",
                        N, nm[o], lo[N - 1][o], hi[N - 1][o],
@@ -145,7 +137,7 @@ START_TEST(volterra_against_reference)
     /* order 3's transverse error at 0.1 N (−130 dB) sits on the reference's rounding floor:
      * its slope is taken between 0.3 N and 1 N */
     double sl = (hi[0][0] - lo[0][0]) / log10(3.0), s3 = (big[2][0] - hi[2][0]) / log10(1.0 / 0.3);
-    if (verbose())
+    if (tu_verbose())
         printf("vs reference at 1 N: order 1 %.1f dB, order 3 %.1f dB (transverse); order 2 axial "
                "%.1f dB; order-3 slope %.1f\n", big[0][0], big[2][0], big[1][1], s3);
     /* MATH §5: the error falls as F^(2⌈N/2⌉) on the transverse output and F^(2⌊N/2⌋) on the
@@ -176,9 +168,9 @@ END_TEST
 START_TEST(volterra_planar_strike)
 {
     reissner_scene s = base("0.3", 3);
-    set(&s, "synth.families", "all");
-    set(&s, "listen.quantity", "b3,a2,a1,b1,b2");
-    set(&s, "listen.position", "0.3");
+    tu_set(&s, "synth.families", "all");
+    tu_set(&s, "listen.quantity", "b3,a2,a1,b1,b2");
+    tu_set(&s, "listen.position", "0.3");
     char err[REISSNER_ERRLEN];
     reissner_model *m;
     reissner_synth *sy;
@@ -191,7 +183,7 @@ START_TEST(volterra_planar_strike)
     double pk[5] = {0};
     for (int c = 0; c < 5; c++)
         for (int t = 0; t < NS; t++) pk[c] = fmax(pk[c], fabs(y[c][t]));
-    if (verbose()) printf("planar: peaks b3 %g a2 %g a1 %g b1 %g b2 %g\n", pk[0], pk[1], pk[2], pk[3], pk[4]);
+    if (tu_verbose()) printf("planar: peaks b3 %g a2 %g a1 %g b1 %g b2 %g\n", pk[0], pk[1], pk[2], pk[3], pk[4]);
     for (int c = 0; c < 3; c++) ck_assert_msg(pk[c] == 0.0, "component %d: %g", c, pk[c]);
     ck_assert(pk[3] > 0 && pk[4] > 0);
     reissner_synth_free(sy);
@@ -205,7 +197,7 @@ END_TEST
 static reissner_synth_status kc_run(const char *amp, int order, int undamped)
 {
     reissner_scene s = base(amp, order);
-    if (undamped) set(&s, "loss.sigma0", "0"), set(&s, "loss.sigma1", "0");
+    if (undamped) tu_set(&s, "loss.sigma0", "0"), tu_set(&s, "loss.sigma1", "0");
     char err[REISSNER_ERRLEN];
     reissner_model *m;
     reissner_synth *sy;
@@ -225,13 +217,13 @@ static reissner_synth_status kc_run(const char *amp, int order, int undamped)
 START_TEST(volterra_convergence_indicator)
 {
     reissner_synth_status a = kc_run("0.3", 1, 0), b = kc_run("0.9", 1, 0), c = kc_run("0.3", 3, 0);
-    if (verbose()) printf("kc: 0.3 N %.6g, 0.9 N %.6g, order 3 %.6g\n", a.kc_ratio, b.kc_ratio, c.kc_ratio);
+    if (tu_verbose()) printf("kc: 0.3 N %.6g, 0.9 N %.6g, order 3 %.6g\n", a.kc_ratio, b.kc_ratio, c.kc_ratio);
     ck_assert(a.kc_ratio > 0 && isfinite(a.kc_ratio));
     ck_assert_rel(b.kc_ratio / a.kc_ratio, 9.0, 1e-9, 0);
     ck_assert_rel(c.kc_ratio, a.kc_ratio, 1e-6, 0); /* order 1's state, oversampled or not */
     /* ρ31 is the ratio of the order-3 and order-1 energy norms: it scales as F² exactly */
     reissner_synth_status d = kc_run("0.9", 3, 0);
-    if (verbose()) printf("rho31: 0.3 N %.6g, 0.9 N %.6g\n", c.rho31, d.rho31);
+    if (tu_verbose()) printf("rho31: 0.3 N %.6g, 0.9 N %.6g\n", c.rho31, d.rho31);
     ck_assert(c.rho31 > 0 && a.rho31 == 0);
     ck_assert_rel(d.rho31 / c.rho31, 9.0, 1e-9, 0);
     reissner_synth_status u = kc_run("0.3", 3, 1);
@@ -245,8 +237,8 @@ END_TEST
 static double axial_error(int qs_on)
 {
     reissner_scene s = base("0.3", 2);
-    set(&s, "synth.sample_rate", "16000");
-    if (!qs_on) set(&s, "synth.quasistatic", "off");
+    tu_set(&s, "synth.sample_rate", "16000");
+    if (!qs_on) tu_set(&s, "synth.quasistatic", "off");
     enum { N16 = 320 }; /* 20 ms */
     char err[REISSNER_ERRLEN];
     reissner_model *m;
@@ -265,7 +257,7 @@ static double axial_error(int qs_on)
     reissner_synth_process(sy, in, yo, N16);
     if (!have_ref) {
         reissner_scene sr = s;
-        set(&sr, "synth.quasistatic", "on");
+        tu_set(&sr, "synth.quasistatic", "on");
         reissner_reference *r;
         ck_assert_msg(reissner_reference_create(&sr, &r, err) == 0, "%s", err);
         for (int t = 0; t < 3 * N16; t++) zin[t] = in[t / 3];
@@ -290,7 +282,7 @@ static double axial_error(int qs_on)
 START_TEST(volterra_quasistatic_modes_matter)
 {
     double on = axial_error(1), off = axial_error(0);
-    if (verbose()) printf("quasi-static axial modes: kept %.1f dB, dropped %.1f dB\n", on, off);
+    if (tu_verbose()) printf("quasi-static axial modes: kept %.1f dB, dropped %.1f dB\n", on, off);
     ck_assert_msg(on < -40, "with the quasi-static modes: %.1f dB", on);
     ck_assert_msg(off > on + 20, "dropping them must break the agreement: %.1f vs %.1f dB", off, on);
 }
@@ -313,10 +305,10 @@ static void strategy_case(const char *const (*kv)[2], int nkv, const char *quant
     int N = 0, nout = 0;
     for (int strat = 0; strat < 2; strat++) {
         reissner_scene s = base("1", 3);
-        for (int i = 0; i < nkv; i++) set(&s, kv[i][0], kv[i][1]);
-        set(&s, "listen.quantity", quantities);
-        set(&s, "listen.position", positions);
-        set(&s, "synth.strategy", strat ? second : "quadrature");
+        for (int i = 0; i < nkv; i++) tu_set(&s, kv[i][0], kv[i][1]);
+        tu_set(&s, "listen.quantity", quantities);
+        tu_set(&s, "listen.position", positions);
+        tu_set(&s, "synth.strategy", strat ? second : "quadrature");
         char err[REISSNER_ERRLEN];
         reissner_model *m;
         reissner_synth *sy;
@@ -330,7 +322,7 @@ static void strategy_case(const char *const (*kv)[2], int nkv, const char *quant
         N = s.order;
         nout = reissner_model_n_outputs(m);
         ck_assert(nout * N <= 24);
-        if (strat && !strcmp(second, "tensor") && verbose()) reissner_model_print_summary(m, stdout);
+        if (strat && !strcmp(second, "tensor") && tu_verbose()) reissner_model_print_summary(m, stdout);
         double *o[24];
         for (int i = 0; i < nout * N; i++) o[i] = y[strat][i];
         static double in[NT];
@@ -349,7 +341,7 @@ static void strategy_case(const char *const (*kv)[2], int nkv, const char *quant
                 pki = fmax(pki, fabs(y[0][i][t]));
                 d = fmax(d, fabs(y[0][i][t] - y[1][i][t]));
             }
-            if (verbose())
+            if (tu_verbose())
                 printf("strategies %s: output %d order %d: peak %.3e, |quadrature - fft| %.3e "
                        "(%.2e of the order, %.2e of the channel)\n",
                        quantities, o, i % N + 1, pki, d, pki > 0 ? d / pki : 0.0,
@@ -398,9 +390,9 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
     reissner_scene s = base("0.1", 3);
     char fsb[32];
     snprintf(fsb, sizeof fsb, "%g", fs);
-    set(&s, "synth.sample_rate", fsb);
-    set(&s, "listen.quantity", "b1.vel,x1.vel,x2.vel,x2.acc");
-    set(&s, "listen.position", "0.37,0.37,0.37,0.37");
+    tu_set(&s, "synth.sample_rate", fsb);
+    tu_set(&s, "listen.quantity", "b1.vel,x1.vel,x2.vel,x2.acc");
+    tu_set(&s, "listen.position", "0.37,0.37,0.37,0.37");
     const int nq = 4, ord[4] = {2, 2, 3, 3}, ns = (int)(NS * fs / 48000);
     static double y[3][4][3][NS];
     double cut = 0;
@@ -408,7 +400,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
         reissner_scene sn = s;
         char o[16];
         snprintf(o, sizeof o, "%d", N);
-        set(&sn, "synth.order", o);
+        tu_set(&sn, "synth.order", o);
         char err[REISSNER_ERRLEN];
         reissner_model *m;
         reissner_synth *sy;
@@ -459,7 +451,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
         }
         double db = 10 * log10(e / sr);
         out_db[q] = db;
-        if (verbose()) printf("rates vs reference at %g Hz: %s at order %d: %.1f dB\n", fs, nm[q], N, db);
+        if (tu_verbose()) printf("rates vs reference at %g Hz: %s at order %d: %.1f dB\n", fs, nm[q], N, db);
         ck_assert_msg(db < limit, "%g Hz: %s at order %d: %.1f dB", fs, nm[q], N, db);
     }
 }

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <stdio.h>
+#include "reissner/scene.h"
 
 /* Assert |a - b| <= tol, printing both values and the tolerance on failure. */
 #define ck_assert_close(a, b, tol)                                                          \
@@ -34,6 +35,25 @@ static inline double tu_rand(unsigned long long *s, double lo, double hi)
     x ^= x >> 12; x ^= x << 25; x ^= x >> 27;
     *s = x;
     return lo + (hi - lo) * ((double)((x * 2685821657736338717ULL) >> 11) / 9007199254740992.0);
+}
+
+/* Non-zero when the tests print their measured figures (REISSNER_VERBOSE=1); TU_REPORT prints
+ * then. */
+static inline int tu_verbose(void)
+{
+    const char *v = getenv("REISSNER_VERBOSE");
+    return v && *v && *v != '0';
+}
+#define TU_REPORT(...)                                                                          \
+    do {                                                                                        \
+        if (tu_verbose()) fprintf(stderr, __VA_ARGS__);                                         \
+    } while (0)
+
+/* Set one scene key, failing the test with the library's message if it is refused. */
+static inline void tu_set(reissner_scene *s, const char *k, const char *v)
+{
+    char err[REISSNER_ERRLEN];
+    ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
 }
 
 /* Non-zero when the suite runs in its reduced form (valgrind, REISSNER_QUICK=1). */
