@@ -11,6 +11,7 @@
 #include "reissner/modal.h"
 #include "reissner/scene.h"
 #include "internal.h"
+#include "outputs.h"
 #include "wpoly.h"
 
 static void check_beam(const char *preset, int planar)
@@ -93,6 +94,73 @@ START_TEST(wpoly_vs_jets)
 }
 END_TEST
 
+/* The compiled outputs (outputs.c rs_output_compile) against the jet expansion they come from
+ * (rs_output_jet): random data of orders 1..n−1 at the point, order n zero (its linear part is
+ * the runtime's c_oj η_n,j), every nonlinear quantity (x1..x3 with their rates, the six support
+ * components), every component active; tolerance 1e-13 of the largest monomial's magnitude. */
+START_TEST(output_poly_vs_jets)
+{
+    char err[REISSNER_ERRLEN];
+    const char *presets[] = {"steel-e2", "rubber-bar"};
+    const char *qty[] = {"x1", "x2", "x3", "x2.vel", "x3.acc", "support.f1", "support.f2",
+                         "support.f3", "support.m1", "support.m2", "support.m3"};
+    for (int pi = 0; pi < 2; pi++) {
+        reissner_scene sc;
+        ck_assert_int_eq(reissner_scene_preset(&sc, presets[pi], err), REISSNER_OK);
+        reissner_beam b;
+        ck_assert_msg(reissner_beam_init(&b, &sc.beam, err) == REISSNER_OK, "%s", err);
+        int comps[4][6];
+        for (int m = 0; m < 4; m++)
+            for (int c = 0; c < 6; c++) comps[m][c] = 1;
+        for (size_t q = 0; q < sizeof qty / sizeof qty[0]; q++) {
+            reissner_output o;
+            memset(&o, 0, sizeof o);
+            ck_assert_int_eq(reissner_output_parse(qty[q], &o, err), REISSNER_OK);
+            for (int n = 2; n <= 3; n++) {
+                rs_wpoly w;
+                ck_assert_msg(rs_output_compile(&w, &b, &o, n, comps, err) == REISSNER_OK, "%s",
+                              err);
+                unsigned long long seed = 99 + 7 * q + (unsigned long long)n;
+                for (int trial = 0; trial < 20; trial++) {
+                    double fld[3 * 30] = {0}, fle[3 * 30], PQ[12], one = 1;
+                    static const double sc5[5] = {1e-3, 1e-1, 0, 1, 1e3};
+                    for (int m = 1; m < n; m++)
+                        for (int f = 0; f < 5; f++)
+                            for (int c = 0; c < 6; c++)
+                                fld[(m - 1) * 30 + f * 6 + c] = sc5[f] * tu_rand(&seed, -1, 1);
+                    memcpy(fle, fld, sizeof fld);
+                    for (int m = 1; m < n; m++) rs_wpoly_strain(fle + (m - 1) * 30, 1, 1, b.lambda);
+                    rs_wpoly_eval(&w, fle, 1, 1, &one, PQ);
+                    reissner_jetpoint jp;
+                    memset(&jp, 0, sizeof jp);
+                    for (int m = 1; m < n; m++)
+                        for (int c = 0; c < 6; c++) {
+                            jp.u.c[m][c] = fld[(m - 1) * 30 + 0 * 6 + c];
+                            jp.du.c[m][c] = fld[(m - 1) * 30 + 1 * 6 + c];
+                            jp.ut.c[m][c] = fld[(m - 1) * 30 + 3 * 6 + c];
+                            jp.utt.c[m][c] = fld[(m - 1) * 30 + 4 * 6 + c];
+                        }
+                    double y[4] = {0};
+                    rs_output_jet(&b, &o, &jp, n, y);
+                    /* the scale rounding acts on: Σ |c| |monomial| */
+                    double scale = 0;
+                    for (int t = 0; t < w.nterm; t++) {
+                        double mono = fabs(w.coef[t]);
+                        for (int k = 0; k < 3 && (k < 2 || w.fm[t][2]); k++)
+                            mono *= fabs(fle[(w.fm[t][k] - 1) * 30 + w.frow[t][k]]);
+                        scale += mono;
+                    }
+                    ck_assert_msg(fabs(PQ[0] - y[n - 1]) <= 1e-13 * fmax(scale, 1e-300) + 1e-300,
+                                  "%s %s order %d: compiled %.17g, jets %.17g", presets[pi],
+                                  qty[q], n, PQ[0], y[n - 1]);
+                }
+                rs_wpoly_free(&w);
+            }
+        }
+    }
+}
+END_TEST
+
 START_TEST(wpoly_bad_order)
 {
     char err[REISSNER_ERRLEN];
@@ -155,6 +223,7 @@ Suite *wpoly_suite(void)
     TCase *tc = tcase_create("wpoly");
     tcase_add_test(tc, wpoly_vs_jets);
     tcase_add_test(tc, wpoly_bad_order);
+    tcase_add_test(tc, output_poly_vs_jets);
     tcase_add_test(tc, gauss_legendre_rule);
     suite_add_tcase(s, tc);
     return s;

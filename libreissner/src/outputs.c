@@ -9,6 +9,7 @@
 #include <string.h>
 #include "internal.h"
 #include "outputs.h"
+#include "wpoly.h"
 #include "reissner/se3.h"
 
 /* ---------------------------------------------------------------------------------------------
@@ -261,3 +262,25 @@ double rs_output_exact(const reissner_beam *b, const reissner_output *o, double 
     return 0;
 }
 
+typedef struct {
+    const reissner_beam *b;
+    const reissner_output *o;
+} ojet_ctx;
+
+/* rs_wpoly_fn: the order-n coefficient of the output's jet expansion, in row 0 */
+static void ojet_fn(const void *ctx, int n, const reissner_jetpoint *jp, double out[12])
+{
+    const ojet_ctx *c = ctx;
+    double y[4] = {0, 0, 0, 0};
+    rs_output_jet(c->b, c->o, jp, n, y);
+    for (int r = 0; r < 12; r++) out[r] = 0;
+    out[0] = y[n - 1];
+}
+
+reissner_status rs_output_compile(rs_wpoly *w, const reissner_beam *b, const reissner_output *o,
+                                  int n, int comps[4][6], char *err)
+{
+    static const int row0[6] = {1, 0, 0, 0, 0, 0};
+    const ojet_ctx ctx = {b, o};
+    return rs_wpoly_build_fn(w, b, n, comps, row0, ojet_fn, &ctx, err);
+}

@@ -61,7 +61,10 @@ struct rs_volterra {
     double xe;                      /* the load's position (fraction of the length) */
     reissner_jetload unit;
     double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
-    unsigned long orows;    /* the rows the output points need (u, u′ for x and support) */
+    unsigned long orows;    /* the rows of orders < N the compiled outputs read at their points */
+    rs_wpoly opoly[REISSNER_MAX_OUTPUTS][4]; /* per nonlinear output and order n ≥ 2: its order-n
+                                                part less the linear term (outputs.c) */
+    double *opq, *ones;     /* 12 × n_out work, n_out weights of 1 */
     unsigned long lrows;    /* the rows the load nodes need (u) */
     int prof;               /* profiling on: time the sections of each internal step */
     double prof_ns[RS_PROF_N];
@@ -126,6 +129,10 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++) rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]);
+    for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++)
+        for (int k = 0; k < 4; k++) rs_wpoly_free(&v->opoly[o][k]);
+    free(v->opq);
+    free(v->ones);
     free(v->rb.modes);
     free(v->full);
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
@@ -328,7 +335,26 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         }
         if (v->strat->prepare && (st = v->strat->prepare(ev, err))) goto fail;
         v->lrows = RS_ROWS_FIELD(0);
-        for (int o = 0; o < v->n_out; o++) v->orows |= rs_output_rows(&s->outputs[o]);
+        /* the nonlinear outputs compiled like the sources; the rows they read at their points
+         * (u of a2/a3 too where the strains are read) */
+        for (int o = 0; o < v->n_out; o++) {
+            if (s->outputs[o].kind == REISSNER_OUT_U) continue;
+            for (int k = 2; k <= N; k++) {
+                if ((st = rs_output_compile(&v->opoly[o][k], &v->beam, &s->outputs[o], k, comps,
+                                            err)))
+                    goto fail;
+                for (int mm = 1; mm < k; mm++) v->orows |= v->opoly[o][k].rows[mm];
+            }
+        }
+        if (v->orows & RS_ROW(1, 4)) v->orows |= RS_ROW(0, 2);
+        if (v->orows & RS_ROW(1, 5)) v->orows |= RS_ROW(0, 1);
+        v->opq = calloc(12 * (size_t)(v->n_out > 0 ? v->n_out : 1), sizeof(double));
+        v->ones = calloc((size_t)(v->n_out > 0 ? v->n_out : 1), sizeof(double));
+        if (!v->opq || !v->ones) {
+            st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+            goto fail;
+        }
+        for (int o = 0; o < v->n_out; o++) v->ones[o] = 1.0;
     }
     double cut = reissner_model_cutoff(m), pass = fmin(cut, 0.45 * s->sample_rate);
     if ((st = reissner_decimator_create(v->M, (v->n_out > 0 ? v->n_out : 1) * N, s->sample_rate,
@@ -519,7 +545,6 @@ static void outputs(rs_volterra *v, double *y)
 {
     const int N = v->N, n = v->n_modes;
     const reissner_scene *s = v->sc;
-    const reissner_beam *b = &v->beam;
     const size_t no = (size_t)v->ogrid.np;
     for (int o = 0; o < v->n_out; o++) {
         const reissner_output *ou = &s->outputs[o];
@@ -536,10 +561,18 @@ static void outputs(rs_volterra *v, double *y)
             }
             continue;
         }
-        reissner_jetpoint jp;
-        jet_at(v->ofld, no, (size_t)o, N, &jp);
-        rs_output_jet(b, ou, &jp, N, yo);
+        /* order k: the linear term in η_k (its rates for x.vel, x.acc) plus the compiled
+         * polynomial in the orders below at the point (outputs.c) */
+        const double *c = v->outc + (size_t)o * n;
+        const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
         yo[0] = 0.0; /* order 1 is the synth's bank (every mode, at fs) */
+        for (int k = 2; k <= N; k++) {
+            const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
+            double a = 0;
+            for (int j = 0; j < n; j++) a += c[j] * src[j];
+            rs_wpoly_eval(&v->opoly[o][k], v->ofld, no, no, v->ones, v->opq);
+            yo[k - 1] = a + v->opq[o];
+        }
     }
 }
 
@@ -625,10 +658,12 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 }
                 PROF_MARK(RS_PROF_SOURCES);
             }
-            if (v->orows) { /* orders < N have current amplitudes (order_grid); order N: */
-                if (N > 1) order_amp(v, N, v->orows);
-                for (int k = 1; k <= N; k++)
-                    order_fields(v, &v->ogrid, k, v->ofld + (size_t)(k - 1) * 30 * no, v->orows);
+            if (v->orows) { /* orders < N have current amplitudes (order_grid) */
+                for (int k = 1; k < N; k++) {
+                    double *f = v->ofld + (size_t)(k - 1) * 30 * no;
+                    order_fields(v, &v->ogrid, k, f, v->orows);
+                    rs_wpoly_strain(f, no, no, v->beam.lambda);
+                }
             }
             outputs(v, v->ybuf);
             PROF_MARK(RS_PROF_OUTPUTS);

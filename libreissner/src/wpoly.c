@@ -12,10 +12,19 @@ typedef struct {
     int m, f, c;
 } wvar;
 
-/* p(values): the order-n coefficients of P (0..5) and Q (6..11) with the variables set. */
-static void peval(const reissner_beam *b, int n, const wvar *v, const int *idx, const double *val,
+/* What is compiled: the weak vectors (rs_wpoly_build) or any other function of the jets. */
+typedef struct {
+    const reissner_beam *b;
+    rs_wpoly_fn fn;
+    const void *ctx;
+} wsrc;
+
+/* p(values): the order-n coefficients of the 12 rows (P 0..5 and Q 6..11 for the weak vectors)
+ * with the variables set. */
+static void peval(const wsrc *src, int n, const wvar *v, const int *idx, const double *val,
                   int cnt, double out[12])
 {
+    const reissner_beam *b = src->b;
     reissner_jetpoint jp;
     memset(&jp, 0, sizeof jp);
     const double lam = b->lambda;
@@ -27,6 +36,10 @@ static void peval(const reissner_beam *b, int n, const wvar *v, const int *idx, 
          * u′ = ε1 − (0, 0, 0, 0, −λ a3, λ a2) */
         if (x->f == 0 && x->c == 2) jp.du.c[x->m][4] += lam * val[i];
         if (x->f == 0 && x->c == 1) jp.du.c[x->m][5] -= lam * val[i];
+    }
+    if (src->fn) {
+        src->fn(src->ctx, n, &jp, out);
+        return;
     }
     reissner_jet6 P, Q;
     reissner_jet_weak_vectors(b, n, &jp, NULL, &P, &Q);
@@ -81,8 +94,25 @@ static int tl_add(tlist *t, const int outs[6], const double val[12], const doubl
     return 0;
 }
 
+static reissner_status wpoly_build(rs_wpoly *w, const wsrc *src, int n, int comps[4][6],
+                                   const int outs[6], char *err);
+
 reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int comps[4][6],
                                const int outs[6], char *err)
+{
+    const wsrc src = {b, NULL, NULL};
+    return wpoly_build(w, &src, n, comps, outs, err);
+}
+
+reissner_status rs_wpoly_build_fn(rs_wpoly *w, const reissner_beam *b, int n, int comps[4][6],
+                                  const int outs[6], rs_wpoly_fn fn, const void *ctx, char *err)
+{
+    const wsrc src = {b, fn, ctx};
+    return wpoly_build(w, &src, n, comps, outs, err);
+}
+
+static reissner_status wpoly_build(rs_wpoly *w, const wsrc *src, int n, int comps[4][6],
+                                   const int outs[6], char *err)
 {
     memset(w, 0, sizeof *w);
     if (n != 2 && n != 3)
@@ -109,13 +139,13 @@ reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int c
         double one[3] = {1, 1, 1}, pm[2] = {-1, 1}, val[12], tol[12];
         for (int i = 0; i < nv1; i++) {
             int id[1] = {i};
-            peval(b, n, v, id, one, 1, s1 + 12 * i);
+            peval(src, n, v, id, one, 1, s1 + 12 * i);
         }
         for (int i = 0; i < nv1; i++)
             for (int j = i + 1; j < nv1; j++) {
                 int id[2] = {i, j};
-                peval(b, n, v, id, one, 2, s2 + 12 * ((size_t)i * nv1 + j));
-                if (n == 3) peval(b, n, v, id, pm, 2, s2m + 12 * ((size_t)i * nv1 + j));
+                peval(src, n, v, id, one, 2, s2 + 12 * ((size_t)i * nv1 + j));
+                if (n == 3) peval(src, n, v, id, pm, 2, s2m + 12 * ((size_t)i * nv1 + j));
             }
         if (n == 2) {
             for (int i = 0; i < nv1; i++) {
@@ -158,7 +188,7 @@ reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int c
                     for (int k = j + 1; k < nv1; k++) {
                         int id[3] = {i, j, k};
                         double p3[12];
-                        peval(b, n, v, id, one, 3, p3);
+                        peval(src, n, v, id, one, 3, p3);
                         const double *pij = s2 + 12 * ((size_t)i * nv1 + j),
                                      *pik = s2 + 12 * ((size_t)i * nv1 + k),
                                      *pjk = s2 + 12 * ((size_t)j * nv1 + k);
@@ -176,7 +206,7 @@ reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int c
                 for (int l = nv1; l < nv1 + nv2; l++) {
                     int id[2] = {i, l};
                     double p2[12];
-                    peval(b, n, v, id, one, 2, p2);
+                    peval(src, n, v, id, one, 2, p2);
                     for (int r = 0; r < 12; r++) {
                         val[r] = p2[r] - s1[12 * i + r];
                         tol[r] = tiny * (fabs(p2[r]) + fabs(s1[12 * i + r]));

@@ -23,6 +23,7 @@
 #ifndef REISSNER_WPOLY_H
 #define REISSNER_WPOLY_H
 #include "reissner/beam.h"
+#include "reissner/jets.h"
 #include "reissner/common.h"
 
 typedef struct {
@@ -41,6 +42,12 @@ typedef struct {
  * component c may be nonzero at order m; outs[c] (0..5) when P_n, Q_n component c may be nonzero. */
 reissner_status rs_wpoly_build(rs_wpoly *w, const reissner_beam *b, int n, int comps[4][6],
                                const int outs[6], char *err);
+/* The same extraction for another function of the jets: fn(ctx, n, jp, out) writes the order-n
+ * coefficients of its rows (out[r], r < 12; outs[r % 6] selects the rows kept) at the jet point
+ * jp, whose order-n entries are zero (u_n := 0).  Used for the outputs (outputs.c). */
+typedef void (*rs_wpoly_fn)(const void *ctx, int n, const reissner_jetpoint *jp, double out[12]);
+reissner_status rs_wpoly_build_fn(rs_wpoly *w, const reissner_beam *b, int n, int comps[4][6],
+                                  const int outs[6], rs_wpoly_fn fn, const void *ctx, char *err);
 void rs_wpoly_free(rs_wpoly *w);
 
 /* Turn the u′ rows of one order's fields (layout as above, rows f·6 + c) into ε1 = u′ + ad_ξ0 u:
