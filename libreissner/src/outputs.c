@@ -2,8 +2,8 @@
  * MATH §7): their names, the linear coefficient of a mode (order 1), their jet expansion to
  * order N (the Volterra runtime; the order-2 kernel takes its ε² part) and their exact value (the
  * reference solver).  Adding an output: its kind in reissner/outputs.h, its name in
- * reissner_output_parse/_name, its four evaluations here, the field rows it reads
- * (rs_output_rows), and its tests. */
+ * reissner_output_parse/_name, its evaluations here (linear, jet, exact; the compiled form
+ * follows from the jet), and its tests. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -128,18 +128,6 @@ double reissner_mode_output_coef(const reissner_modal *mb, int j, const reissner
     }
     }
     return 0;
-}
-
-unsigned long rs_output_rows(const reissner_output *o)
-{
-    unsigned long rows = 0;
-    if (o->kind != REISSNER_OUT_U) {
-        rows |= RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1);
-        /* the rates of the world displacement: u̇ (and ü) at the point */
-        if (o->kind == REISSNER_OUT_X && o->deriv >= 1) rows |= RS_ROWS_FIELD(3);
-        if (o->kind == REISSNER_OUT_X && o->deriv >= 2) rows |= RS_ROWS_FIELD(4);
-    }
-    return rows;
 }
 
 void rs_output_jet(const reissner_beam *b, const reissner_output *ou, const reissner_jetpoint *jp,

@@ -13,10 +13,6 @@
  * value of output o per unit η_j: φ_j,c(X) for u, its translation part for x (V(a) b ≈ b), and
  * for the support wrench Σ ε1(φ_j) + â N0 e1 at X = 0 with ε1 = φ′ + ad_ξ0 φ (D3). */
 
-/* The field rows (fieldgrid.h, RS_ROW) at the output point that rs_output_jet reads: none for
- * u (linear in the modal state), u and u′ for x and the support, u̇ and ü for x.vel, x.acc. */
-unsigned long rs_output_rows(const reissner_output *o);
-
 /* Orders 1..N of a nonlinear output (kinds x and support) from the jets of u, u′, u̇, ü at its
  * point, into y[0..N−1]:
  *   x:        V(a) b = Σ_q â^q b/(q+1)!, its rates by tangent propagation (D3);
