@@ -18,7 +18,7 @@ static int quadrature_points(int P, int kmax)
 /* The trapezoid rule on nint intervals is exact for cosine series of degree < 2 nint: nint an
  * FFTW-friendly size above P/2 (and above kmax: the grid carries every wavenumber of the basis),
  * nint + 1 points. */
-static int uniform_points(int P, int kmax)
+int rs_strategy_uniform_points(int P, int kmax)
 {
     return rs_fft_size(P / 2 + 1 > kmax + 1 ? P / 2 + 1 : kmax + 1) + 1;
 }
@@ -28,7 +28,7 @@ static reissner_status quadrature_plan(rs_eval *e, int np, char *err)
     return rs_grid_init(&e->grid, e->mb, np, NULL, NULL, err);
 }
 
-static reissner_status fft_plan(rs_eval *e, int np, char *err)
+reissner_status rs_strategy_uniform_plan(rs_eval *e, int np, char *err)
 {
     return rs_grid_init_uniform(&e->grid, e->mb, np - 1, err);
 }
@@ -85,8 +85,9 @@ static const rs_strategy rs_strategy_quadrature = {
     quadrature_plan, NULL, grid_fields, grid_source, grid_field_ops, grid_source_ops, grid_free};
 
 static const rs_strategy rs_strategy_fft = {
-    REISSNER_STRATEGY_FFT, "fft", "uniform grid, DCT-I/DST-I", 3, 1, uniform_points, fft_plan,
-    NULL, grid_fields, grid_source, grid_field_ops, grid_source_ops, grid_free};
+    REISSNER_STRATEGY_FFT, "fft", "uniform grid, DCT-I/DST-I", 3, 1,
+    rs_strategy_uniform_points, rs_strategy_uniform_plan, NULL, grid_fields, grid_source,
+    grid_field_ops, grid_source_ops, grid_free};
 
 /* Every strategy, auto's preference order first (the first exact one is chosen). */
 static const rs_strategy *const rs_strategies[] = {&rs_strategy_fft, &rs_strategy_quadrature,

@@ -77,6 +77,12 @@ const rs_strategy *rs_strategy_choose(const reissner_modal *mb, const reissner_s
 reissner_status rs_strategy_check_bc(const reissner_scene *s, char *err);
 reissner_status rs_strategy_check_order(const reissner_scene *s, char *err);
 
+/* The points of the uniform grid (fft, and the tensors' integration): nint + 1 with nint an
+ * FFTW-friendly size above P/2 and above kmax. */
+int rs_strategy_uniform_points(int P, int kmax);
+/* The uniform grid of np points (rs_grid_init_uniform), the plan of fft and tensor. */
+reissner_status rs_strategy_uniform_plan(rs_eval *e, int np, char *err);
+
 /* The tensor strategy's table (strategy_tensor.c). */
 extern const rs_strategy rs_strategy_tensor;
 #endif

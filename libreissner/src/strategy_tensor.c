@@ -157,11 +157,6 @@ static void tensor_free(rs_eval *e)
     e->data = NULL;
 }
 
-static reissner_status tensor_plan(rs_eval *e, int np, char *err)
-{
-    return rs_grid_init_uniform(&e->grid, e->mb, np - 1, err);
-}
-
 static reissner_status tensor_prepare(rs_eval *e, char *err)
 {
     tensors *t = calloc(1, sizeof *t);
@@ -198,12 +193,7 @@ static double tensor_source_ops(const rs_eval *e, int n)
     return 3.0 * ((const tensors *)e->data)->ntens;
 }
 
-static int tensor_points(int P, int kmax)
-{
-    return rs_fft_size(P / 2 + 1 > kmax + 1 ? P / 2 + 1 : kmax + 1) + 1;
-}
-
 const rs_strategy rs_strategy_tensor = {
     REISSNER_STRATEGY_TENSOR, "tensor", "order-2 tensors integrated on a uniform grid", 2, 1,
-    tensor_points, tensor_plan, tensor_prepare, tensor_fields, tensor_source, tensor_field_ops,
-    tensor_source_ops, tensor_free};
+    rs_strategy_uniform_points, rs_strategy_uniform_plan, tensor_prepare, tensor_fields,
+    tensor_source, tensor_field_ops, tensor_source_ops, tensor_free};

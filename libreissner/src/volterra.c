@@ -547,31 +547,23 @@ static void outputs(rs_volterra *v, double *y)
     const reissner_scene *s = v->sc;
     const size_t no = (size_t)v->ogrid.np;
     for (int o = 0; o < v->n_out; o++) {
+        /* order k: the linear term in η_k (its rates for .vel, .acc; a support output has none),
+         * plus for x and the support the compiled polynomial in the orders below at the point
+         * (outputs.c); order 1 is the synth's bank (every mode, at fs) */
         const reissner_output *ou = &s->outputs[o];
-        double *yo = y + (size_t)o * N;
-        if (ou->kind == REISSNER_OUT_U) {
-            const double *c = v->outc + (size_t)o * n;
-            yo[0] = 0.0; /* order 1 is the synth's bank (every mode, at fs) */
-            for (int k = 2; k <= N; k++) {
-                const double *src = ou->deriv == 0 ? v->x : ou->deriv == 1 ? v->v : v->acc;
-                src += (size_t)(k - 1) * n;
-                double a = 0;
-                for (int j = 0; j < n; j++) a += c[j] * src[j];
-                yo[k - 1] = a;
-            }
-            continue;
-        }
-        /* order k: the linear term in η_k (its rates for x.vel, x.acc) plus the compiled
-         * polynomial in the orders below at the point (outputs.c) */
         const double *c = v->outc + (size_t)o * n;
         const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
-        yo[0] = 0.0; /* order 1 is the synth's bank (every mode, at fs) */
+        double *yo = y + (size_t)o * N;
+        yo[0] = 0.0;
         for (int k = 2; k <= N; k++) {
             const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
             double a = 0;
             for (int j = 0; j < n; j++) a += c[j] * src[j];
-            rs_wpoly_eval(&v->opoly[o][k], v->ofld, no, no, v->ones, v->opq);
-            yo[k - 1] = a + v->opq[o];
+            if (ou->kind != REISSNER_OUT_U) {
+                rs_wpoly_eval(&v->opoly[o][k], v->ofld, no, no, v->ones, v->opq);
+                a += v->opq[o];
+            }
+            yo[k - 1] = a;
         }
     }
 }
