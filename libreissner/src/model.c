@@ -48,45 +48,46 @@ static double strike_spectrum(double omega, double T)
     return fabs(sin(0.5 * omega * T)) * W * W / (omega * fabs(omega * omega - W * W));
 }
 
+double rs_mode_slope_weight(const reissner_mode *md)
+{
+    double c = 0;
+    for (int i = 0; i < 6; i++) c = fmax(c, fabs(md->coef[i]));
+    return md->q * md->q * c * c;
+}
+
 /* The slope energy of mode j after the design excitation (the scene's strike: its duration;
- * amplitude and the modes' σ cancel in the shares): the free oscillation's amplitude
- * p_j |F̂(ω_j)|/ω_j times the mode's transverse/axial slope coefficient q_j coef (MATH §6). */
+ * amplitude and the modes' σ cancel in the shares): the free oscillation's squared amplitude
+ * (p_j |F̂(ω_j)|/ω_j)² times the mode's slope weight (MATH §6). */
 static double feed_weight(const reissner_modal *mb, int j, double pj, double T)
 {
     const reissner_mode *md = &mb->modes[j];
     if (!(md->omega > 0)) return 0.0;
-    double c = 0;
-    for (int i = 0; i < 6; i++) c = fmax(c, fabs(md->coef[i]));
-    const double a = pj * strike_spectrum(md->omega, T) / md->omega * md->q * c;
-    return a * a;
+    const double a = pj * strike_spectrum(md->omega, T) / md->omega;
+    return a * a * rs_mode_slope_weight(md);
 }
 
 /* The design strike's slope energy outside the feeding set k ≤ Kfeed, as a share of the input
  * families' (MATH §6), and the runtime's budget for it: 10 dB above the design strike's share
  * (an input with more energy in the modes that do not feed is not what the set was measured
- * for).  Fills m->feed_w, m->feed_drop, m->feed_budget, m->n_feed. */
-static reissner_status feeding_share(reissner_model *m, char *err)
+ * for).  Fills m->feed_drop, m->feed_budget, m->n_feed. */
+static void feeding_share(reissner_model *m)
 {
     const reissner_scene *s = &m->scene;
     const reissner_modal *mb = &m->modal;
     const reissner_modeset *set = &mb->set;
-    free(m->feed_w);
-    m->feed_w = calloc((size_t)(mb->n > 0 ? mb->n : 1), sizeof *m->feed_w);
-    if (!m->feed_w) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
     double total = 0, out = 0;
     m->n_feed = 0;
     for (int j = 0; j < mb->n; j++) {
         const reissner_mode *md = &mb->modes[j];
         if (set->first_order[md->family] != 1) continue;
         double w = feed_weight(mb, j, m->proj[j], s->excite_duration);
-        m->feed_w[j] = isfinite(w) ? w : 0;
-        total += m->feed_w[j];
+        if (!isfinite(w)) w = 0;
+        total += w;
         if (md->k <= set->Kfeed) m->n_feed++;
-        else out += m->feed_w[j];
+        else out += w;
     }
     m->feed_drop = total > 0 ? out / total : 0;
     m->feed_budget = m->feed_drop > 0 ? 10.0 * m->feed_drop : INFINITY;
-    return REISSNER_OK;
 }
 
 void reissner_model_free(reissner_model *m)
@@ -97,7 +98,6 @@ void reissner_model_free(reissner_model *m)
     free(m->outc);
     free(m->res);
     free(m->kc_w);
-    free(m->feed_w);
     free(m);
 }
 
@@ -215,7 +215,7 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_
     }
     if ((st = model_arrays(m, err))) goto fail;
     m->feed_err_db = -INFINITY;
-    if ((st = feeding_share(m, err))) goto fail;
+    feeding_share(m);
     *out = m;
     return REISSNER_OK;
 fail:

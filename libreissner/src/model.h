@@ -17,9 +17,7 @@ struct reissner_model {
     double kc_c;   /* max over transverse modes of q²/(2λρAωσ) · EA/(2λ²L) · L/4 (INF: σ = 0) */
     int spin_j;    /* the rigid spin (dynamic torsion mode k = 0, twist free), -1: none */
     /* the feeding set (MATH §6): modes of the input families with k ≤ modal.set.Kfeed feed the
-     * products of orders ≥ 2; feed_w[j] the weight of mode j in the design excitation's slope
-     * energy (0 outside the input families), feed_drop the share of that energy left out */
-    double *feed_w;
+     * products of orders ≥ 2; feed_drop the share of the design strike's slope energy left out */
     double feed_drop;
     int n_feed;    /* modes that feed */
     double feed_budget; /* the share of slope energy the runtime accepts outside them */
@@ -32,6 +30,10 @@ struct reissner_model {
  * k ≤ n·kfeed.  reissner_model_create (plan.c) chooses kfeed. */
 reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
                                char *err);
+
+/* The slope weight of a mode, (q max_c |coef_c|)²: its slope energy per squared amplitude (the
+ * feeding share, MATH §6). */
+double rs_mode_slope_weight(const reissner_mode *md);
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
  * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */

@@ -189,14 +189,22 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
     for (int i = 0; i < s->nd; i++) {
         const reissner_mode *md = &m->modal.modes[s->idx[i]];
         if (m->modal.set.first_order[md->family] != 1 || !(md->omega > 0)) continue;
-        double c = 0;
-        for (int q = 0; q < 6; q++) c = fmax(c, fabs(md->coef[q]));
-        s->sw[i] = md->q * md->q * c * c;
+        s->sw[i] = rs_mode_slope_weight(md);
         s->feeds[i] = md->k <= m->modal.set.Kfeed;
     }
     s->status.feed_budget = m->feed_budget;
     *out = s;
     return REISSNER_OK;
+}
+
+/* The bank at rest: its states, the delayed outputs, the previous input sample. */
+static void bank_rest(reissner_synth *s)
+{
+    memset(s->x, 0, (size_t)s->nd * sizeof(double));
+    memset(s->v, 0, (size_t)s->nd * sizeof(double));
+    if (s->dl) memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
+    s->dpos = 0;
+    s->fprev = 0;
 }
 
 void reissner_synth_reset(reissner_synth *s)
@@ -207,11 +215,7 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.rho31 = s->status.rho31_max = 0;
     s->status.spin = s->status.spin_max = 0;
     s->status.feed_share = s->status.feed_share_max = 0;
-    memset(s->x, 0, (size_t)s->nd * sizeof(double));
-    memset(s->v, 0, (size_t)s->nd * sizeof(double));
-    if (s->dl) memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
-    s->dpos = 0;
-    s->fprev = 0;
+    bank_rest(s);
 }
 
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st)
@@ -574,11 +578,8 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
         vst = rs_volterra_process(s->vol, in, out_orders ? NULL : out, out_orders, n, &vf);
         if (vf > bad_input) { /* the runtime recovered from a fault: the whole synth does */
             s->status.faults += vf - bad_input;
-            memset(s->x, 0, (size_t)s->nd * sizeof(double));
-            memset(s->v, 0, (size_t)s->nd * sizeof(double));
-            memset(s->dl, 0, (size_t)s->n_out * (size_t)s->dlen * sizeof(double));
+            bank_rest(s);
             for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
-            s->fprev = 0;
         }
     }
     /* Per block: detect non-finite states (recover to silence) and flush states that decayed
