@@ -104,6 +104,7 @@ static void render(const char *preset, int order, double amp, const char *tol, d
     snprintf(v, sizeof v, "%g", amp);
     tu_set(&s, "excite.amplitude", v);
     tu_set(&s, "synth.tolerance", tol);
+    tu_set(&s, "synth.source_interval", "1"); /* the feeding set alone (the interval: below) */
     tu_set(&s, "listen.quantity", "support.f2 support.f1");
     reissner_model *m;
     reissner_synth *sy;

@@ -17,11 +17,13 @@
  * double are widened by qf() = 2000, and the long loops are shortened. */
 #include <complex.h>
 #include <string.h>
+#include <gsl/gsl_integration.h>
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_matrix.h>
 #include <gsl/gsl_mode.h>
 #include "testutil.h"
 #include "reissner/resonator.h"
+#include "internal.h"
 
 #define PI_D 3.14159265358979323846
 
@@ -910,6 +912,89 @@ START_TEST(bad_arguments)
 }
 END_TEST
 
+
+/* The polynomial-hold moments (D12, rs_resonator_moments) against independent truths:
+ *  - Φ and the FOH/ZOH weights of reissner_resonator_design (its own closed forms and series):
+ *    FOH γ0 = Γ0 − Γ1, γ1 = Γ1, ZOH γ0 = Γ0; relative to the block's size, 1e-12 over ωh ≤ 20
+ *    (a few hundred ulp: the Taylor exponential squares up to 6 times);
+ *  - ω = σ = 0: Γ_r = (h²/((r+1)(r+2)), h/(r+1)) exactly (to 1e-15);
+ *  - Γ2, Γ3 of an undamped and a damped mode by 40-point Gauss–Legendre quadrature of the impulse
+ *    response against (τ/h)^r (an entire integrand: the rule is exact to rounding), 1e-12. */
+static void impulse_xv(double w, double sg, double t, double *x, double *v)
+{
+    /* response at time t to a unit impulse in ẋ: x = e^{−σt} sin(ωd t)/ωd, v = ẋ (underdamped) */
+    double wd = sqrt(w * w - sg * sg), e = exp(-sg * t);
+    *x = e * sin(wd * t) / wd;
+    *v = e * (cos(wd * t) - sg * sin(wd * t) / wd);
+}
+
+START_TEST(moments_vs_design)
+{
+    unsigned seed = 12345;
+    for (int it = 0; it < 400; it++) {
+        seed = seed * 1103515245u + 12345u;
+        double wh = 20.0 * (double)(seed >> 8) / (double)(1u << 24);
+        seed = seed * 1103515245u + 12345u;
+        double uh = (it % 4 == 0 ? 0.0 : 5.0 * (double)(seed >> 8) / (double)(1u << 24));
+        const double h = 1.0 / 48000.0, w = wh / h, sg = uh / h;
+        double phi[4], gam[4][2];
+        char err[REISSNER_ERRLEN];
+        ck_assert_int_eq(rs_resonator_moments(w, sg, h, phi, gam, err), REISSNER_OK);
+        reissner_resonator f, z;
+        ck_assert_int_eq(reissner_resonator_design(w, sg, h, REISSNER_HOLD_FOH, &f, err), 0);
+        ck_assert_int_eq(reissner_resonator_design(w, sg, h, REISSNER_HOLD_ZOH, &z, err), 0);
+        double pscale = fmax(fabs(f.phi[0]) + fabs(f.phi[1]) * w, 1.0);
+        for (int i = 0; i < 4; i++) {
+            const double sc = (i == 1 ? pscale / fmax(w, 1.0 / h) : i == 2 ? pscale * w : pscale);
+            ck_assert_msg(fabs(phi[i] - f.phi[i]) <= 1e-12 * fmax(sc, fabs(f.phi[i])),
+                          "phi[%d] %.17g vs %.17g (wh %g uh %g)", i, phi[i], f.phi[i], wh, uh);
+        }
+        for (int c = 0; c < 2; c++) {
+            const double sc = fabs(z.g0[c]) + fabs(f.g0[c]) + fabs(f.g1[c]) + 1e-300;
+            ck_assert_msg(fabs(gam[0][c] - gam[1][c] - f.g0[c]) <= 1e-12 * sc, "FOH g0[%d]", c);
+            ck_assert_msg(fabs(gam[1][c] - f.g1[c]) <= 1e-12 * sc, "FOH g1[%d] wh %g", c, wh);
+            ck_assert_msg(fabs(gam[0][c] - z.g0[c]) <= 1e-12 * sc, "ZOH g0[%d]", c);
+        }
+    }
+}
+END_TEST
+
+START_TEST(moments_free_mass_and_quadrature)
+{
+    const double h = 1.0 / 96000.0;
+    double phi[4], gam[4][2];
+    char err[REISSNER_ERRLEN];
+    ck_assert_int_eq(rs_resonator_moments(0, 0, h, phi, gam, err), REISSNER_OK);
+    for (int r = 0; r < 4; r++) {
+        ck_assert(fabs(gam[r][0] - h * h / ((r + 1.0) * (r + 2.0))) <= 1e-15 * h * h);
+        ck_assert(fabs(gam[r][1] - h / (r + 1.0)) <= 1e-15 * h);
+    }
+    gsl_integration_glfixed_table *gl = gsl_integration_glfixed_table_alloc(40);
+    const double cases[3][2] = {{2 * M_PI * 440, 0}, {2 * M_PI * 15000, 300}, {2 * M_PI * 4e4, 5e3}};
+    for (int cse = 0; cse < 3; cse++) {
+        const double w = cases[cse][0], sg = cases[cse][1];
+        ck_assert_int_eq(rs_resonator_moments(w, sg, h, phi, gam, err), REISSNER_OK);
+        for (int r = 2; r < 4; r++) {
+            double qx = 0, qv = 0, sx = 0;
+            for (size_t i = 0; i < 40; i++) {
+                double tau, wt, x, v;
+                gsl_integration_glfixed_point(0, h, i, &tau, &wt, gl);
+                impulse_xv(w, sg, h - tau, &x, &v);
+                qx += wt * x * pow(tau / h, r);
+                qv += wt * v * pow(tau / h, r);
+                sx += wt * fabs(x);
+            }
+            ck_assert_msg(fabs(gam[r][0] - qx) <= 1e-12 * sx, "x r=%d case %d: %.17g %.17g", r, cse,
+                          gam[r][0], qx);
+            ck_assert_msg(fabs(gam[r][1] - qv) <= 1e-12 * h, "v r=%d case %d", r, cse);
+        }
+    }
+    gsl_integration_glfixed_table_free(gl);
+    ck_assert_int_eq(rs_resonator_moments(-1, 0, h, phi, gam, err), REISSNER_EINVAL);
+    ck_assert(strstr(err, "omega") != NULL);
+}
+END_TEST
+
 Suite *resonator_suite(void)
 {
     Suite *s = suite_create("resonator");
@@ -931,6 +1016,8 @@ Suite *resonator_suite(void)
     tcase_add_test(tc, stability_sweep);
     tcase_add_test(tc, extreme_arguments);
     tcase_add_test(tc, bad_arguments);
+    tcase_add_test(tc, moments_vs_design);
+    tcase_add_test(tc, moments_free_mass_and_quadrature);
     suite_add_tcase(s, tc);
     return s;
 }

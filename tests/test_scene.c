@@ -128,7 +128,8 @@ START_TEST(test_presets_validate)
     ck_assert(s.order >= 1 && s.order <= 3);
     ck_assert(s.cutoff == 0 && s.modes == 0 && s.sample_rate == 48000 && s.duration == 3);
     ck_assert_int_eq(s.oversample, 0);
-    ck_assert_int_eq(s.synth_hold, REISSNER_HOLD_FOH);
+    ck_assert_int_eq(s.synth_hold, REISSNER_HOLD_CUBIC);
+    ck_assert_int_eq(s.source_interval, 0);
     ck_assert_int_eq(s.engine, REISSNER_ENGINE_VOLTERRA);
     ck_assert_int_eq(s.strategy, REISSNER_STRATEGY_AUTO);
     ck_assert_int_eq(s.all_families, 0);

@@ -53,6 +53,9 @@ START_TEST(volterra_homogeneity)
     static double a[2][3][NS], b[2][3][NS];
     int lat;
     reissner_scene s1 = base("0.1", 3), s2 = base("0.25", 3);
+    /* one source interval for both (auto measures it per amplitude): the cubic chunks too */
+    tu_set(&s1, "synth.source_interval", "3");
+    tu_set(&s2, "synth.source_interval", "3");
     run_orders(&s1, a, &lat);
     run_orders(&s2, b, &lat);
     for (int o = 0; o < 2; o++)
@@ -81,13 +84,13 @@ static void errors(const char *amp, double err[3][2])
 {
     reissner_scene s = base(amp, 3);
     static double y[3][2][3][NS];
-    int lat = 0;
+    int lat[4] = {0};
     for (int N = 1; N <= 3; N++) {
         reissner_scene sn = s;
         char o[16];
         snprintf(o, sizeof o, "%d", N);
         tu_set(&sn, "synth.order", o);
-        run_orders(&sn, y[N - 1], &lat);
+        run_orders(&sn, y[N - 1], &lat[N]);
     }
     /* reference at the internal rate, held input replicated, same decimator */
     char errs[REISSNER_ERRLEN];
@@ -95,7 +98,9 @@ static void errors(const char *amp, double err[3][2])
     ck_assert_msg(reissner_reference_create(&s, &r, errs) == 0, "%s", errs);
     reissner_decimator *d;
     ck_assert_int_eq(reissner_decimator_create(3, 2, 48000, 20000, 120, &d, NULL), 0);
-    ck_assert_int_eq(reissner_decimator_delay(d), lat);
+    /* the synth's delay: the decimator's, plus a source interval's chunk (D12) */
+    const int dd = reissner_decimator_delay(d);
+    for (int N = 1; N <= 3; N++) ck_assert(lat[N] >= dd && lat[N] < dd + 16);
     static double in[NS], zin[3 * NS], z[2][3 * NS], ref[2][NS];
     reissner_scene_excitation(&s, 48000, 0, NS, in);
     for (int t = 0; t < 3 * NS; t++) zin[t] = in[t / 3]; /* ZOH at 48 kHz = repeated samples */
@@ -110,9 +115,10 @@ static void errors(const char *amp, double err[3][2])
     for (int N = 1; N <= 3; N++)
         for (int o = 0; o < 2; o++) {
             double e = 0, sref = 0;
-            for (int t = 0; t < NS; t++) {
+            const int sh = lat[N] - dd;
+            for (int t = 0; t + sh < NS; t++) {
                 double sum = 0;
-                for (int k = 0; k < N; k++) sum += y[N - 1][o][k][t];
+                for (int k = 0; k < N; k++) sum += y[N - 1][o][k][t + sh];
                 e += (sum - ref[o][t]) * (sum - ref[o][t]);
                 sref += ref[o][t] * ref[o][t];
             }
@@ -251,10 +257,12 @@ static double axial_error(int qs_on)
                !reissner_model_modal(m)->modes[j].dynamic;
     ck_assert_int_gt(nqs, 5);
     static double in[N16], y[2][N16], zin[3 * N16], z[2][3 * N16], ref[2][N16];
-    static int have_ref = 0; /* the reference is the same for both calls */
+    static int have_ref = 0, ref_delay = 0; /* the reference is the same for both calls */
     double *yo[2] = {y[0], y[1]}, *zo[2] = {z[0], z[1]};
     reissner_scene_excitation(&s, 16000, 0, N16, in);
     reissner_synth_process(sy, in, yo, N16);
+    /* the synth's delay beyond the reference's decimator (a source interval's chunk, D12) */
+    int extra = reissner_synth_latency(sy);
     if (!have_ref) {
         reissner_scene sr = s;
         tu_set(&sr, "synth.quasistatic", "on");
@@ -264,6 +272,7 @@ static double axial_error(int qs_on)
         reissner_reference_process(r, zin, zo, 3 * N16);
         reissner_decimator *d;
         ck_assert_int_eq(reissner_decimator_create(3, 2, 16000, reissner_model_cutoff(m), 120, &d, NULL), 0);
+        ref_delay = reissner_decimator_delay(d);
         for (int t = 0, k = 0; t < 3 * N16; t++) {
             double xy[2] = {z[0][t], z[1][t]}, yy[2];
             if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
@@ -272,8 +281,11 @@ static double axial_error(int qs_on)
         reissner_reference_free(r);
         have_ref = 1;
     }
+    extra -= ref_delay;
+    ck_assert(extra >= 0 && extra < 16);
     double e = 0, sref = 0;
-    for (int t = 0; t < N16; t++) e += pow(y[1][t] - ref[1][t], 2), sref += ref[1][t] * ref[1][t];
+    for (int t = 0; t + extra < N16; t++)
+        e += pow(y[1][t + extra] - ref[1][t], 2), sref += ref[1][t] * ref[1][t];
     reissner_synth_free(sy);
     reissner_model_free(m);
     return 10 * log10(e / sref);
@@ -396,6 +408,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
     const int nq = 4, ord[4] = {2, 2, 3, 3}, ns = (int)(NS * fs / 48000);
     static double y[3][4][3][NS];
     double cut = 0;
+    int lat[4] = {0};
     for (int N = 2; N <= 3; N++) {
         reissner_scene sn = s;
         char o[16];
@@ -418,6 +431,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
         static double in[NS];
         reissner_scene_excitation(&sn, fs, 0, (size_t)ns, in);
         ck_assert_int_eq(reissner_synth_process_orders(sy, in, outs, (size_t)ns), REISSNER_OK);
+        lat[N] = reissner_synth_latency(sy);
         reissner_synth_free(sy);
         reissner_model_free(m);
     }
@@ -437,15 +451,17 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
             for (int q = 0; q < nq; q++) ref[q][k] = yy[q];
         if (t % 3 == 2) k++;
     }
-    reissner_decimator_free(d);
     reissner_reference_free(r);
     const char *nm[4] = {"b1.vel", "x1.vel", "x2.vel", "x2.acc"};
     for (int q = 0; q < nq; q++) {
         int N = ord[q];
+        /* the synth's delay beyond the reference's decimator (a source interval's chunk, D12) */
+        const int extra = lat[N] - reissner_decimator_delay(d);
+        ck_assert(extra >= 0 && extra < 16);
         double e = 0, sr = 0;
-        for (int t = 0; t < ns; t++) {
+        for (int t = 0; t + extra < ns; t++) {
             double sum = 0;
-            for (int k = 0; k < N; k++) sum += y[N - 1][q][k][t];
+            for (int k = 0; k < N; k++) sum += y[N - 1][q][k][t + extra];
             e += (sum - ref[q][t]) * (sum - ref[q][t]);
             sr += ref[q][t] * ref[q][t];
         }
@@ -454,6 +470,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
         if (tu_verbose()) printf("rates vs reference at %g Hz: %s at order %d: %.1f dB\n", fs, nm[q], N, db);
         ck_assert_msg(db < limit, "%g Hz: %s at order %d: %.1f dB", fs, nm[q], N, db);
     }
+    reissner_decimator_free(d);
 }
 
 START_TEST(volterra_rates_against_reference)

@@ -25,6 +25,7 @@
 #include "reissner/partials.h"
 #include "reissner/reissner.h"
 #include "bench_util.h"
+#include "reissner/decimator.h"
 
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
@@ -34,6 +35,7 @@ enum { AB_MAXNS = 4800, AB_MAXROWS = 512 };
 typedef struct {
     double amp;
     int order, modes, M, foh, fft;
+    int hold, D; /* 0 zoh, 1 foh, 2 cubic; synth.source_interval */
     double ns, rt, err, err1, err2, kc, rho;
 } ab_row;
 
@@ -165,10 +167,23 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
     qsort(t, 3, sizeof t[0], bu_cmp_double);
     row->ns = 1e9 * t[1] / ns;
     row->rt = ns / s->sample_rate / t[1];
+    /* the synth's latency beyond the reference's decimator (the chunk of a source interval > 1,
+     * D12): compare y[i + extra] with r[i] */
+    int extra = 0;
+    if (s->order > 1 || s->oversample > 1) {
+        reissner_decimator *d;
+        double pass = fmin(reissner_scene_effective_cutoff(s), 0.45 * s->sample_rate);
+        if (reissner_decimator_create(reissner_model_oversample(m), 2, s->sample_rate, pass, 120.0,
+                                      &d, err) == REISSNER_OK) {
+            extra = reissner_synth_latency(sy) - reissner_decimator_delay(d);
+            reissner_decimator_free(d);
+        }
+        if (extra < 0 || extra >= ns) extra = 0;
+    }
     double e0 = 0, e1 = 0, n0 = 0, n1 = 0;
-    for (int i = 0; i < ns; i++) {
-        e0 += (y0[i] - r0[i]) * (y0[i] - r0[i]);
-        e1 += (y1[i] - r1[i]) * (y1[i] - r1[i]);
+    for (int i = 0; i + extra < ns; i++) {
+        e0 += (y0[i + extra] - r0[i]) * (y0[i + extra] - r0[i]);
+        e1 += (y1[i + extra] - r1[i]) * (y1[i + extra] - r1[i]);
         n0 += r0[i] * r0[i];
         n1 += r1[i] * r1[i];
     }
@@ -520,8 +535,8 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
     static const double amps_full[] = {0.03, 0.1, 0.3, 1, 3}, amps_quick[] = {0.1, 0.3, 1};
     const double *amps = quick ? amps_quick : amps_full;
     const int namp = quick ? 3 : 5;
-    static const int Ms_full[] = {2, 3}, Ms_quick[] = {3};
-    const int *Ms = quick ? Ms_quick : Ms_full, nM = quick ? 1 : 2;
+    static const int Ms_full[] = {1, 2, 3}, Ms_quick[] = {1, 3};
+    const int *Ms = quick ? Ms_quick : Ms_full, nM = quick ? 2 : 3;
     const double T = quick ? 0.01 : 0.02;
     reissner_scene base;
     if (ab_base(preset, T, &base)) return 1;
@@ -532,7 +547,7 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
            "first %.0f ms;\ntruth: the exact reference on K = 8 transverse modes at the same "
            "internal rate and decimator (cached in %s)\n\n",
            preset, 1e3 * T, cache_dir);
-    printf("%9s %5s %5s %4s %4s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
+    printf("%9s %5s %5s %4s %8s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
            "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
            "f2 [dB]", "KC", "rho31");
     if (csv)
@@ -555,19 +570,28 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
             if (secs > 0)
                 fprintf(stderr, "(reference at %g N, M = %d computed in %.1f s and cached)\n",
                         amps[ia], Ms[im], secs);
+            /* the holds of the internal sources: (hold, source interval) */
+            static const int hv[][2] = {{1, 1}, {0, 1}, {2, 1}, {2, 2}, {2, 4}, {2, 8}};
+            static const char *const hname[] = {"zoh", "foh", "cubic"};
             for (int N = 1; N <= 3; N++)
-                for (int foh = 1; foh >= 0; foh--)
+                for (int ih = 0; ih < 6; ih++)
                     for (int fft = 0; fft <= 1; fft++)
                         for (int modes = 4; modes <= 8; modes += 4) {
-                            if (N == 1 && (!foh || fft)) continue; /* no internal sources */
-                            if (quick && (modes == 4 || (!foh && N > 1) || !fft) && N > 1) continue;
+                            const int hold = hv[ih][0], D = hv[ih][1], foh = hold == 1 && D == 1;
+                            if (N == 1 && (ih > 0 || fft || Ms[im] == 1)) continue; /* no internal sources */
+                            if (N > 1 && Ms[im] == 1 && hold == 0) continue;
+                            if (N > 1 && (modes == 4 || !fft) && hold != 1) continue;
+                            if (quick && (modes == 4 || (hold == 0 && N > 1) || !fft || D == 2 || D == 8) && N > 1) continue;
                             if (nr >= AB_MAXROWS) break;
+                            char dstr[8];
+                            snprintf(dstr, sizeof dstr, "%d", D);
                             reissner_scene v = s;
                             char o[16];
                             snprintf(o, sizeof o, "%d", N);
                             if (ab_set(&v, "synth.order", o, err) ||
                                 ab_setd(&v, "synth.modes", modes, err) ||
-                                ab_set(&v, "synth.hold", foh ? "foh" : "zoh", err) ||
+                                ab_set(&v, "synth.hold", hname[hold], err) ||
+                                ab_set(&v, "synth.source_interval", dstr, err) ||
                                 ab_set(&v, "synth.strategy", fft ? "auto" : "quadrature", err)) {
                                 fprintf(stderr, "reissner-bench: %s\n", err);
                                 return 1;
@@ -575,20 +599,22 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
                             ab_row *q = &rows[nr];
                             memset(q, 0, sizeof *q);
                             q->amp = amps[ia], q->order = N, q->modes = modes, q->M = Ms[im];
-                            q->foh = foh, q->fft = fft;
+                            q->foh = foh, q->fft = fft, q->hold = hold, q->D = D;
                             if (ab_run(&v, ns, r0, r1, q, err)) {
                                 fprintf(stderr, "reissner-bench: %s\n", err);
                                 return 1;
                             }
                             const char *strat = N == 1 ? "-" : fft ? "fft" : "quadrature";
-                            printf("%9g %5d %5d %4d %4s %-10s %10.0f %9.3g %9.1f %9.1f %9.1f %8.3g "
+                            char hl[16];
+                            snprintf(hl, sizeof hl, D > 1 ? "%s/%d" : "%s", hname[hold], D);
+                            printf("%9g %5d %5d %4d %8s %-10s %10.0f %9.3g %9.1f %9.1f %9.1f %8.3g "
                                    "%8.3g\n",
-                                   q->amp, N, modes, q->M, N == 1 ? "-" : foh ? "foh" : "zoh",
+                                   q->amp, N, modes, q->M, N == 1 ? "-" : hl,
                                    strat, q->ns, q->rt, q->err, q->err1, q->err2, q->kc, q->rho);
                             if (csv)
                                 fprintf(csv, "%s,%g,%d,%d,%d,%s,%s,%.6g,%.6g,%.4f,%.4f,%.4f,"
                                              "%.6g,%.6g\n",
-                                        preset, q->amp, N, modes, q->M, N == 1 ? "none" : foh ? "foh" : "zoh",
+                                        preset, q->amp, N, modes, q->M, N == 1 ? "none" : hl,
                                         N == 1 ? "none" : fft ? "fft" : "quadrature", q->ns, q->rt,
                                         q->err, q->err1, q->err2, q->kc, q->rho);
                             fflush(stdout);

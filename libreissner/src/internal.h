@@ -40,4 +40,10 @@ double rs_flush_tiny(double *x, double *v, double *acc, size_t n, double floor);
 /* 1 if every value of the nch channels y[c] (n values each; NULL channels skipped) is finite:
  * y − y is 0 for finite y and NaN for ±Inf and NaN. */
 int rs_all_finite(const double *const *y, int nch, size_t n);
+
+/* The polynomial-hold moments of one resonator step (D12, resonator.c):
+ * Γ_r = ∫0^h e^{A(h−τ)} e2 (τ/h)^r dτ (r = 0..3, gam[r] = (x, ẋ) rows) and Φ = e^{Ah} (row-major),
+ * A = [[0, 1], [−ω², −2σ]]; ω, σ ≥ 0, h > 0 finite.  No allocation. */
+reissner_status rs_resonator_moments(double omega, double sigma, double h, double phi[4],
+                                     double gam[4][2], char *err);
 #endif

@@ -118,7 +118,7 @@ static reissner_status model_arrays(reissner_model *m, char *err)
      * steel-e2, 8 modes, 0.03 N, support.f1 against the reference at the same rate, -65 dB at
      * M = 1 (axial modes quasi-static above 0.45 fs; -50 dB with all of them resonators) against
      * -81 dB at M = 2: the first-order hold of the internal sources at fs leaves the floor. */
-    m->M = s->oversample > 0 ? s->oversample : s->order;
+    if (m->M <= 0) m->M = s->oversample > 0 ? s->oversample : s->order;
     if (s->order > 1) {
         /* Families reached only at order n ≥ 2 are driven up to n times the band: their modes
          * are resonators up to the internal band (0.45 of the internal rate), quasi-static only
@@ -170,8 +170,8 @@ static reissner_status model_arrays(reissner_model *m, char *err)
     return st;
 }
 
-reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
-                               char *err)
+reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
+                               reissner_model **out, char *err)
 {
     reissner_status st;
     if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
@@ -179,7 +179,10 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_
     reissner_model *m = calloc(1, sizeof *m);
     if (!m) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
     m->scene = *scene;
+    m->M = M;
     if ((st = reissner_scene_validate(&m->scene, err))) goto fail;
+    m->D = m->scene.source_interval > 0 ? m->scene.source_interval : 1;
+    m->time_err_db = -INFINITY;
     const reissner_scene *s = &m->scene;
     if (s->order > 3) {
         st = rs_error(err, REISSNER_EUNSUP, "synth.order = %d is out of range (accepted: 1 to 3)",
@@ -279,6 +282,15 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
                     m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY, m->feed_err_db);
         else
             fprintf(f, "feeding: every mode feeds orders >= 2 (synth.tolerance = 0)\n");
+        if (m->scene.synth_hold == REISSNER_HOLD_CUBIC)
+            fprintf(f, "source interval: %d internal step%s (cubic hold while the input is "
+                       "silent, FOH while it is not; synth.source_interval = %d%s)%s",
+                    m->D, m->D == 1 ? "" : "s", m->scene.source_interval,
+                    m->scene.source_interval == 0 ? ", auto" : "",
+                    isfinite(m->time_err_db) ? "" : "\n");
+        if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && isfinite(m->time_err_db))
+            fprintf(f, "; error measured against every step %.1f dB re the output\n",
+                    m->time_err_db);
         int np;
         const rs_strategy *st = rs_strategy_choose(&m->modal, &m->scene, &np);
         fprintf(f, "strategy: %s (%d points%s%s)\n", st->name, np,
@@ -298,3 +310,9 @@ int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_
 }
 
 int reissner_model_oversample(const reissner_model *m) { return m ? m->M : 0; }
+
+int reissner_model_source_interval(const reissner_model *m, double *err_db)
+{
+    if (err_db) *err_db = m ? m->time_err_db : -INFINITY;
+    return m ? m->D : 0;
+}

@@ -23,13 +23,17 @@ struct reissner_model {
     double feed_budget; /* the share of slope energy the runtime accepts outside them */
     double feed_err_db; /* the feeding set's error measured at plan time, dB re the output */
     int M;         /* internal steps per output sample (synth.oversample, or auto: MATH §6) */
+    int D;         /* internal steps between source evaluations (synth.source_interval, or auto) */
+    double time_err_db; /* the measured error of (M, D) against M = N, D = 1 (plan.c), dB re the
+                           output; -INF when not measured */
 };
 
 /* Plan the model of a scene with the input families' modes k ≤ kfeed feeding the products
  * (kfeed ≤ 0 or ≥ K: every mode feeds); the families first reached at order n keep
- * k ≤ n·kfeed.  reissner_model_create (plan.c) chooses kfeed. */
-reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
-                               char *err);
+ * k ≤ n·kfeed; M > 0 overrides the internal rate factor (0: synth.oversample, or N).
+ * reissner_model_create (plan.c) chooses kfeed, M and D. */
+reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
+                               reissner_model **out, char *err);
 
 /* The slope weight of a mode, (q max_c |coef_c|)²: its slope energy per squared amplitude (the
  * feeding share, MATH §6). */

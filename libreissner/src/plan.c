@@ -14,7 +14,7 @@
  * With ref NULL: render the reference into nl, tot instead. */
 static reissner_status feeding_trial(reissner_model *m, int kf, const double *in, size_t ns,
                                      double *nl, double *tot, const double *ref_nl,
-                                     const double *ref_tot, double *errmax, char *err)
+                                     const double *ref_tot, int *lat, double *errmax, char *err)
 {
     const int N = m->scene.order, no = m->n_out;
     m->modal.set.Kfeed = kf;
@@ -29,13 +29,18 @@ static reissner_status feeding_trial(reissner_model *m, int kf, const double *in
     }
     for (int q = 0; q < no * N; q++) op[q] = parts + (size_t)q * ns;
     reissner_synth_process_orders(sy, in, op, ns);
+    /* a run later than the reference (a source interval's chunk, D12) is compared shifted */
+    const int L = reissner_synth_latency(sy);
+    size_t sh = 0;
+    if (ref_nl && L > *lat) sh = (size_t)(L - *lat);
+    if (!ref_nl) *lat = L;
     reissner_synth_free(sy);
     double emax = 0;
     for (int o = 0; o < no; o++) {
         double e = 0, a = 0;
-        for (size_t i = 0; i < ns; i++) {
-            double y = 0, t = parts[(size_t)(o * N) * ns + i];
-            for (int k = 2; k <= N; k++) y += parts[(size_t)(o * N + k - 1) * ns + i];
+        for (size_t i = 0; i + sh < ns; i++) {
+            double y = 0, t = parts[(size_t)(o * N) * ns + i + sh];
+            for (int k = 2; k <= N; k++) y += parts[(size_t)(o * N + k - 1) * ns + i + sh];
             t += y;
             if (ref_nl) {
                 const double d = y - ref_nl[(size_t)o * ns + i];
@@ -75,13 +80,14 @@ static reissner_status feeding_measure(reissner_model *m, int *kf, char *err)
     for (size_t i = 0; i < ns; i++)
         in[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
     double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
-    if ((st = feeding_trial(m, K, in, ns, rnl, rtot, NULL, NULL, &e, err))) goto done;
+    int lat = 0;
+    if ((st = feeding_trial(m, K, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
     const double tol = pow(10.0, s->tolerance / 20.0);
     int lo = 1, hi = K;
     double ehi = 0;
     while (lo < hi) {
         const int mid = (lo + hi) / 2;
-        if ((st = feeding_trial(m, mid, in, ns, NULL, NULL, rnl, rtot, &e, err))) goto done;
+        if ((st = feeding_trial(m, mid, in, ns, NULL, NULL, rnl, rtot, &lat, &e, err))) goto done;
         if (e <= tol) hi = mid, ehi = e;
         else lo = mid + 1;
     }
@@ -94,12 +100,54 @@ done:
     return st;
 }
 
+/* Choose the source interval D by measurement (D12): with synth.hold = cubic and
+ * synth.source_interval = 0 (auto), the largest D of 2, 3, 4, 5, 6, 8, 10, 12, 16 (taken in that
+ * order, stopping at the first that fails) whose outputs' orders ≥ 2 stay within
+ * synth.tolerance − 20 dB of D = 1's, over the design strike and the 20 ms after it (the feeding
+ * set's window, feeding_measure).  The budget is 20 dB below the feeding set's, so that the time
+ * step never dominates the runtime's error.  Sets m->D and m->time_err_db. */
+static reissner_status interval_measure(reissner_model *m, char *err)
+{
+    const reissner_scene *s = &m->scene;
+    const int no = m->n_out, kf = m->modal.set.Kfeed;
+    const size_t ns = (size_t)ceil(s->excite_duration * m->fs) + (size_t)ceil(0.02 * m->fs);
+    double *in = malloc(ns * sizeof *in), *buf = malloc(2 * (size_t)no * ns * sizeof *buf);
+    reissner_status st = REISSNER_OK;
+    m->D = 1;
+    if (!in || !buf) {
+        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (source interval)");
+        goto done;
+    }
+    for (size_t i = 0; i < ns; i++)
+        in[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
+    double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
+    int lat = 0;
+    if ((st = feeding_trial(m, kf, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
+    const double tol = pow(10.0, (s->tolerance - 20.0) / 20.0);
+    static const int cand[] = {2, 3, 4, 5, 6, 8, 10, 12, 16};
+    int best = 1;
+    double ebest = 0;
+    for (size_t c = 0; c < sizeof cand / sizeof cand[0]; c++) {
+        m->D = cand[c];
+        if ((st = feeding_trial(m, kf, in, ns, NULL, NULL, rnl, rtot, &lat, &e, err))) goto done;
+        if (!(e <= tol)) break;
+        best = cand[c], ebest = e;
+    }
+    m->D = best;
+    m->time_err_db = ebest > 0 ? 20.0 * log10(ebest) : -INFINITY;
+done:
+    if (st) m->D = 1;
+    free(in);
+    free(buf);
+    return st;
+}
+
 reissner_status reissner_model_create(const reissner_scene *scene, reissner_model **out,
                                       char *err)
 {
     if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
     reissner_model *m;
-    reissner_status st = rs_model_build(scene, 0, &m, err);
+    reissner_status st = rs_model_build(scene, 0, 0, &m, err);
     if (st) return st;
     const reissner_scene *s = &m->scene;
     if (s->order < 2 || s->tolerance == 0) {
@@ -114,9 +162,14 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     const double measured = m->feed_err_db;
     if (kf < m->modal.set.K) {
         reissner_model_free(m);
-        if ((st = rs_model_build(scene, kf, &m, err))) return st;
+        if ((st = rs_model_build(scene, kf, 0, &m, err))) return st;
     }
     m->feed_err_db = measured;
+    if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && m->scene.source_interval == 0 &&
+        (st = interval_measure(m, err))) {
+        reissner_model_free(m);
+        return st;
+    }
     *out = m;
     return REISSNER_OK;
 }

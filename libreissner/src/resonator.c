@@ -40,6 +40,8 @@
  * (e.g. h²/2 for ω = σ = 0, h = 1e300); the coefficients then are not written. */
 #include <math.h>
 #include <stdio.h>
+#include <string.h>
+#include "internal.h"
 #include "reissner/resonator.h"
 
 typedef long double ld;
@@ -267,5 +269,75 @@ reissner_status reissner_resonator_design(double omega, double sigma, double h,
     r->g0[1] = out[5];
     r->g1[0] = out[6];
     r->g1[1] = out[7];
+    return REISSNER_OK;
+}
+
+/* The polynomial-hold moments of one step (D12):
+ *   Γ_r = ∫0^h e^{A(h−τ)} e2 (τ/h)^r dτ,  r = 0..3,  A = [[0, 1], [−ω², −2σ]],
+ * with Φ = e^{Ah}, from the exponential of the Van Loan augmented matrix
+ *   B = [[hA, h e2 e_w0ᵀ], [0, S]],  S the shift w0′ = w1, w1′ = w2, w2′ = w3, w3′ = 0,
+ * whose block exp(B)[0:2, 2 + r] is the response to the input s^r / r! (s = τ/h).  The
+ * exponential by scaling and squaring of a degree-18 Taylor polynomial (‖B/2^q‖ ≤ 1/2): every
+ * regime alike (ω = 0, σ = 0, over-damped), accurate to a few ulp of ‖Γ‖ for ωh ≲ 30.  No
+ * allocation (retunes call it). */
+reissner_status rs_resonator_moments(double omega, double sigma, double h, double phi[4],
+                                     double gam[4][2], char *err)
+{
+    if (!(isfinite(omega) && omega >= 0)) return res_bad(err, "omega", omega, "finite and >= 0");
+    if (!(isfinite(sigma) && sigma >= 0)) return res_bad(err, "sigma", sigma, "finite and >= 0");
+    if (!(isfinite(h) && h > 0)) return res_bad(err, "h", h, "finite and > 0");
+    enum { NB = 6 };
+    double B[NB][NB] = {{0}}, E[NB][NB], T[NB][NB], P[NB][NB];
+    /* balanced coordinates X = (d x, ẋ), d = max(ω, 1/h): the blocks are O(ωh, σh, 1) */
+    const double d = fmax(omega, 1.0 / h);
+    B[0][1] = d * h;
+    B[1][0] = -omega * (omega / d) * h;
+    B[1][1] = -2.0 * sigma * h;
+    B[1][2] = h;
+    B[2][3] = B[3][4] = B[4][5] = 1.0;
+    double nrm = 0;
+    for (int i = 0; i < NB; i++) {
+        double r = 0;
+        for (int j = 0; j < NB; j++) r += fabs(B[i][j]);
+        if (r > nrm) nrm = r;
+    }
+    int q = 0;
+    while (nrm > 0.5 && q < 200) nrm *= 0.5, q++;
+    const double sc = ldexp(1.0, -q);
+    for (int i = 0; i < NB; i++)
+        for (int j = 0; j < NB; j++) B[i][j] *= sc;
+    /* E = Σ_{k ≤ 18} B^k / k! (Horner) */
+    for (int i = 0; i < NB; i++)
+        for (int j = 0; j < NB; j++) E[i][j] = i == j;
+    for (int k = 18; k >= 1; k--) {
+        for (int i = 0; i < NB; i++)
+            for (int j = 0; j < NB; j++) {
+                double s = 0;
+                for (int l = 0; l < NB; l++) s += B[i][l] * E[l][j];
+                T[i][j] = s / k + (i == j);
+            }
+        memcpy(E, T, sizeof E);
+    }
+    for (int s = 0; s < q; s++) {
+        for (int i = 0; i < NB; i++)
+            for (int j = 0; j < NB; j++) {
+                double a = 0;
+                for (int l = 0; l < NB; l++) a += E[i][l] * E[l][j];
+                P[i][j] = a;
+            }
+        memcpy(E, P, sizeof E);
+    }
+    const double fact[4] = {1, 1, 2, 6};
+    for (int r = 0; r < 4; r++) {
+        gam[r][0] = fact[r] * E[0][2 + r] / d;
+        gam[r][1] = fact[r] * E[1][2 + r];
+    }
+    phi[0] = E[0][0], phi[1] = E[0][1] / d, phi[2] = E[1][0] * d, phi[3] = E[1][1];
+    for (int r = 0; r < 4; r++)
+        if (!isfinite(gam[r][0]) || !isfinite(gam[r][1]))
+            return rs_error(err, REISSNER_ENUM,
+                            "resonator: a hold moment overflows double for omega = %.17g, sigma = "
+                            "%.17g, h = %.17g",
+                            omega, sigma, h);
     return REISSNER_OK;
 }

@@ -225,7 +225,7 @@ enum {
     K_EX_KIND, K_EX_TYPE, K_EX_FRAME, K_EX_POSITION, K_EX_DIRECTION, K_EX_AMPLITUDE,
     K_EX_DURATION, K_EX_WIDTH, K_EX_TIME, K_EX_HOLD, K_EX_FILE,
     K_LI_POSITION, K_LI_QUANTITY,
-    K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
+    K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_INTERVAL, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
     K_COUNT
@@ -262,6 +262,7 @@ static const char *const nm_kind[] = {"strike", "signal", NULL};
 static const char *const nm_type[] = {"force", "torque", NULL};
 static const char *const nm_frame[] = {"dead", "follower", NULL};
 static const char *const nm_hold[] = {"zoh", "foh", NULL};
+static const char *const nm_shold[] = {"zoh", "foh", "cubic", NULL};
 static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
@@ -354,7 +355,10 @@ static const keydef keys[K_COUNT] = {
      NULL, W_LIGHT},
     {K_SY_OVERSAMPLE, S_SYNTH, "oversample", T_INT, OFF(oversample), 0, 16, 0, NULL, "",
      "0 = auto", W_HEAVY},
-    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL, W_HEAVY},
+    {K_SY_INTERVAL, S_SYNTH, "source_interval", T_INT, OFF(source_interval), 0, 16, 0, NULL, "",
+     "0 = auto (measured against every step, within synth.tolerance); above 1 needs synth.hold = "
+     "cubic", W_HEAVY},
+    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_shold, "", NULL, W_HEAVY},
     {K_SY_ENGINE, S_SYNTH, "engine", T_ENUM, 0, 0, 0, 0, nm_engine, "", NULL, W_HEAVY},
     {K_SY_STRATEGY, S_SYNTH, "strategy", T_ENUM, 0, 0, 0, 0, nm_strategy, "", NULL, W_HEAVY},
     {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL, W_HEAVY},
@@ -535,7 +539,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->sample_rate = 48000.0;
     s->duration = 3.0;
     s->oversample = 0;
-    s->synth_hold = REISSNER_HOLD_FOH;
+    s->synth_hold = REISSNER_HOLD_CUBIC;
     s->engine = REISSNER_ENGINE_VOLTERRA;
     s->strategy = REISSNER_STRATEGY_AUTO;
     s->all_families = 0;
@@ -1490,6 +1494,11 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
     }
 
     if ((st = rs_strategy_check_bc(&t, err))) return st;
+    if (t.source_interval > 1 && t.synth_hold != REISSNER_HOLD_CUBIC)
+        return rs_error(err, REISSNER_EINVAL,
+                        "synth.source_interval = %d needs synth.hold = cubic (synth.hold = %s "
+                        "evaluates the sources at every internal step: accepted there 0 or 1)",
+                        t.source_interval, nm_shold[t.synth_hold]);
 
     /* normalise the direction (scaled first, so that huge or tiny components do not overflow).
      * A direction already of unit length to rounding is kept as it is, so that validation is

@@ -66,6 +66,25 @@ struct rs_volterra {
                                                 part less the linear term (outputs.c) */
     double *opq, *ones;     /* 12 × n_out work, n_out weights of 1 */
     unsigned long lrows;    /* the rows the load nodes need (u) */
+    /* Source interval and the cubic hold (D12): the sources of orders ≥ 2 are evaluated every D
+     * internal steps (a chunk); while the input has been silent for the last four evaluations
+     * (quiet ≥ 3D + 2 steps) each order's chunk integrates the cubic through its last four
+     * evaluations exactly (weights W), otherwise the chunk replays its steps with the FOH from
+     * the order-1 states it saved (c1, cF). */
+    int D, cubic, ph, Lx;   /* interval, cubic on, phase in the chunk, extra latency (samples) */
+    unsigned long quiet;    /* internal steps since the input was last nonzero */
+    double *c1, *cF;        /* D × 3 × nact[1] saved order-1 states (before a jump), D × 2 (Fb, Fout) */
+    double *gh, *yh;        /* (N+1) × 4 × n_modes sources, (N+1) × 4 × n_out output-polynomial
+                               parts at the last four evaluations, oldest first */
+    double *ypoly;          /* (N+1) × n_out: the output-polynomial parts at the current step */
+    double *W;              /* n_modes × D × 4 × 2: the cubic-hold weights (dynamic modes) */
+    double *fb;             /* n_modes × 4: the FOH's bias per unit g'' and g''' (D12), removed at a switch */
+    int was_cubic;          /* the last chunk ran the cubic */
+    double lq[16][4], lqd[16][4], lqdd[16][4]; /* Lagrange values and rates at each step's end */
+    double lqddd[4];        /* the cubic's third derivative (constant) */
+    double *ylin;           /* D × n_out × N: linear output parts per step of a cubic chunk */
+    double *fifo;           /* FN × (n_out·N) decimated outputs, in order */
+    int FN, fw, fr;
     int prof;               /* profiling on: time the sections of each internal step */
     double prof_ns[RS_PROF_N];
     unsigned long prof_steps;
@@ -137,9 +156,25 @@ void rs_volterra_free(rs_volterra *v)
     free(v->full);
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
                  v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
-                 v->Rk,   v->r,    v->ybuf, v->ydec, v->outc};
+                 v->Rk,   v->r,    v->ybuf, v->ydec, v->outc, v->c1, v->cF, v->gh,
+                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
+}
+
+/* The chunk state (D12): phase, silence count, histories, and the output FIFO holding Lx samples
+ * of silence (the chunk's extra latency). */
+static void chunk_reset(rs_volterra *v)
+{
+    const size_t N1 = (size_t)v->N + 1, no = (size_t)(v->n_out > 0 ? v->n_out : 1);
+    v->ph = 0;
+    v->quiet = 0;
+    v->was_cubic = 0;
+    memset(v->gh, 0, N1 * 4 * (size_t)v->n_modes * sizeof(double));
+    memset(v->yh, 0, N1 * 4 * no * sizeof(double));
+    memset(v->fifo, 0, (size_t)v->FN * no * (size_t)v->N * sizeof(double));
+    v->fr = 0;
+    v->fw = v->Lx;
 }
 
 void rs_volterra_reset(rs_volterra *v)
@@ -152,6 +187,7 @@ void rs_volterra_reset(rs_volterra *v)
     reissner_decimator_reset(v->dec);
     v->fprev = 0;
     memset(v->enorm, 0, sizeof v->enorm);
+    chunk_reset(v);
 }
 
 double rs_volterra_rho31(const rs_volterra *v)
@@ -160,7 +196,7 @@ double rs_volterra_rho31(const rs_volterra *v)
     return sqrt(v->enorm[3] / v->enorm[1]);
 }
 
-int rs_volterra_latency(const rs_volterra *v) { return reissner_decimator_delay(v->dec); }
+int rs_volterra_latency(const rs_volterra *v) { return reissner_decimator_delay(v->dec) + v->Lx; }
 
 void rs_volterra_get_state(const rs_volterra *v, int order, double *x, double *xd)
 {
@@ -183,6 +219,7 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
     memset(v->v, 0, nn * sizeof(double));
     memset(v->acc, 0, nn * sizeof(double));
     memset(v->gs, 0, nn * sizeof(double));
+    chunk_reset(v);
     for (int q = 0; q < v->nact[1]; q++) {
         const int i = v->act[1][q], j = v->full[i];
         const reissner_mode *md = &v->mb->modes[i];
@@ -191,6 +228,77 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
         v->v[i] = xd[j];
         v->acc[i] = -2.0 * v->sig[i] * xd[j] - md->omega * md->omega * x[j];
     }
+}
+
+
+/* The cubic hold of a chunk (D12).  The evaluations sit at T_i = (i − 3)·D internal steps from
+ * the chunk's end (i = 0..3, oldest first); step jj of the chunk spans [a, a + 1], a = jj − D.
+ * The Lagrange basis L_i(a + s) = Σ_r c_r s^r (s = τ/h) gives the step's weights
+ * W_{jj,i} = Σ_r c_r Γ_r (rs_resonator_moments) and the values and rates at its end. */
+static void lagrange_coefs(int D, int jj, int i, double c[4])
+{
+    double T[4], a = (double)(jj - D);
+    for (int q = 0; q < 4; q++) T[q] = (double)((q - 3) * D);
+    c[0] = 1, c[1] = c[2] = c[3] = 0;
+    int deg = 0;
+    for (int q = 0; q < 4; q++) {
+        if (q == i) continue;
+        /* multiply by (s + a − T_q)/(T_i − T_q) */
+        const double den = T[i] - T[q], b = (a - T[q]) / den, e = 1.0 / den;
+        for (int r = deg + 1; r >= 0; r--) c[r] = c[r] * b + (r > 0 ? c[r - 1] * e : 0.0);
+        deg++;
+    }
+}
+
+static void cubic_tables(rs_volterra *v)
+{
+    for (int jj = 0; jj < v->D; jj++)
+        for (int i = 0; i < 4; i++) {
+            double c[4];
+            lagrange_coefs(v->D, jj, i, c);
+            v->lq[jj][i] = c[0] + c[1] + c[2] + c[3];
+            v->lqd[jj][i] = (c[1] + 2 * c[2] + 3 * c[3]) * v->fsi;
+            v->lqdd[jj][i] = (2 * c[2] + 6 * c[3]) * v->fsi * v->fsi;
+            v->lqddd[i] = 6 * c[3] * v->fsi * v->fsi * v->fsi;
+        }
+}
+
+static reissner_status cubic_weights(rs_volterra *v, int j, double sigma, char *err)
+{
+    const reissner_mode *md = &v->mb->modes[j];
+    double phi[4], gam[4][2];
+    reissner_status st = rs_resonator_moments(md->omega, sigma, v->hi, phi, gam, err);
+    if (st) return st;
+    /* The FOH's steady bias for a locally cubic source (D12): the step's interpolation error
+     * g_lin − g = τ(h − τ)/2 g″_n + τ(h² − τ²)/6 g‴ responds as ℓ_n = L2 g″_n + L3 g‴,
+     * L2 = (h²/2)(Γ1 − Γ2), L3 = (h³/6)(Γ1 − Γ3); the bias at the nodes is δ2 g″ + δ3 g‴ with
+     * (I − Φ) δ2 = L2, (I − Φ) δ3 = L3 − h δ2 (none for Φ ≈ I: the free mass). */
+    {
+        const double h = v->hi;
+        const double L2[2] = {0.5 * h * h * (gam[1][0] - gam[2][0]),
+                              0.5 * h * h * (gam[1][1] - gam[2][1])};
+        const double a = 1 - phi[0], b = -phi[1], c = -phi[2], d = 1 - phi[3], det = a * d - b * c;
+        double *f = v->fb + 4 * (size_t)j;
+        if (fabs(det) > 1e-9 * (fabs(a * d) + fabs(b * c))) {
+            f[0] = (d * L2[0] - b * L2[1]) / det;
+            f[1] = (-c * L2[0] + a * L2[1]) / det;
+            const double L3[2] = {h * h * h / 6 * (gam[1][0] - gam[3][0]) - h * f[0],
+                                  h * h * h / 6 * (gam[1][1] - gam[3][1]) - h * f[1]};
+            f[2] = (d * L3[0] - b * L3[1]) / det;
+            f[3] = (-c * L3[0] + a * L3[1]) / det;
+        } else {
+            f[0] = f[1] = f[2] = f[3] = 0;
+        }
+    }
+    for (int jj = 0; jj < v->D; jj++)
+        for (int i = 0; i < 4; i++) {
+            double c[4];
+            lagrange_coefs(v->D, jj, i, c);
+            double *w = v->W + (((size_t)j * v->D + jj) * 4 + i) * 2;
+            w[0] = w[1] = 0;
+            for (int r = 0; r < 4; r++) w[0] += c[r] * gam[r][0], w[1] += c[r] * gam[r][1];
+        }
+    return REISSNER_OK;
 }
 
 /* The runtime's basis (MATH §6): mode j of the model takes part at order k when its family's
@@ -287,9 +395,28 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->ybuf = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->ydec = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
     v->outc = calloc((size_t)(v->n_out + 1) * n, sizeof(double));
+    v->D = reissner_model_source_interval(m, NULL);
+    if (v->D < 1) v->D = 1;
+    v->cubic = s->synth_hold == REISSNER_HOLD_CUBIC && N >= 2;
+    if (!v->cubic) v->D = 1;
+    v->Lx = (v->D - 1 + v->M - 1) / v->M;
+    v->FN = v->Lx + v->D + 4;
+    {
+        const size_t no1 = (size_t)(v->n_out > 0 ? v->n_out : 1), N1 = (size_t)N + 1;
+        v->c1 = calloc((size_t)v->D * 3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
+        v->cF = calloc(2 * (size_t)v->D, sizeof(double));
+        v->gh = calloc(N1 * 4 * (size_t)n, sizeof(double));
+        v->yh = calloc(N1 * 4 * no1, sizeof(double));
+        v->ypoly = calloc(N1 * no1, sizeof(double));
+        v->W = calloc((size_t)n * (size_t)v->D * 8, sizeof(double));
+        v->fb = calloc((size_t)n * 4, sizeof(double));
+        v->ylin = calloc((size_t)v->D * no1 * (size_t)N, sizeof(double));
+        v->fifo = calloc((size_t)v->FN * no1 * (size_t)N, sizeof(double));
+    }
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
         !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
-        !v->ybuf || !v->ydec || !v->outc) {
+        !v->ybuf || !v->ydec || !v->outc || !v->c1 || !v->cF || !v->gh || !v->yh || !v->ypoly ||
+        !v->W || !v->ylin || !v->fifo || !v->fb) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
@@ -307,10 +434,12 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         if (!md->dynamic) continue;
         if ((st = reissner_resonator_design(md->omega, md->sigma, v->hi, s->excite_hold,
                                             &v->res1[j], err)) ||
-            (st = reissner_resonator_design(md->omega, md->sigma, v->hi, s->synth_hold,
-                                            &v->resn[j], err)))
+            (st = reissner_resonator_design(md->omega, md->sigma, v->hi, s->synth_hold == REISSNER_HOLD_CUBIC ? REISSNER_HOLD_FOH : s->synth_hold,
+                                            &v->resn[j], err)) ||
+            (v->cubic && (st = cubic_weights(v, j, md->sigma, err))))
             goto fail;
     }
+    if (v->cubic) cubic_tables(v);
     {
         /* a component may be nonzero at order m only if its family is present and its parity
          * class reached at order m (MATH §5) */
@@ -363,6 +492,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     /* the frames pushed for output sample t are internal times 3t − (M − 1) .. 3t (M = 3): the
      * first is index 1 − M ≡ 1 (mod M), and output t is the decimated frame at index tM */
     reissner_decimator_align(v->dec, 1);
+    chunk_reset(v);
     v->eleak = exp(-1.0 / (0.05 * s->sample_rate));
     memset(&v->unit, 0, sizeof v->unit);
     v->unit.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
@@ -471,8 +601,10 @@ reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, con
         reissner_status st;
         if ((st = reissner_resonator_design(md->omega, sig[jm], v->hi, v->sc->excite_hold,
                                             &v->res1[j], err)) ||
-            (st = reissner_resonator_design(md->omega, sig[jm], v->hi, v->sc->synth_hold,
-                                            &v->resn[j], err)))
+            (st = reissner_resonator_design(md->omega, sig[jm], v->hi,
+                                            v->sc->synth_hold == REISSNER_HOLD_CUBIC ? REISSNER_HOLD_FOH : v->sc->synth_hold,
+                                            &v->resn[j], err)) ||
+            (v->cubic && (st = cubic_weights(v, j, sig[jm], err))))
             return st;
     }
     /* the load nodes move with the load; the output points with the outputs */
@@ -540,31 +672,285 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
     }
 }
 
-/* Order-k parts of every output at the current state (fields on the output grid current). */
-static void outputs(rs_volterra *v, double *y)
+/* The linear term of order k of every output at the current state (η_k, or its rates for .vel,
+ * .acc; a support output reads η_k): yl[o]. */
+static void out_lin(const rs_volterra *v, int k, double *yl)
 {
-    const int N = v->N, n = v->n_modes;
+    const int n = v->n_modes;
     const reissner_scene *s = v->sc;
-    const size_t no = (size_t)v->ogrid.np;
     for (int o = 0; o < v->n_out; o++) {
-        /* order k: the linear term in η_k (its rates for .vel, .acc; a support output has none),
-         * plus for x and the support the compiled polynomial in the orders below at the point
-         * (outputs.c); order 1 is the synth's bank (every mode, at fs) */
         const reissner_output *ou = &s->outputs[o];
         const double *c = v->outc + (size_t)o * n;
         const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
-        double *yo = y + (size_t)o * N;
-        yo[0] = 0.0;
+        const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
+        double a = 0;
+        for (int j = 0; j < n; j++) a += c[j] * src[j];
+        yl[o] = a;
+    }
+}
+
+/* The compiled polynomial part of order k of every output (outputs.c: x and the support; 0 for
+ * u outputs) from the orders below on the output grid (v->ofld current): yp[o]. */
+static void out_poly(rs_volterra *v, int k, double *yp)
+{
+    const size_t no = (size_t)v->ogrid.np;
+    for (int o = 0; o < v->n_out; o++) {
+        yp[o] = 0.0;
+        if (v->sc->outputs[o].kind == REISSNER_OUT_U) continue;
+        rs_wpoly_eval(&v->opoly[o][k], v->ofld, no, no, v->ones, v->opq);
+        yp[o] = v->opq[o];
+    }
+}
+
+/* Order-k parts (k ≥ 2) of every output at the current state into y (n_out × N, order 1's slot
+ * 0), the polynomial parts also into v->ypoly (for the cubic chunks' history). */
+static void outputs(rs_volterra *v, double *y)
+{
+    const int N = v->N, no = v->n_out;
+    double yl[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < no; o++) y[(size_t)o * N] = 0.0;
+    for (int k = 2; k <= N; k++) {
+        double *yp = v->ypoly + (size_t)k * (no > 0 ? no : 1);
+        out_lin(v, k, yl);
+        out_poly(v, k, yp);
+        for (int o = 0; o < no; o++) y[(size_t)o * N + k - 1] = yl[o] + yp[o];
+    }
+}
+
+/* The output grid's fields of orders 1..upto (strains formed), for the compiled outputs. */
+static void output_fields(rs_volterra *v, int upto)
+{
+    if (!v->orows) return;
+    const size_t no = (size_t)v->ogrid.np;
+    for (int k = 1; k <= upto; k++) {
+        double *f = v->ofld + (size_t)(k - 1) * 30 * no;
+        order_fields(v, &v->ogrid, k, f, v->orows);
+        rs_wpoly_strain(f, no, no, v->beam.lambda);
+    }
+}
+
+/* One internal-rate frame (n_out × N) into the decimator; a decimated output goes to the FIFO. */
+static void push_frame(rs_volterra *v, const double *frame)
+{
+    const size_t S = (size_t)(v->n_out > 0 ? v->n_out : 1) * (size_t)v->N;
+    if (reissner_decimator_push(v->dec, frame, v->ydec)) {
+        memcpy(v->fifo + (size_t)(v->fw % v->FN) * S, v->ydec, S * sizeof(double));
+        v->fw++;
+    }
+}
+
+/* The order-1 states of the active modes: save to / restore from chunk slot jj. */
+static void order1_slot(rs_volterra *v, int jj, int save)
+{
+    const int na = v->nact[1];
+    double *c = v->c1 + (size_t)jj * 3 * (size_t)na;
+    for (int q = 0; q < na; q++) {
+        const int j = v->act[1][q];
+        if (save) c[q] = v->x[j], c[na + q] = v->v[j], c[2 * na + q] = v->acc[j];
+        else v->x[j] = c[q], v->v[j] = c[na + q], v->acc[j] = c[2 * na + q];
+    }
+}
+
+/* A ZOH input's jump from Fb to Fout at a sample instant, order 1: η̈ of the resonators and η of
+ * the quasi-static modes jump with p (Fout − Fb). */
+static void order1_jump(rs_volterra *v, double Fb, double Fout)
+{
+    for (int q = 0; q < v->nact[1]; q++) {
+        const int j = v->act[1][q];
+        const reissner_mode *md = &v->mb->modes[j];
+        double d = v->proj[j] * (Fout - Fb);
+        if (md->dynamic) v->acc[j] += d;
+        else if (md->omega > 0 && !v->sc->no_quasistatic) v->x[j] += d / (md->omega * md->omega);
+    }
+}
+
+/* The chunk's D steps of orders 2..N one by one, the FOH of the sources (the exact replay of the
+ * steps: order 1 from the saved states, the input's jumps at the sample instants). */
+static void chunk_steps(rs_volterra *v, double *prof_tp)
+{
+    const int N = v->N, nm = v->n_modes;
+    double prof_t = *prof_tp;
+    for (int jj = 0; jj < v->D; jj++) {
+        const double Fb = v->cF[2 * jj], Fout = v->cF[2 * jj + 1];
+        order1_slot(v, jj, 0);
+        order_grid(v, 1, N > 1);
+        PROF_MARK(RS_PROF_FIELDS);
         for (int k = 2; k <= N; k++) {
-            const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
-            double a = 0;
-            for (int j = 0; j < n; j++) a += c[j] * src[j];
-            if (ou->kind != REISSNER_OUT_U) {
-                rs_wpoly_eval(&v->opoly[o][k], v->ofld, no, no, v->ones, v->opq);
-                a += v->opq[o];
+            source(v, k, Fb);
+            PROF_MARK(RS_PROF_SOURCES);
+            double *gsk = v->gs + (size_t)(k - 1) * nm;
+            bank_advance(v, k, v->resn, gsk, v->r);
+            memcpy(gsk, v->r, (size_t)nm * sizeof(double));
+            PROF_MARK(RS_PROF_RESONATORS);
+            if (k < N) {
+                order_grid(v, k, 1);
+                PROF_MARK(RS_PROF_FIELDS);
             }
-            yo[k - 1] = a;
         }
+        /* A held (ZOH) input jumps from Fb to Fout at the sample instant: η̈ and the
+         * quasi-static modes of order 1 jump with it, and so do the sources of the higher
+         * orders (they contain f and ü, §6).  Move every order to its right limit: the
+         * outputs are those at t_n after F[n], and the next step starts from it, its
+         * internal sources from their right limits (the FOH of g_n joins the right limit at
+         * the step's start to the left limit at its end). */
+        if (Fout != Fb) {
+            order1_jump(v, Fb, Fout);
+            order_grid(v, 1, N > 1);
+            for (int k = 2; k <= N; k++) {
+                source(v, k, Fout);
+                double *gsk = v->gs + (size_t)(k - 1) * nm, *x = v->x + (size_t)(k - 1) * nm,
+                       *xd = v->v + (size_t)(k - 1) * nm, *xa = v->acc + (size_t)(k - 1) * nm;
+                memcpy(gsk, v->r, (size_t)nm * sizeof(double));
+                for (int q = 0; q < v->nact[k]; q++) {
+                    const int j = v->act[k][q];
+                    const reissner_mode *md = &v->mb->modes[j];
+                    if (md->dynamic)
+                        xa[j] = v->r[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
+                    else
+                        x[j] = md->omega > 0 && !v->sc->no_quasistatic
+                                   ? v->r[j] / (md->omega * md->omega)
+                                   : 0.0;
+                }
+                if (k < N) order_grid(v, k, 1);
+            }
+            PROF_MARK(RS_PROF_SOURCES);
+        }
+        output_fields(v, N - 1);
+        outputs(v, v->ybuf);
+        PROF_MARK(RS_PROF_OUTPUTS);
+        push_frame(v, v->ybuf);
+        PROF_MARK(RS_PROF_DECIMATION);
+    }
+    *prof_tp = prof_t;
+}
+
+/* Shift a 4-deep history of `len` values (oldest first) and put `now` last. */
+static void hist_push(double *h, size_t len, const double *now)
+{
+    memmove(h, h + len, 3 * len * sizeof(double));
+    memcpy(h + 3 * len, now, len * sizeof(double));
+}
+
+/* A silent chunk (D12): per order 2..N one source evaluation at the chunk's end, then its D steps
+ * by the cubic through the last four evaluations, integrated exactly (W); the quasi-static modes
+ * follow the cubic and its rates; the outputs' polynomial parts interpolated by the same cubic. */
+static void chunk_cubic(rs_volterra *v, double *prof_tp)
+{
+    const int N = v->N, nm = v->n_modes, D = v->D, no = v->n_out;
+    const size_t no1 = (size_t)(no > 0 ? no : 1);
+    double prof_t = *prof_tp;
+    order_grid(v, 1, 1);
+    output_fields(v, 1);
+    PROF_MARK(RS_PROF_FIELDS);
+    for (int k = 2; k <= N; k++) {
+        source(v, k, 0.0);
+        double *gh = v->gh + (size_t)k * 4 * (size_t)nm, *yh = v->yh + (size_t)k * 4 * no1;
+        hist_push(gh, (size_t)nm, v->r);
+        memcpy(v->gs + (size_t)(k - 1) * nm, v->r, (size_t)nm * sizeof(double));
+        double yp[REISSNER_MAX_OUTPUTS];
+        out_poly(v, k, yp);
+        hist_push(yh, no1, yp);
+        PROF_MARK(RS_PROF_SOURCES);
+        double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
+               *xa = v->acc + (size_t)(k - 1) * nm;
+        const double *g0 = gh, *g1 = gh + nm, *g2 = gh + 2 * (size_t)nm, *g3 = gh + 3 * (size_t)nm;
+        for (int jj = 0; jj < D; jj++) {
+            const double *l = v->lq[jj], *ld = v->lqd[jj], *ldd = v->lqdd[jj];
+            for (int q = 0; q < v->nact[k]; q++) {
+                const int j = v->act[k][q];
+                const reissner_mode *md = &v->mb->modes[j];
+                const double gi = l[0] * g0[j] + l[1] * g1[j] + l[2] * g2[j] + l[3] * g3[j];
+                const double w2 = md->omega * md->omega;
+                if (md->dynamic) {
+                    const double *ph = v->resn[j].phi;
+                    const double *w = v->W + ((size_t)j * D + jj) * 8;
+                    const double xn = ph[0] * x[j] + ph[1] * xd[j] + w[0] * g0[j] + w[2] * g1[j] +
+                                      w[4] * g2[j] + w[6] * g3[j];
+                    const double vn = ph[2] * x[j] + ph[3] * xd[j] + w[1] * g0[j] + w[3] * g1[j] +
+                                      w[5] * g2[j] + w[7] * g3[j];
+                    x[j] = xn, xd[j] = vn;
+                    xa[j] = gi - 2.0 * v->sig[j] * vn - w2 * xn;
+                } else if (md->omega > 0 && !v->sc->no_quasistatic) {
+                    x[j] = gi / w2;
+                    xd[j] = (ld[0] * g0[j] + ld[1] * g1[j] + ld[2] * g2[j] + ld[3] * g3[j]) / w2;
+                    xa[j] = (ldd[0] * g0[j] + ldd[1] * g1[j] + ldd[2] * g2[j] + ldd[3] * g3[j]) / w2;
+                } else {
+                    x[j] = xd[j] = xa[j] = 0.0;
+                }
+            }
+            double yl[REISSNER_MAX_OUTPUTS];
+            out_lin(v, k, yl);
+            for (int o = 0; o < no; o++) v->ylin[((size_t)jj * no1 + o) * N + k - 1] = yl[o];
+        }
+        PROF_MARK(RS_PROF_RESONATORS);
+        if (k < N) {
+            order_grid(v, k, 1);
+            output_fields(v, k);
+            PROF_MARK(RS_PROF_FIELDS);
+        }
+    }
+    for (int jj = 0; jj < D; jj++) {
+        const double *l = v->lq[jj];
+        double *fr = v->ybuf;
+        for (int o = 0; o < no; o++) {
+            fr[(size_t)o * N] = 0.0;
+            for (int k = 2; k <= N; k++) {
+                const double *yh = v->yh + (size_t)k * 4 * no1;
+                fr[(size_t)o * N + k - 1] = v->ylin[((size_t)jj * no1 + o) * N + k - 1] +
+                                            (l[0] * yh[o] + l[1] * yh[no1 + o] +
+                                             l[2] * yh[2 * no1 + o] + l[3] * yh[3 * no1 + o]);
+            }
+        }
+        PROF_MARK(RS_PROF_OUTPUTS);
+        push_frame(v, fr);
+        PROF_MARK(RS_PROF_DECIMATION);
+    }
+    *prof_tp = prof_t;
+}
+
+/* A chunk is complete: cubic if the input has been silent over the four evaluations' span, else
+ * the FOH replay; then the history takes the sources and output parts at its end. */
+/* At a switch between the FOH replay and the cubic: move the dynamic modes of orders ≥ 2 off
+ * (sign −1) or onto (+1) the FOH's steady bias, δ g'' with g'' of the cubic through the history
+ * at its newest point (D12). */
+static void foh_bias(rs_volterra *v, double sign)
+{
+    const int nm = v->n_modes, D = v->D;
+    const double *l = v->lqdd[D - 1], *l3 = v->lqddd;
+    for (int k = 2; k <= v->N; k++) {
+        const double *gh = v->gh + (size_t)k * 4 * (size_t)nm;
+        double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
+        for (int q = 0; q < v->nact[k]; q++) {
+            const int j = v->act[k][q];
+            if (!v->mb->modes[j].dynamic) continue;
+            const double g2 = l[0] * gh[j] + l[1] * gh[nm + j] + l[2] * gh[2 * (size_t)nm + j] +
+                              l[3] * gh[3 * (size_t)nm + j];
+            const double g3 = l3[0] * gh[j] + l3[1] * gh[nm + j] + l3[2] * gh[2 * (size_t)nm + j] +
+                              l3[3] * gh[3 * (size_t)nm + j];
+            const double *f = v->fb + 4 * (size_t)j;
+            x[j] += sign * (f[0] * g2 + f[2] * g3);
+            xd[j] += sign * (f[1] * g2 + f[3] * g3);
+        }
+    }
+}
+
+static void chunk_run(rs_volterra *v, double *prof_t)
+{
+    if (v->cubic && v->quiet >= 3ul * (unsigned long)v->D + 2ul) {
+        if (!v->was_cubic) foh_bias(v, -1.0);
+        v->was_cubic = 1;
+        chunk_cubic(v, prof_t);
+        return;
+    }
+    if (v->was_cubic) foh_bias(v, 1.0);
+    v->was_cubic = 0;
+    chunk_steps(v, prof_t);
+    if (!v->cubic) return;
+    const int nm = v->n_modes, no = v->n_out;
+    const size_t no1 = (size_t)(no > 0 ? no : 1);
+    for (int k = 2; k <= v->N; k++) {
+        hist_push(v->gh + (size_t)k * 4 * (size_t)nm, (size_t)nm, v->gs + (size_t)(k - 1) * nm);
+        hist_push(v->yh + (size_t)k * 4 * no1, no1, v->ypoly + (size_t)k * no1);
     }
 }
 
@@ -573,7 +959,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                                     unsigned long *faults)
 {
     const int N = v->N, M = v->M, nm = v->n_modes;
-    const size_t no = (size_t)v->ogrid.np;
+    const size_t S = (size_t)(v->n_out > 0 ? v->n_out : 1) * (size_t)N;
     reissner_status st = REISSNER_OK;
     double *g1 = v->g1;
     for (size_t t = 0; t < n_samples; t++) {
@@ -592,88 +978,41 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double Fa = foh ? f0 + (f - f0) * ta : f0, Fb = foh ? f0 + (f - f0) * tb : f0;
             /* right limit at the sample instant for the outputs (ZOH jumps to f there) */
             double Fout = sub == M ? f : Fb;
-            /* order 1 */
+            /* order 1, in real time; its state before the jump saved for the chunk */
             double *gs1 = v->gs;
             for (int q = 0; q < v->nact[1]; q++) {
                 const int j = v->act[1][q];
                 gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
             }
             bank_advance(v, 1, v->res1, gs1, g1);
+            order1_slot(v, v->ph, 1);
+            v->cF[2 * v->ph] = Fb, v->cF[2 * v->ph + 1] = Fout;
+            if (Fout != Fb) order1_jump(v, Fb, Fout);
+            if (Fa != 0 || Fb != 0 || Fout != 0) v->quiet = 0;
+            else if (v->quiet < 1000000ul) v->quiet++;
             PROF_MARK(RS_PROF_RESONATORS);
-            order_grid(v, 1, N > 1);
-            PROF_MARK(RS_PROF_FIELDS);
-            /* orders 2..N */
-            for (int k = 2; k <= N; k++) {
-                source(v, k, Fb);
-                PROF_MARK(RS_PROF_SOURCES);
-                double *gsk = v->gs + (size_t)(k - 1) * nm;
-                bank_advance(v, k, v->resn, gsk, v->r);
-                memcpy(gsk, v->r, (size_t)nm * sizeof(double));
-                PROF_MARK(RS_PROF_RESONATORS);
-                if (k < N) {
-                    order_grid(v, k, 1);
-                    PROF_MARK(RS_PROF_FIELDS);
-                }
+            if (++v->ph == v->D) {
+                v->ph = 0;
+                chunk_run(v, &prof_t);
             }
-            /* A held (ZOH) input jumps from Fb to Fout at the sample instant: η̈ and the
-             * quasi-static modes of order 1 jump with it, and so do the sources of the higher
-             * orders (they contain f and ü, §6).  Move every order to its right limit: the
-             * outputs are those at t_n after F[n], and the next step starts from it, its
-             * internal sources from their right limits (the FOH of g_n joins the right limit at
-             * the step's start to the left limit at its end). */
-            if (Fout != Fb) {
-                for (int q = 0; q < v->nact[1]; q++) {
-                    const int j = v->act[1][q];
-                    const reissner_mode *md = &v->mb->modes[j];
-                    double d = v->proj[j] * (Fout - Fb);
-                    if (md->dynamic) v->acc[j] += d;
-                    else if (md->omega > 0 && !v->sc->no_quasistatic)
-                        v->x[j] += d / (md->omega * md->omega);
-                }
-                order_grid(v, 1, N > 1);
-                for (int k = 2; k <= N; k++) {
-                    source(v, k, Fout);
-                    double *gsk = v->gs + (size_t)(k - 1) * nm, *x = v->x + (size_t)(k - 1) * nm,
-                           *xd = v->v + (size_t)(k - 1) * nm, *xa = v->acc + (size_t)(k - 1) * nm;
-                    memcpy(gsk, v->r, (size_t)nm * sizeof(double));
-                    for (int q = 0; q < v->nact[k]; q++) {
-                        const int j = v->act[k][q];
-                        const reissner_mode *md = &v->mb->modes[j];
-                        if (md->dynamic)
-                            xa[j] = v->r[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
-                        else
-                            x[j] = md->omega > 0 && !v->sc->no_quasistatic
-                                       ? v->r[j] / (md->omega * md->omega)
-                                       : 0.0;
-                    }
-                    if (k < N) order_grid(v, k, 1);
-                }
-                PROF_MARK(RS_PROF_SOURCES);
-            }
-            if (v->orows) { /* orders < N have current amplitudes (order_grid) */
-                for (int k = 1; k < N; k++) {
-                    double *f = v->ofld + (size_t)(k - 1) * 30 * no;
-                    order_fields(v, &v->ogrid, k, f, v->orows);
-                    rs_wpoly_strain(f, no, no, v->beam.lambda);
-                }
-            }
-            outputs(v, v->ybuf);
-            PROF_MARK(RS_PROF_OUTPUTS);
-            if (reissner_decimator_push(v->dec, v->ybuf, v->ydec)) {
-                for (int o = 0; o < v->n_out; o++) {
-                    double sum = 0;
-                    for (int k = 1; k < N; k++) {
-                        double y = v->ydec[(size_t)o * N + k];
-                        sum += y;
-                        if (out_orders) out_orders[(size_t)o * N + k][t] = y;
-                    }
-                    if (out) out[o][t] += sum;
-                }
-            }
-            PROF_MARK(RS_PROF_DECIMATION);
             v->prof_steps++;
         }
         v->fprev = f;
+        /* the output sample t of orders ≥ 2: the FIFO's oldest (Lx samples late besides the
+         * decimator's delay) */
+        {
+            const double *yd = v->fifo + (size_t)(v->fr % v->FN) * S;
+            v->fr++;
+            for (int o = 0; o < v->n_out; o++) {
+                double sum = 0;
+                for (int k = 1; k < N; k++) {
+                    double y = yd[(size_t)o * N + k];
+                    sum += y;
+                    if (out_orders) out_orders[(size_t)o * N + k][t] = y;
+                }
+                if (out) out[o][t] += sum;
+            }
+        }
         /* the modal energy norm of each order, leaky-averaged (convergence margin, §5) */
         for (int k = 1; k <= N && k <= 3; k++) {
             const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;

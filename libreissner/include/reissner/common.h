@@ -52,7 +52,10 @@ typedef enum {
 /* How a sampled signal is reconstructed between samples (MATH §6). */
 typedef enum {
     REISSNER_HOLD_ZOH = 0,  /* zero-order hold: constant over [t_n, t_{n+1}) */
-    REISSNER_HOLD_FOH = 1   /* first-order hold: linear between t_n and t_{n+1} */
+    REISSNER_HOLD_FOH = 1,  /* first-order hold: linear between t_n and t_{n+1} */
+    REISSNER_HOLD_CUBIC = 2 /* internal sources only (synth.hold): the cubic through the last four
+                               source evaluations while the input is silent, FOH while it is not
+                               (MATH §6, D12) */
 } reissner_hold;
 
 /* Twist boundary condition at both ends (MATH §2). */

@@ -47,6 +47,12 @@ REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, dou
 /* Internal steps per output sample of the recursion: synth.oversample, or for 0 (auto) the order
  * (MATH §6); 0 for a NULL model. */
 REISSNER_API int reissner_model_oversample(const reissner_model *m);
+/* Internal steps between evaluations of the sources of orders ≥ 2 (D12: synth.source_interval,
+ * or the plan's measured choice for 0 = auto; 1 with synth.hold = zoh or foh); 0 for NULL.
+ * *err_db (may be NULL) receives the error the plan measured for the choice: the outputs' orders
+ * ≥ 2 against D = 1 over the design strike and 20 ms after it, dB re the output (≤
+ * synth.tolerance − 20 dB; −inf when not measured). */
+REISSNER_API int reissner_model_source_interval(const reissner_model *m, double *err_db);
 
 /* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
 REISSNER_API void reissner_model_print_summary(const reissner_model *m, FILE *f);

@@ -67,6 +67,7 @@ typedef struct {
     double sample_rate;   /* [Hz] */
     double duration;      /* [s] */
     int oversample;       /* 0 = default (N) */
+    int source_interval;  /* internal steps between source evaluations (synth.hold = cubic); 0 = auto */
     reissner_hold synth_hold;  /* hold of the internal sources of orders >= 2 */
     reissner_engine engine;
     reissner_strategy strategy;
