@@ -96,6 +96,9 @@ END_TEST
 
 #define BLOCK 64
 
+/* synth.source_interval of the runs ("0": the plan's choice) */
+static const char *interval = "0";
+
 /* Heap calls of reissner_synth_process over `blocks` blocks of the scene's strike (and the
  * ring-out after it), for one preset, order, strategy and mode cap; -1 if the scene is refused
  * (a strategy the scene cannot take). */
@@ -110,9 +113,11 @@ static long process_heap_calls(const char *preset, int order, const char *strate
     snprintf(v, sizeof v, "%d", modes);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.modes", v, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.strategy", strategy, err), 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", interval, err), 0);
     reissner_model *m;
     reissner_synth *sy;
-    snprintf(what, nwhat, "%s order %d strategy %s modes %d", preset, order, strategy, modes);
+    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s", preset, order,
+             strategy, modes, interval);
     if (reissner_model_create(&s, &m, err) != REISSNER_OK) return -1;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s: %s", what, err);
     const int no = reissner_model_n_outputs(m);
@@ -165,6 +170,33 @@ START_TEST(process_never_allocates)
 }
 END_TEST
 
+/* The cubic chunks at explicit intervals (D12): the strike's FOH replay, the switch and the
+ * cubic steps, every preset at orders 2 and 3 with the default strategy. */
+START_TEST(process_never_allocates_intervals)
+{
+    static const char *const intervals[] = {"1", "3", "16"};
+    const char *const *presets = reissner_preset_names();
+    int runs = 0, failures = 0;
+    char what[160];
+    for (int i = 0; i < 3; i++) {
+        interval = intervals[i];
+        for (int p = 0; presets[p]; p++)
+            for (int order = 2; order <= 3; order++) {
+                long c = process_heap_calls(presets[p], order, "auto", 16, 8, what, sizeof what);
+                if (c < 0) continue;
+                runs++;
+                if (c > 0) {
+                    failures++;
+                    fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
+                }
+            }
+    }
+    interval = "0";
+    ck_assert_int_gt(runs, 12);
+    ck_assert_int_eq(failures, 0);
+}
+END_TEST
+
 int main(void)
 {
     Suite *s = suite_create("noalloc");
@@ -172,6 +204,7 @@ int main(void)
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, interposer_counts);
     tcase_add_test(tc, process_never_allocates);
+    tcase_add_test(tc, process_never_allocates_intervals);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

@@ -249,6 +249,138 @@ START_TEST(renders_deterministic)
 }
 END_TEST
 
+
+/* synth.hold = cubic and synth.source_interval (D12): ranges, and the pair refused together. */
+START_TEST(interval_keys)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    ck_assert_int_eq(s.synth_hold, REISSNER_HOLD_CUBIC);
+    ck_assert_int_eq(s.source_interval, 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", "17", err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.source_interval"));
+    ck_assert_ptr_nonnull(strstr(err, "17"));
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", "-1", err), REISSNER_EINVAL);
+    /* the cubic is a hold of the internal sources only */
+    ck_assert_int_ne(reissner_scene_set(&s, "excite.hold", "cubic", err), REISSNER_OK);
+    ck_assert_ptr_nonnull(strstr(err, "excite.hold"));
+    tu_set(&s, "synth.source_interval", "4");
+    tu_set(&s, "synth.hold", "foh");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.source_interval = 4"));
+    ck_assert_ptr_nonnull(strstr(err, "synth.hold = cubic"));
+    tu_set(&s, "synth.source_interval", "1");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+}
+END_TEST
+
+/* Per-order outputs (2 channels × order) of a scene with extra keys, and the synth's latency. */
+static void render_kv(const char *preset, int order, double amp, const char *const (*kv)[2],
+                      int nkv, const double *input, double *tot, int *lat, int *D, double *pred)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN], v[32];
+    ck_assert_int_eq(reissner_scene_preset(&s, preset, err), 0);
+    snprintf(v, sizeof v, "%d", order);
+    tu_set(&s, "synth.order", v);
+    snprintf(v, sizeof v, "%g", amp);
+    tu_set(&s, "excite.amplitude", v);
+    tu_set(&s, "listen.quantity", "support.f2 support.f1");
+    for (int i = 0; i < nkv; i++) tu_set(&s, kv[i][0], kv[i][1]);
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    if (D) *D = reissner_model_source_interval(m, pred);
+    static double in[NS], parts[6][NS];
+    if (input) memcpy(in, input, sizeof in);
+    else reissner_scene_excitation(reissner_model_scene(m), reissner_model_sample_rate(m), 0, NS, in);
+    double *out[6];
+    for (int q = 0; q < 2 * order; q++) out[q] = parts[q];
+    ck_assert_int_eq(reissner_synth_process_orders(sy, in, out, NS), 0);
+    for (int c = 0; c < 2; c++)
+        for (int i = 0; i < NS; i++) {
+            double a = 0;
+            for (int k = 1; k <= order; k++) a += parts[c * order + k - 1][i];
+            tot[c * NS + i] = a;
+        }
+    *lat = reissner_synth_latency(sy);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+/* The plan's source interval keeps its promise beyond its window (D12): the auto choice against
+ * every step (source_interval = 1), 60 ms (the plan measured the design strike and 20 ms), at the
+ * design amplitude and at 3× it, orders 2 and 3: within synth.tolerance − 20 dB of the output, +3
+ * dB (the window and the amplitude differ from the plan's), and within 3 dB of the plan's own
+ * figure.  The later run is compared shifted by its extra latency. */
+START_TEST(interval_within_budget)
+{
+    static const char *const presets[] = {"steel-e2", "nylon-g3", "steel-bar"};
+    static const char *const one[][2] = {{"synth.source_interval", "1"}};
+    static double a[2 * NS], b[2 * NS];
+    const int np = tu_quick() ? 1 : 3;
+    int chosen_above_1 = 0;
+    for (int p = 0; p < np; p++)
+        for (int order = 2; order <= 3; order++)
+            for (int ia = 0; ia < 2; ia++) {
+                const double amp = ia ? 0.9 : 0.3;
+                int la, lb, D;
+                double pred;
+                render_kv(presets[p], order, amp, NULL, 0, NULL, a, &la, &D, &pred);
+                render_kv(presets[p], order, amp, one, 1, NULL, b, &lb, NULL, NULL);
+                chosen_above_1 += D > 1;
+                const int sh = la - lb;
+                ck_assert(sh >= 0 && sh < 16);
+                for (int c = 0; c < 2; c++) {
+                    double e = 0, n = 0;
+                    for (int i = 0; i + sh < NS; i++) {
+                        const double d = a[c * NS + i + sh] - b[c * NS + i];
+                        e += d * d, n += b[c * NS + i] * b[c * NS + i];
+                    }
+                    const double db = n > 0 ? 10 * log10(e / n + 1e-300) : -300;
+                    if (getenv("REISSNER_VERBOSE"))
+                        fprintf(stderr, "interval: %s order %d %g N D = %d channel %d: %.1f dB "
+                                        "(plan %.1f)\n",
+                                presets[p], order, amp, D, c, db, pred);
+                    ck_assert_msg(db <= -60.0 - 20.0 + 3.0, "%s order %d %g N D %d ch %d: %.1f dB",
+                                  presets[p], order, amp, D, c, db);
+                    if (D > 1) ck_assert(pred <= -80.0);
+                }
+            }
+    ck_assert_int_gt(chosen_above_1, 0); /* the interval is used somewhere */
+}
+END_TEST
+
+/* While the input is active every chunk replays its steps with the FOH: under a continuous input
+ * (a white-noise signal) source_interval = 4 with the cubic hold equals source_interval = 1 with
+ * the FOH sample for sample, shifted by its chunk's latency (⌈3/M⌉ samples). */
+START_TEST(interval_replay_is_foh)
+{
+    static double noise[NS], a[2 * NS], b[2 * NS];
+    unsigned r = 1;
+    for (int i = 0; i < NS; i++) {
+        r = r * 1103515245u + 12345u;
+        noise[i] = 0.05 * ((double)(r >> 8) / (double)(1u << 24) - 0.5) + 0.01; /* never 0 */
+    }
+    static const char *const cub[][2] = {{"synth.source_interval", "4"}, {"synth.modes", "16"}};
+    static const char *const foh[][2] = {{"synth.hold", "foh"}, {"synth.modes", "16"}};
+    for (int order = 2; order <= 3; order++) {
+        int la, lb;
+        render_kv("steel-e2", order, 0.3, cub, 2, noise, a, &la, NULL, NULL);
+        render_kv("steel-e2", order, 0.3, foh, 2, noise, b, &lb, NULL, NULL);
+        const int sh = la - lb;
+        ck_assert_int_eq(sh, (3 + order - 1) / order); /* M = N by default */
+        for (int c = 0; c < 2; c++)
+            for (int i = 0; i + sh < NS; i++)
+                ck_assert_msg(a[c * NS + i + sh] == b[c * NS + i],
+                              "order %d channel %d sample %d: %.17g vs %.17g", order, c, i,
+                              a[c * NS + i + sh], b[c * NS + i]);
+    }
+}
+END_TEST
+
 Suite *feeding_suite(void)
 {
     Suite *s = suite_create("feeding");
@@ -259,6 +391,9 @@ Suite *feeding_suite(void)
     tcase_add_test(tc, capped_within_tolerance);
     tcase_add_test(tc, runtime_report);
     tcase_add_test(tc, renders_deterministic);
+    tcase_add_test(tc, interval_keys);
+    tcase_add_test(tc, interval_within_budget);
+    tcase_add_test(tc, interval_replay_is_foh);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -143,14 +143,20 @@ reissner_status rs_grid_init_uniform(rs_grid *g, const reissner_modal *mb, int n
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
     }
-    g->tx = fftw_malloc(2 * (size_t)nint * sizeof(double));
-    g->tr = fftw_malloc(2 * (size_t)nint * sizeof(double));
-    if (!g->tx || !g->tr) {
+    g->tx = fftw_malloc((size_t)nint * sizeof(double));
+    g->tr = fftw_malloc((size_t)nint * sizeof(double));
+    g->tws = malloc((size_t)nint * sizeof(double));
+    g->twc = malloc((size_t)nint * sizeof(double));
+    if (!g->tx || !g->tr || !g->tws || !g->twc) {
         rs_grid_free(g);
         return rs_error(err, REISSNER_ENOMEM, "fields: out of memory (transforms)");
     }
+    for (int j = 0; j < nint; j++) {
+        g->tws[j] = 2.0 * sin(RS_PI * j / nint);
+        g->twc[j] = cos(RS_PI * j / nint);
+    }
     reissner_fftw_lock(); /* FFTW's planner is not thread-safe (common.h) */
-    g->rfft = fftw_plan_r2r_1d(2 * nint, g->tx, g->tr, FFTW_R2HC, FFTW_ESTIMATE);
+    g->rfft = fftw_plan_r2r_1d(nint, g->tx, g->tr, FFTW_R2HC, FFTW_ESTIMATE);
     reissner_fftw_unlock();
     if (!g->rfft) {
         rs_grid_free(g);
@@ -171,6 +177,8 @@ void rs_grid_free(rs_grid *g)
     if (g->tout) fftw_free(g->tout);
     if (g->tx) fftw_free(g->tx);
     if (g->tr) fftw_free(g->tr);
+    free(g->tws);
+    free(g->twc);
     free(g->X);
     free(g->w);
     free(g->S);
@@ -196,32 +204,48 @@ void rs_grid_fields(const rs_grid *g, const double *a0, const double *a1, const 
 }
 
 /* DCT-I of in[0..N] (FFTW's REDFT00: out_k = in_0 + (−1)^k in_N + 2 Σ_{0<j<N} in_j cos(πjk/N))
- * as the real DFT of the even extension e_j = e_{2N−j} = in_j, out_k = Re E_k. */
+ * by one real DFT of N points (FFTPACK's trick, FFTW's redft00e-r2hc): with a_j = x_j + x_{N−j},
+ * b_j = x_j − x_{N−j}, the sequence y_0 = x_0 + x_N, y_j = a_j − 2 sin(πj/N) b_j has
+ * Re Y_k = out_{2k} and Im Y_k = out_{2k−1} − out_{2k+1}, and out_1 = x_0 − x_N + Σ b_j cos(πj/N)
+ * (MATH §6).  Half the transform of the even extension of 2N points. */
 static void dct1(const rs_grid *g, const double *in, double *out)
 {
     const int N = g->nint;
-    double *restrict x = g->tx;
-    x[0] = in[0];
-    x[N] = in[N];
-    for (int j = 1; j < N; j++) x[j] = x[2 * N - j] = in[j];
+    double *restrict y = g->tx;
+    const double *restrict ws = g->tws, *restrict wc = g->twc, *restrict r = g->tr;
+    double c1 = in[0] - in[N];
+    y[0] = in[0] + in[N];
+    for (int j = 1; j < N; j++) {
+        const double a = in[j] + in[N - j], b = in[j] - in[N - j];
+        y[j] = a - ws[j] * b;
+        c1 += wc[j] * b;
+    }
     fftw_execute(g->rfft);
-    memcpy(out, g->tr, (size_t)(N + 1) * sizeof(double));
+    out[0] = r[0];
+    if (N >= 1) out[1] = c1;
+    for (int k = 1; 2 * k <= N; k++) out[2 * k] = r[k];
+    for (int k = 1; 2 * k + 1 <= N; k++) out[2 * k + 1] = out[2 * k - 1] - r[N - k];
 }
 
-/* DST-I of in[0..N−2] (FFTW's RODFT00: out_{k−1} = 2 Σ_{0<j<N} in_{j−1} sin(πjk/N)) as the real
- * DFT of the odd extension o_j = −o_{2N−j} = in_{j−1}, o_0 = o_N = 0: out_{k−1} = −Im O_k, the
- * half-complex entry 2N − k. */
+/* DST-I of in[0..N−2] (FFTW's RODFT00: out_{k−1} = 2 Σ_{0<j<N} in_{j−1} sin(πjk/N)) by one real
+ * DFT of N points (FFTW's rodft00e-r2hc): with a_j, b_j as above, y_0 = 0,
+ * y_j = 2 sin(πj/N) a_j + b_j has Im Y_k = −S_{2k} and Re Y_k = S_{2k+1} − S_{2k−1}, S_1 = Re Y_0/2
+ * (S_m = out_{m−1}). */
 static void dst1(const rs_grid *g, const double *in, double *out)
 {
     const int N = g->nint;
-    double *restrict x = g->tx;
-    x[0] = x[N] = 0;
+    double *restrict y = g->tx;
+    const double *restrict ws = g->tws, *restrict r = g->tr;
+    y[0] = 0;
     for (int j = 1; j < N; j++) {
-        x[j] = in[j - 1];
-        x[2 * N - j] = -in[j - 1];
+        const double xj = in[j - 1], xm = in[N - j - 1];
+        y[j] = ws[j] * (xj + xm) + (xj - xm);
     }
     fftw_execute(g->rfft);
-    for (int k = 1; k < N; k++) out[k - 1] = -g->tr[2 * N - k];
+    if (N < 2) return;
+    out[0] = 0.5 * r[0];
+    for (int k = 1; 2 * k <= N - 1; k++) out[2 * k - 1] = -r[N - k];
+    for (int k = 1; 2 * k + 1 <= N - 1; k++) out[2 * k] = out[2 * k - 2] + r[k];
 }
 
 /* One field row by a transform: dst[i] = Σ_k mult_k a[k] trig(q_k X_i), trig = cos (DCT-I) or

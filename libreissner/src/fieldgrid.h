@@ -25,13 +25,14 @@ typedef struct {
     /* uniform grid (rs_grid_init_uniform): fields and projections by FFTW r2r transforms */
     int nint;                  /* intervals (0: not uniform); np = nint + 1 points X_i = i L/nint */
     int direct_max;            /* rows of at most this many wavenumbers take table sums */
-    /* DCT-I (nint + 1 points) and DST-I (nint − 1 points) as one real DFT (R2HC) of the even or
-     * odd extension, 2 nint points: FFTW's own REDFT00/RODFT00 plans for these sizes allocate a
-     * buffer inside every execute (redft00e-r2hc-pad), the out-of-place R2HC of every
-     * 2^a 3^b 5^c 7^d length does not (tests/noalloc.c) */
-    fftw_plan rfft;
+    /* DCT-I (nint + 1 points) and DST-I (nint − 1 points) by one real DFT (R2HC) of nint points
+     * with FFTPACK's pre- and post-processing (FFTW's redft00e-r2hc, done here): FFTW's own
+     * REDFT00/RODFT00 plans allocate a buffer inside every execute, the out-of-place R2HC of
+     * every 2^a 3^b 5^c 7^d length does not (tests/noalloc.c) */
+    fftw_plan rfft;            /* R2HC of nint points (the DCT-I/DST-I by FFTPACK's trick) */
     double *tin, *tout;        /* nint + 1 each (fftw_malloc) */
-    double *tx, *tr;           /* 2 nint each: the extension and its half-complex DFT */
+    double *tx, *tr;           /* nint each: the folded sequence and its half-complex DFT */
+    double *tws, *twc;         /* nint each: 2 sin(πj/nint), cos(πj/nint) */
 } rs_grid;
 
 /* Points: Gauss–Legendre with np nodes on [0, L] (X = NULL), or the given nodes and weights. */

@@ -60,7 +60,9 @@ struct rs_volterra {
     double fprev;
     double xe;                      /* the load's position (fraction of the length) */
     reissner_jetload unit;
-    double enorm[4], eleak; /* leaky averages of the modal energy norm per order, and the pole */
+    double enorm[4], eleak8; /* leaky averages of the modal energy norm per order, their pole per
+                               8 samples */
+    unsigned tick;          /* output samples, for the every-8 updates */
     unsigned long orows;    /* the rows of orders < N the compiled outputs read at their points */
     rs_wpoly opoly[REISSNER_MAX_OUTPUTS][4]; /* per nonlinear output and order n ≥ 2: its order-n
                                                 part less the linear term (outputs.c) */
@@ -493,7 +495,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
      * first is index 1 − M ≡ 1 (mod M), and output t is the decimated frame at index tM */
     reissner_decimator_align(v->dec, 1);
     chunk_reset(v);
-    v->eleak = exp(-1.0 / (0.05 * s->sample_rate));
+    v->eleak8 = exp(-8.0 / (0.05 * s->sample_rate));
     memset(&v->unit, 0, sizeof v->unit);
     v->unit.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     *out = v;
@@ -676,15 +678,16 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
  * .acc; a support output reads η_k): yl[o]. */
 static void out_lin(const rs_volterra *v, int k, double *yl)
 {
-    const int n = v->n_modes;
+    const int n = v->n_modes; /* the modes active at order k carry its state */
     const reissner_scene *s = v->sc;
     for (int o = 0; o < v->n_out; o++) {
         const reissner_output *ou = &s->outputs[o];
         const double *c = v->outc + (size_t)o * n;
         const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
         const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
+        const int *act = v->act[k];
         double a = 0;
-        for (int j = 0; j < n; j++) a += c[j] * src[j];
+        for (int q = 0; q < v->nact[k]; q++) a += c[act[q]] * src[act[q]];
         yl[o] = a;
     }
 }
@@ -1013,20 +1016,24 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                 if (out) out[o][t] += sum;
             }
         }
-        /* the modal energy norm of each order, leaky-averaged (convergence margin, §5) */
-        for (int k = 1; k <= N && k <= 3; k++) {
-            const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
-            double e = 0;
-            for (int j = 0; j < nm; j++) {
-                double w = v->mb->modes[j].omega;
-                e += w * w * x[j] * x[j] + xd[j] * xd[j];
+        /* every 8 output samples: the modal energy norm of each order, leaky-averaged
+         * (convergence margin, §5; the pole per 8 samples), and the flush of decayed states to
+         * exact zero before they (or the products of the order-n sources, up to cubes: 1e-300)
+         * turn subnormal (robustness: issue #9; a state decays by far less than 1e-100 in 8
+         * samples) */
+        if ((++v->tick & 7u) == 0) {
+            for (int k = 1; k <= N && k <= 3; k++) {
+                const double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
+                double e = 0;
+                for (int j = 0; j < nm; j++) {
+                    double w = v->mb->modes[j].omega;
+                    e += w * w * x[j] * x[j] + xd[j] * xd[j];
+                }
+                v->enorm[k] = v->eleak8 * v->enorm[k] + (1.0 - v->eleak8) * e;
+                if (v->enorm[k] < 1e-250) v->enorm[k] = 0;
             }
-            v->enorm[k] = v->eleak * v->enorm[k] + (1.0 - v->eleak) * e;
-            if (v->enorm[k] < 1e-250) v->enorm[k] = 0;
+            rs_flush_tiny(v->x, v->v, v->acc, (size_t)N * nm, 1e-100);
         }
-        /* flush decayed states to exact zero before they (or the products of the order-n
-         * sources, up to cubes: 1e-300) turn subnormal (robustness: issue #9) */
-        rs_flush_tiny(v->x, v->v, v->acc, (size_t)N * nm, 1e-100);
     }
     /* non-finite states or outputs: back to silence, report */
     const double *st2[2] = {v->x, v->v};
