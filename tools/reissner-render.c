@@ -419,11 +419,17 @@ int main(int argc, char **argv)
                sc->excite_kind != REISSNER_EXCITE_STRIKE ? ""
                : sc->load_type == REISSNER_LOAD_FORCE    ? " N"
                                                          : " N m");
-        if (syn && reissner_synth_latency(syn))
-            printf("latency: %d samples (the linear-phase decimator of the %gx oversampled "
-                   "recursion)\n",
-                   reissner_synth_latency(syn),
-                   (double)(sc->oversample > 0 ? sc->oversample : sc->order));
+        if (syn && reissner_synth_latency(syn)) {
+            const int Mo = reissner_model_oversample(model),
+                      Ds = reissner_model_source_interval(model, NULL),
+                      chunk = Mo > 0 ? (Ds - 1 + Mo - 1) / Mo : 0;
+            printf("latency: %d samples (the linear-phase decimator of the %dx oversampled "
+                   "recursion%s",
+                   reissner_synth_latency(syn), Mo, chunk > 0 ? "" : ")\n");
+            if (chunk > 0)
+                printf(", %d, and the source interval's chunk, %d)\n",
+                       reissner_synth_latency(syn) - chunk, chunk);
+        }
         for (int o = 0; o < nch; o++) {
             char name[64], full[80];
             reissner_output_name(&sc->outputs[o / nord], name, sizeof name);
