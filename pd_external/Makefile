@@ -13,7 +13,7 @@ CFLAGS = -O2 -g -Wall -Wextra -Wshadow
 cflags = -std=c11 -I$(REISSNER_INCLUDE) -Wall -Wextra -Werror -Wno-unused-parameter -Wno-cast-function-type
 ldlibs = $(LIBREISSNER) $(shell pkg-config --libs gsl fftw3 inih 2>/dev/null) -lm -lpthread
 
-datafiles = reissner~-help.pd reissner-meta.pd
+datafiles = reissner~-help.pd reissner-meta.pd reissner-voice.pd reissner-voice.ini
 
 PDLIBBUILDER_DIR ?= /usr/share/pd-lib-builder
 include $(PDLIBBUILDER_DIR)/Makefile.pdlibbuilder
