@@ -16,7 +16,7 @@
 PREFIX  ?= /usr/local
 BUILD   ?= build
 CC      ?= gcc
-OPT     ?= -O2
+OPT     ?= -O3
 SAN     ?=
 VERSION := 0.1.0
 

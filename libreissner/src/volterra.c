@@ -80,6 +80,8 @@ struct rs_volterra {
                                parts at the last four evaluations, oldest first */
     double *ypoly;          /* (N+1) × n_out: the output-polynomial parts at the current step */
     double *W;              /* n_modes × D × 4 × 2: the cubic-hold weights (dynamic modes) */
+    unsigned char *ckind[4]; /* per order k, per active mode: 0 resonator, 1 quasi-static, 2 none */
+    double *cw2[4];         /* per order k, per active mode: ω² */
     double *fb;             /* n_modes × 4: the FOH's bias per unit g'' and g''' (D12), removed at a switch */
     int was_cubic;          /* the last chunk ran the cubic */
     double lq[16][4], lqd[16][4], lqdd[16][4]; /* Lagrange values and rates at each step's end */
@@ -149,7 +151,8 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->lgrid);
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
-    for (int k = 0; k < 4; k++) rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]);
+    for (int k = 0; k < 4; k++)
+        rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]), free(v->ckind[k]), free(v->cw2[k]);
     for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++)
         for (int k = 0; k < 4; k++) rs_wpoly_free(&v->opoly[o][k]);
     free(v->opq);
@@ -442,6 +445,20 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
             goto fail;
     }
     if (v->cubic) cubic_tables(v);
+    for (int k = 2; k <= N; k++) { /* the cubic chunks' per-mode tables (D12) */
+        const size_t na = (size_t)(v->nact[k] > 0 ? v->nact[k] : 1);
+        v->ckind[k] = malloc(na);
+        v->cw2[k] = malloc(na * sizeof(double));
+        if (!v->ckind[k] || !v->cw2[k]) {
+            st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+            goto fail;
+        }
+        for (int q = 0; q < v->nact[k]; q++) {
+            const reissner_mode *md = &v->mb->modes[v->act[k][q]];
+            v->ckind[k][q] = md->dynamic ? 0 : md->omega > 0 && !s->no_quasistatic ? 1 : 2;
+            v->cw2[k][q] = md->omega * md->omega;
+        }
+    }
     {
         /* a component may be nonzero at order m only if its family is present and its parity
          * class reached at order m (MATH §5) */
@@ -857,14 +874,15 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
         double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
                *xa = v->acc + (size_t)(k - 1) * nm;
         const double *g0 = gh, *g1 = gh + nm, *g2 = gh + 2 * (size_t)nm, *g3 = gh + 3 * (size_t)nm;
+        const unsigned char *kind = v->ckind[k];
+        const double *cw2 = v->cw2[k];
         for (int jj = 0; jj < D; jj++) {
             const double *l = v->lq[jj], *ld = v->lqd[jj], *ldd = v->lqdd[jj];
             for (int q = 0; q < v->nact[k]; q++) {
                 const int j = v->act[k][q];
-                const reissner_mode *md = &v->mb->modes[j];
                 const double gi = l[0] * g0[j] + l[1] * g1[j] + l[2] * g2[j] + l[3] * g3[j];
-                const double w2 = md->omega * md->omega;
-                if (md->dynamic) {
+                const double w2 = cw2[q];
+                if (kind[q] == 0) {
                     const double *ph = v->resn[j].phi;
                     const double *w = v->W + ((size_t)j * D + jj) * 8;
                     const double xn = ph[0] * x[j] + ph[1] * xd[j] + w[0] * g0[j] + w[2] * g1[j] +
@@ -873,7 +891,7 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
                                       w[5] * g2[j] + w[7] * g3[j];
                     x[j] = xn, xd[j] = vn;
                     xa[j] = gi - 2.0 * v->sig[j] * vn - w2 * xn;
-                } else if (md->omega > 0 && !v->sc->no_quasistatic) {
+                } else if (kind[q] == 1) {
                     x[j] = gi / w2;
                     xd[j] = (ld[0] * g0[j] + ld[1] * g1[j] + ld[2] * g2[j] + ld[3] * g3[j]) / w2;
                     xa[j] = (ldd[0] * g0[j] + ldd[1] * g1[j] + ldd[2] * g2[j] + ldd[3] * g3[j]) / w2;

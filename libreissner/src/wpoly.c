@@ -254,14 +254,18 @@ void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, c
 {
     for (int r = 0; r < 12; r++) memset(PQ + (size_t)r * np, 0, np * sizeof(double));
     for (int t = 0; t < w->nterm; t++) {
-        double *o = PQ + (size_t)w->out[t] * np;
+        /* PQ and fld never overlap (the callers' separate work arrays): restrict lets the
+         * compiler vectorise the point loops */
+        double *restrict o = PQ + (size_t)w->out[t] * np;
         const double c = w->coef[t];
-        const double *a = fld + (size_t)(w->fm[t][0] - 1) * 30 * ld + (size_t)w->frow[t][0] * ld;
-        const double *b = fld + (size_t)(w->fm[t][1] - 1) * 30 * ld + (size_t)w->frow[t][1] * ld;
+        const double *restrict a =
+            fld + (size_t)(w->fm[t][0] - 1) * 30 * ld + (size_t)w->frow[t][0] * ld;
+        const double *restrict b =
+            fld + (size_t)(w->fm[t][1] - 1) * 30 * ld + (size_t)w->frow[t][1] * ld;
         if (w->fm[t][2] == 0) {
             for (size_t p = 0; p < np; p++) o[p] += c * a[p] * b[p];
         } else {
-            const double *d =
+            const double *restrict d =
                 fld + (size_t)(w->fm[t][2] - 1) * 30 * ld + (size_t)w->frow[t][2] * ld;
             for (size_t p = 0; p < np; p++) o[p] += c * a[p] * b[p] * d[p];
         }
