@@ -395,7 +395,6 @@ static const bad_case bad[] = {
     {"[listen]\nquantity = a1,,a2\n", REISSNER_EINVAL, 2, 0, {"listen.quantity", "empty"}},
     {"[listen]\nposition = 0.1, 0.2\nquantity = x1, x2, x3\n", REISSNER_EINVAL, 3, 0,
      {"listen.position", "listen.quantity", "2", "3"}},
-    {"[listen]\nquantity = x2\n", REISSNER_EINVAL, 2, 0, {"listen.position", "listen.quantity"}},
     {"[loss]\nt60_low = 0.5\n", REISSNER_EINVAL, 2, 0, {"loss.t60_low", "negative"}},
     {"[loss]\nf_low = 100\nt60_low = 1000\n", REISSNER_EINVAL, 3, 0, {"loss.t60_low", "sigma0"}},
     {"[loss]\nf_high = 50\n", REISSNER_EINVAL, 2, 0, {"loss.f_high"}},
@@ -685,11 +684,33 @@ START_TEST(test_listen_pairing)
     s = load("[listen]\nquantity = a2, a3\n");
     ck_assert(s.outputs[0].position == 0 && s.outputs[1].position == 0);
 
-    /* through set: pending until both are given, mismatch found by validation */
+    /* through set: one key alone works when the result is unambiguous — every current position
+     * equal (the preset's two support forces at 0), or only support forces (the README's
+     * `--set listen.quantity=support.f1`) */
     reissner_scene_default(&s);
+    ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "support.f1", err), REISSNER_OK);
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert_int_eq(s.n_outputs, 1);
+    reissner_scene_default(&s);
+    ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "x1 x2 x3", err), REISSNER_OK);
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert(s.outputs[2].position == 0);
+    tu_set(&s, "listen.position", "0.2, 0.4, 0.6");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK); /* paired */
+    tu_set(&s, "listen.quantity", "support.f1 support.f2");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert(s.outputs[0].position == 0.2 && s.outputs[1].position == 0.2);
+    /* ambiguous (different positions, a quantity that reads them): pending until both are
+     * given, the mismatch found by validation, the message names the values to give */
+    reissner_scene_default(&s);
+    tu_set(&s, "listen.quantity", "x1 x2");
+    tu_set(&s, "listen.position", "0.1 0.3");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK); /* paired */
     ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "x1 x2 x3", err), REISSNER_OK);
     ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
     ck_assert_ptr_nonnull(strstr(err, "listen.position"));
+    ck_assert_ptr_nonnull(strstr(err, "(0.1, 0.3)"));
+    ck_assert_ptr_nonnull(strstr(err, "1 or 3 values"));
     ck_assert_int_eq(reissner_scene_set(&s, "listen.position", "0.2, 0.4, 0.6", err),
                      REISSNER_OK);
     ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);

@@ -711,11 +711,22 @@ static int listen_settle(reissner_scene *s)
 
 static reissner_status listen_mismatch(const reissner_scene *s, char *err)
 {
+    char list[160] = "";
+    size_t len = 0;
+    for (int i = 0; i < s->n_listen_positions && i < REISSNER_MAX_OUTPUTS && len < 120; i++) {
+        int w = snprintf(list + len, sizeof list - len, "%s%g", i ? ", " : "",
+                         s->listen_positions[i]);
+        if (w > 0) len += (size_t)w;
+    }
+    char give[48];
+    if (s->n_outputs == 1) snprintf(give, sizeof give, "1 value");
+    else snprintf(give, sizeof give, "1 or %d values", s->n_outputs);
     return rs_error(err, REISSNER_EINVAL,
-                    "listen.position has %d value%s but listen.quantity has %d entr%s (accepted: "
-                    "one position per quantity, or a single position for all; set both keys)",
-                    s->n_listen_positions, s->n_listen_positions == 1 ? "" : "s", s->n_outputs,
-                    s->n_outputs == 1 ? "y" : "ies");
+                    "listen.position has %d value%s (%s) but listen.quantity has %d entr%s "
+                    "(accepted: one position per quantity, or a single position for all: give "
+                    "listen.position with %s)",
+                    s->n_listen_positions, s->n_listen_positions == 1 ? "" : "s", list,
+                    s->n_outputs, s->n_outputs == 1 ? "y" : "ies", give);
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -861,10 +872,21 @@ static reissner_status set_key(reissner_scene *s, const keydef *k, const char *t
             o[i].position = (i < old && i < REISSNER_MAX_OUTPUTS) ? s->outputs[i].position : 0.0;
         }
         if (s->n_listen_positions == 0 && L.n != old && old >= 1 && old <= REISSNER_MAX_OUTPUTS) {
-            /* the current positions become the pending list: a count mismatch is reported by
-             * load/validate unless listen.position is set as well */
-            s->n_listen_positions = old;
-            for (i = 0; i < old; i++) s->listen_positions[i] = s->outputs[i].position;
+            /* A new count with no position given: unambiguous when every current position is
+             * the same, or when every new quantity is a support force (its position is not
+             * read) — then that one position serves all.  Otherwise the current positions
+             * become the pending list, and a count mismatch is reported by load/validate (with
+             * the values to give) unless listen.position is set as well. */
+            int same = 1, support = 1;
+            for (i = 1; i < old; i++) same &= s->outputs[i].position == s->outputs[0].position;
+            for (i = 0; i < L.n; i++) support &= o[i].kind == REISSNER_OUT_SUPPORT;
+            if (same || support) {
+                s->n_listen_positions = 1;
+                s->listen_positions[0] = s->outputs[0].position;
+            } else {
+                s->n_listen_positions = old;
+                for (i = 0; i < old; i++) s->listen_positions[i] = s->outputs[i].position;
+            }
         }
         for (i = 0; i < L.n; i++) s->outputs[i] = o[i];
         for (; i < REISSNER_MAX_OUTPUTS; i++) memset(&s->outputs[i], 0, sizeof s->outputs[i]);
