@@ -179,6 +179,28 @@ START_TEST(tool_flags)
 END_TEST
 
 /* A force file with a NaN in it: the synth resets, render says so once, counts, exits 1. */
+/* The progress bar is drawn only on a terminal (isatty): a render of more than a second with its
+ * stderr in a file leaves no carriage return there.  The render's own `compute:` line shows it
+ * took more than a second (else the duration doubles, up to 4 tries): the bar would have been
+ * drawn on a terminal. */
+START_TEST(render_no_progress_in_files)
+{
+    static char err[16384], out[16384];
+    double dur = 2, secs = 0;
+    for (int tries = 0; tries < 4 && secs <= 1.2; tries++, dur *= 2) {
+        char args[256];
+        snprintf(args, sizeof args,
+                 "--set synth.order=3 --set synth.duration=%g -o progress.wav", dur);
+        ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+        const char *c = strstr(out, "render ");
+        ck_assert_msg(c && sscanf(c, "render %lf s", &secs) == 1, "no render time in:\n%s", out);
+        ck_assert_msg(strchr(err, '\r') == NULL, "a carriage return in stderr:\n%s", err);
+        ck_assert_msg(strchr(out, '\r') == NULL, "a carriage return in stdout");
+    }
+    ck_assert_msg(secs > 1.0, "the render took only %.2f s: the test shows nothing", secs);
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -592,6 +614,7 @@ Suite *badinput_suite(void)
     tcase_set_timeout(tc, 60);
     tcase_add_loop_test(tc, tool_flags, 0, N_FLAGS);
     tcase_add_test(tc, render_nonfinite_input);
+    tcase_add_test(tc, render_no_progress_in_files);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);

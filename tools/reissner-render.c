@@ -300,6 +300,7 @@ int main(int argc, char **argv)
     }
     double t1 = now(), last = t1;
     int shown = 0, rc = 0;
+    const int stderr_tty = isatty(STDERR_FILENO);
     double first_fault = -1; /* sample position of the first block with a fault */
     for (size_t pos = 0; pos < total; pos += BLOCK) {
         size_t n = total - pos < BLOCK ? total - pos : BLOCK;
@@ -323,7 +324,8 @@ int main(int argc, char **argv)
         for (size_t i = 0; i < n; i++)
             for (int o = 0; o < nch; o++) data[(pos + i) * nch + o] = outbuf[o][i];
         double tn = now();
-        if (!quiet && tn - t1 > 1.0 && (tn - last > 0.1 || pos + n >= total)) {
+        /* the progress bar only on a terminal: never carriage returns in a log or a pipe */
+        if (!quiet && stderr_tty && tn - t1 > 1.0 && (tn - last > 0.1 || pos + n >= total)) {
             double fr = (double)(pos + n) / total;
             int w = (int)(fr * 40);
             fprintf(stderr, "\r[%.*s%*s] %3.0f%%", w, "========================================",
