@@ -102,6 +102,8 @@ typedef struct {
     int ev_swap, ev_fault, ev_kc, ev_load, ev_feed, load_warned;
     double load;              /* perform time / block duration, smoothed over ~1 s */
     double load_last;
+    double win_t, win_n, load_win; /* perform time and samples of the current 1 s window; the
+                                      last full window's ratio (what the load warning reports) */
     rslot *errslot;
     reissner_transfer_info tinfo;
     int tinfo_valid;
@@ -310,6 +312,7 @@ static void take_ready(t_reissner *x)
      * heavier differences mean a newer request is on its way */
     if (x->pscene_ok) reissner_synth_retune(n->synth, &x->pscene, NULL);
     x->load_warned = 0;
+    x->win_t = x->win_n = 0;
     x->last_faults = 0;
     x->kc_over = 0;
     x->ev_swap = 1;
@@ -408,10 +411,18 @@ static t_int *reissner_perform(t_int *w)
     double r = dt * x->sr / n, a = fmin(1.0, (double)n / x->sr); /* ~1 s time constant */
     x->load_last = r;
     x->load += a * (r - x->load);
-    if (x->load > 1.0 && !x->load_warned) {
-        x->load_warned = 1;
-        x->ev_load = 1;
-        clock_delay(x->clk, 0);
+    /* the warning reports a measured figure: the ratio over a whole second of blocks (the
+     * smoothed value only just passes 1 when it crosses it) */
+    x->win_t += dt;
+    x->win_n += n;
+    if (x->win_n >= x->sr) {
+        x->load_win = x->win_t * x->sr / x->win_n;
+        x->win_t = x->win_n = 0;
+        if (x->load_win > 1.0 && !x->load_warned) {
+            x->load_warned = 1;
+            x->ev_load = 1;
+            clock_delay(x->clk, 0);
+        }
     }
     return w + 3;
 }
@@ -494,11 +505,12 @@ static void reissner_tick(t_reissner *x)
     }
     if (x->ev_load) {
         x->ev_load = 0;
-        post("reissner~: warning: the synth needs %.0f%% of real time (order %d, %d modes): "
-             "Pd's audio will drop out (lower order, synth.modes or cutoff)",
-             100 * x->load, x->cur ? reissner_model_scene(x->cur->model)->order : 0,
+        post("reissner~: warning: the synth needs %.0f%% of real time (measured over the last "
+             "second; order %d, %d modes): Pd's audio will drop out (lower the order, "
+             "synth.modes or cutoff, or raise synth.tolerance)",
+             100 * x->load_win, x->cur ? reissner_model_scene(x->cur->model)->order : 0,
              x->cur ? x->cur->n_dyn : 0);
-        double v[1] = {x->load};
+        double v[1] = {x->load_win};
         out_status(x, "load", 1, v);
     }
     if (x->ev_feed) {

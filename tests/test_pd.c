@@ -433,6 +433,33 @@ START_TEST(pd_polyphony)
 }
 END_TEST
 
+
+/* The load warning reports the measured figure (issue: it said 100 % while info said 128 %): a
+ * scene far beyond real time on any machine (tests/pd/heavy.ini: nylon-g3 at order 3, every mode
+ * feeding) warns once with the ratio over a whole second, and info's smoothed figure at the end
+ * agrees with it within 35 % (both measure the same perform routine; the warning's second is an
+ * earlier one). */
+START_TEST(pd_load_warning)
+{
+    if (pd_skip("pd_load_warning")) return;
+    static const char *const files[] = {"heavy.pd", "heavy.ini", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "heavy.pd", 1, "-send \"bench-seconds 3\"");
+    char *log = slurp(r.log);
+    const char *w = strstr(log, "the synth needs "), *c = strstr(log, "reissner~: cost: ");
+    double need = -1, cost = -1;
+    ck_assert_msg(w && sscanf(w, "the synth needs %lf%%", &need) == 1, "no load warning:\n%s", log);
+    ck_assert_msg(c && sscanf(c, "reissner~: cost: %lf%%", &cost) == 1, "no cost line:\n%s", log);
+    ck_assert_ptr_null(strstr(w + 1, "the synth needs ")); /* once */
+    free(log);
+    fprintf(stderr, "test_pd: load warning %.0f %%, info %.0f %%\n", need, cost);
+    ck_assert(need > 100 && cost > 100);
+    ck_assert_msg(fabs(need - cost) <= 0.35 * cost, "warning %.0f %% against info %.0f %%", need,
+                  cost);
+}
+END_TEST
+
 Suite *pd_suite(void)
 {
     Suite *s = suite_create("pd");
@@ -444,6 +471,7 @@ Suite *pd_suite(void)
     tcase_add_test(tc, pd_messages);
     tcase_add_test(tc, pd_cost);
     tcase_add_test(tc, pd_polyphony);
+    tcase_add_test(tc, pd_load_warning);
     suite_add_tcase(s, tc);
     return s;
 }
