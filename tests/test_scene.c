@@ -812,6 +812,35 @@ START_TEST(test_validate_fields)
 }
 END_TEST
 
+/* A thinner section makes the preset's tension too high: the error names every key of the
+ * conflict (the one just set among them) and what each accepts (issue: it blamed only the
+ * tension).  The accepted radius is checked: at it, the scene validates. */
+START_TEST(test_conflict_names_keys)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    tu_set(&s, "string.radius", "1e-5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "string.tension = 70 N"));
+    ck_assert_ptr_nonnull(strstr(err, "string.radius = 1e-05 m"));
+    ck_assert_ptr_nonnull(strstr(err, "string.yield"));
+    const char *r = strstr(err, "string.radius >= ");
+    ck_assert_ptr_nonnull(r);
+    double rmin = 0;
+    ck_assert_int_eq(sscanf(r, "string.radius >= %lf", &rmin), 1);
+    char v[32];
+    snprintf(v, sizeof v, "%.17g", rmin * 1.001);
+    tu_set(&s, "string.radius", v);
+    ck_assert_msg(reissner_scene_validate(&s, err) == REISSNER_OK, "%s", err);
+    reissner_scene_default(&s);
+    tu_set(&s, "string.young", "1e5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "string.young = 100000 Pa"));
+    ck_assert_ptr_nonnull(strstr(err, "string.young >= "));
+}
+END_TEST
+
 Suite *scene_suite(void)
 {
     Suite *s = suite_create("scene");
@@ -840,6 +869,7 @@ Suite *scene_suite(void)
     tc = tcase_create("keys");
     tcase_add_test(tc, test_loss_modes);
     tcase_add_test(tc, test_listen_pairing);
+    tcase_add_test(tc, test_conflict_names_keys);
     tcase_add_test(tc, test_output_names);
     suite_add_tcase(s, tc);
     return s;

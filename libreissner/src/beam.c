@@ -1,5 +1,6 @@
 /* libreissner — beam parameters: validation and derived quantities (MATH §2). */
 #include <math.h>
+#include <stdio.h>
 #include <string.h>
 #include "internal.h"
 #include "reissner/beam.h"
@@ -111,15 +112,37 @@ reissner_status reissner_beam_init(reissner_beam *b, const reissner_beam_params 
     double tmax = REISSNER_MAX_PRESTRAIN * EA;
     if (p->yield > 0 && p->yield * A < tmax) tmax = p->yield * A;
     if (!(p->tension >= 0.0 && p->tension <= tmax)) {
-        if (p->yield > 0 && p->yield * A <= REISSNER_MAX_PRESTRAIN * EA && p->tension > 0)
+        if (!(p->tension >= 0.0))
             return rs_error(err, REISSNER_EINVAL,
-                            "string.tension = %g N is out of range (accepted: 0 to %g N, the "
-                            "yield stress %g Pa times the area %g m^2)",
-                            p->tension, tmax, p->yield, A);
+                            "string.tension = %g N is out of range (accepted: 0 to %g N)",
+                            p->tension, tmax);
+        /* the tension conflicts with the section (and the yield stress or Young's modulus):
+         * name every key of the conflict and what each would accept, since the user may just
+         * have set any of them (a thinner radius makes the preset's tension too high) */
+        char sec[96];
+        double need_a; /* the area the tension needs */
+        const int by_yield = p->yield > 0 && p->yield * A <= REISSNER_MAX_PRESTRAIN * EA;
+        need_a = by_yield ? p->tension / p->yield : p->tension / (REISSNER_MAX_PRESTRAIN * p->young);
+        if (p->radius > 0)
+            snprintf(sec, sizeof sec, "string.radius = %g m, or string.radius >= %.3g m", p->radius,
+                     sqrt(need_a / RS_PI));
+        else
+            snprintf(sec, sizeof sec, "string.area = %g m^2, or string.area >= %.3g m^2", p->area,
+                     need_a);
+        if (by_yield)
+            return rs_error(err, REISSNER_EINVAL,
+                            "string.tension = %g N exceeds the yield stress times the area of the "
+                            "section (string.yield = %g Pa, %s): accepted: string.tension <= %g N "
+                            "at %s, or string.yield >= %.3g Pa (0 = unchecked)",
+                            p->tension, p->yield, p->radius > 0 ? "from string.radius" : "string.area",
+                            tmax, sec, p->tension / A);
         return rs_error(err, REISSNER_EINVAL,
-                        "string.tension = %g N is out of range (accepted: 0 to %g N, a "
-                        "pre-strain of %g)",
-                        p->tension, tmax, REISSNER_MAX_PRESTRAIN);
+                        "string.tension = %g N exceeds a pre-strain of %g (string.young = %g Pa "
+                        "times the area of the section, %s): accepted: string.tension <= %g N at "
+                        "%s, or string.young >= %.3g Pa",
+                        p->tension, REISSNER_MAX_PRESTRAIN, p->young,
+                        p->radius > 0 ? "from string.radius" : "string.area", tmax, sec,
+                        p->tension / (REISSNER_MAX_PRESTRAIN * A));
     }
     if ((st = rs_check_range(err, "loss.sigma0", p->sigma0, 0.0, 1e9))) return st;
     if ((st = rs_check_range(err, "loss.sigma1", p->sigma1, 0.0, 1.0))) return st;
