@@ -201,6 +201,26 @@ START_TEST(render_no_progress_in_files)
 }
 END_TEST
 
+/* A diverged order-3 run (rho31 far above its domain) exits 3 with an error line naming what to
+ * do; --keep-diverged keeps exit 0; an ordinary order-3 run exits 0 (issue 17 item 7). */
+START_TEST(render_diverged_exit_status)
+{
+    static char err[16384], out[16384];
+    const char *base = "--set synth.order=3 --set synth.modes=8 --set synth.duration=0.1";
+    char args[512];
+    snprintf(args, sizeof args, "%s --set excite.amplitude=1e4 -o div.wav", base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 3);
+    ck_assert_ptr_nonnull(strstr(err, "error: the series diverged: rho31 reached"));
+    ck_assert_ptr_nonnull(strstr(err, "--keep-diverged"));
+    snprintf(args, sizeof args, "%s --set excite.amplitude=1e4 --keep-diverged --quiet -o div.wav",
+             base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+    snprintf(args, sizeof args, "%s -o ok.wav", base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+    ck_assert_ptr_null(strstr(err, "diverged"));
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -615,6 +635,7 @@ Suite *badinput_suite(void)
     tcase_add_loop_test(tc, tool_flags, 0, N_FLAGS);
     tcase_add_test(tc, render_nonfinite_input);
     tcase_add_test(tc, render_no_progress_in_files);
+    tcase_add_test(tc, render_diverged_exit_status);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);

@@ -32,6 +32,7 @@ static void usage(FILE *f)
             "usage: reissner-render [SCENE.ini | --preset NAME] [--set section.key=value ...]\n"
             "                       -o OUT.{wav,flac,aiff} [--input FORCE.wav]\n"
             "                       [--format float|pcm24|pcm16] [--normalize] [--quiet]\n"
+            "                       [--keep-diverged]\n"
             "  SCENE.ini       scene file (starts from the default preset steel-e2)\n"
             "  --preset NAME   start from a preset:");
     for (const char *const *p = reissner_preset_names(); *p; p++) fprintf(f, " %s", *p);
@@ -45,7 +46,9 @@ static void usage(FILE *f)
                "  --normalize     scale to a peak of -1 dBFS (default: SI units)\n"
                "  --per-order     one channel per listen quantity and Volterra order\n"
                "                  (channel o*N + k is order k of quantity o; they sum to it)\n"
-               "  --quiet         print nothing but errors\n");
+               "  --quiet         print nothing but errors\n"
+               "  --keep-diverged exit 0 even when order 3 diverged (rho31 > 10: by default an\n"
+               "                  error line and exit status 3; the file is written either way)\n");
 }
 
 /* The reference at M times the output rate: the held input replicated (ZOH) or interpolated
@@ -114,7 +117,7 @@ int main(int argc, char **argv)
     reissner_scene_default(&scene);
     const char *outpath = NULL, *input = NULL, *format = "float";
     const char *scenefile = NULL, *preset = NULL;
-    int normalize = 0, quiet = 0, format_given = 0, per_order = 0;
+    int normalize = 0, quiet = 0, format_given = 0, per_order = 0, keep_diverged = 0;
     /* pass 1: where the scene starts (a file or a preset), so --set applies on top of it */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -130,7 +133,7 @@ int main(int argc, char **argv)
             if (!strcmp(a, "--preset")) preset = argv[i + 1];
             i++;
         } else if (!strcmp(a, "--normalize") || !strcmp(a, "--quiet") ||
-                   !strcmp(a, "--per-order")) {
+                   !strcmp(a, "--per-order") || !strcmp(a, "--keep-diverged")) {
         } else if (a[0] == '-' && a[1]) {
             snprintf(err, sizeof err, "unknown option '%s' (see --help)", a);
             return fail(err);
@@ -170,6 +173,7 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--normalize")) normalize = 1;
         else if (!strcmp(a, "--per-order")) per_order = 1;
         else if (!strcmp(a, "--quiet")) quiet = 1;
+        else if (!strcmp(a, "--keep-diverged")) keep_diverged = 1;
     }
     if (!outpath) return fail("no output file: give -o OUT.wav (see --help)");
     int subtype;
@@ -474,6 +478,24 @@ int main(int argc, char **argv)
             printf("compute: plan %.3f s, render %.3f s, %.4g s of compute per second of sound "
                    "(%.4g ms per output sample)\n",
                    t_plan, t_run, t_run / dur, 1e3 * t_run / (double)total);
+    }
+    /* A run far outside the domain its own indicator measures is an error, not a sound: at
+     * order 3, rho31 = |u3|/|u1| above REISSNER_RHO31_DIVERGED (10; the domain ends near 1,
+     * reissner-bench --domain) means the secular order-3 terms dominate and the outputs grow
+     * without bound.  Exit status 3 (the file is written), unless --keep-diverged. */
+    if (syn) {
+        reissner_synth_status ss;
+        reissner_synth_get_status(syn, &ss);
+        if (reissner_model_scene(model)->order >= 3 && ss.rho31_max > REISSNER_RHO31_DIVERGED &&
+            !keep_diverged) {
+            fprintf(stderr,
+                    "reissner-render: error: the series diverged: rho31 reached %.3g (> %g; its "
+                    "domain ends near %g), so %s is not the string's motion: lower "
+                    "excite.amplitude, add loss, use synth.order = 1 or synth.engine = reference "
+                    "(--keep-diverged keeps it with exit status 0)\n",
+                    ss.rho31_max, REISSNER_RHO31_DIVERGED, REISSNER_RHO31_LIMIT, outpath);
+            if (rc == 0) rc = 3;
+        }
     }
     cleanup();
     return rc;

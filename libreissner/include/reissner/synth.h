@@ -84,6 +84,10 @@ typedef struct {
 
 /* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */
 #define REISSNER_RHO31_LIMIT 1.0
+/* Far beyond it (10× the edge): the order-3 terms dominate the output and grow without bound
+ * (secular terms); reissner-render treats a run that reaches it as diverged (an error, exit
+ * status 3, unless --keep-diverged). */
+#define REISSNER_RHO31_DIVERGED 10.0
 REISSNER_API void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
