@@ -100,6 +100,7 @@ typedef struct {
     /* events for the clock callback */
     t_clock *clk;
     int ev_swap, ev_fault, ev_kc, ev_load, ev_feed, load_warned;
+    int sync;                 /* -sync: plans on the message thread (submit) */
     double load;              /* perform time / block duration, smoothed over ~1 s */
     double load_last;
     double win_t, win_n, load_win; /* perform time and samples of the current 1 s window; the
@@ -278,6 +279,19 @@ static reissner_status make_request(t_reissner *x, const reissner_scene *sc, rre
 static void submit(t_reissner *x, rreq *r)
 {
     r->gen = ++x->gen;
+    if (x->sync) {
+        /* -sync: plan here, on the message thread, so that the plan is ready at the next block
+         * (reproducible renders in pd -batch; in real time the audio waits for the plan) */
+        rslot *s = slot_plan(x, &r->scene, r->gen);
+        free(r);
+        if (!s) return;
+        rslot *prev = atomic_exchange(&x->ready, s);
+        if (prev) {
+            slot_free(x, prev);
+            atomic_fetch_add(&x->n_coalesced, 1);
+        }
+        return;
+    }
     rreq *old = atomic_exchange(&x->req, r);
     if (old) {
         free(old);
@@ -694,7 +708,7 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
 {
     (void)sel;
     char err[REISSNER_ERRLEN];
-    int nouts = 0;
+    int nouts = 0, sync = 0;
     const char *name = NULL;
     for (int i = 0; i < argc; i++) {
         if (argv[i].a_type == A_SYMBOL && !strcmp(argv[i].a_w.w_symbol->s_name, "-outs")) {
@@ -706,13 +720,15 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
                 return NULL;
             }
             nouts = (int)argv[++i].a_w.w_float;
+        } else if (argv[i].a_type == A_SYMBOL && !strcmp(argv[i].a_w.w_symbol->s_name, "-sync")) {
+            sync = 1;
         } else if (argv[i].a_type == A_SYMBOL && !name) {
             name = argv[i].a_w.w_symbol->s_name;
         } else {
             char t[64];
             atom_string(&argv[i], t, sizeof t);
             pd_error(NULL, "reissner~: creation argument '%s' not understood (accepted: "
-                           "[-outs N] [PRESET | SCENE.ini])", t);
+                           "[-outs N] [-sync] [PRESET | SCENE.ini])", t);
             return NULL;
         }
     }
@@ -749,6 +765,7 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
     x->xf_len = (long)(XFADE_S * sr + 0.5);
     scene.sample_rate = sr;
     x->scene = scene;
+    x->sync = sync;
     x->nouts = nouts ? nouts : (scene.n_outputs >= 1 ? scene.n_outputs : 1);
     if (x->nouts > REISSNER_MAX_OUTPUTS) x->nouts = REISSNER_MAX_OUTPUTS;
     atomic_init(&x->req, NULL);

@@ -240,7 +240,7 @@ START_TEST(pd_bad_messages)
         "error: reissner~: set synth.engine reference: the exact reference solver",
         "error: reissner~: set: no key and no value (accepted: set section.key value...",
         "error: reissner~: unknown message 'bogus' (accepted: strike set preset order",
-        "error: reissner~: string.tension = 70 N is out of range (accepted: 0 to 0.628319 N",
+        "error: reissner~: string.tension = 70 N exceeds the yield stress times the area of the section",
         "error: reissner~: listen.quantity = 'b2 b3 b1",
         /* a NaN force before the strike: reset to silence, counted, reported */
         "error: reissner~: a non-finite input or state was met: reset to silence (",
@@ -460,6 +460,46 @@ START_TEST(pd_load_warning)
 }
 END_TEST
 
+
+/* Reproducible in batch mode (issue: "order 2, strike" at loadbang started the order-2 sound
+ * 0.33–0.73 s late, differently on every run, the plan arriving from the worker whenever it was
+ * done): with -sync the plan is made on the message thread, so tests/pd/sync.pd played twice
+ * gives the same samples bit for bit, and the axial force (order 2 only: 0 at order 1) reaches
+ * reissner-render's peak at Pd's rate within 5 % from the first block on. */
+START_TEST(pd_sync_deterministic)
+{
+    if (pd_skip("pd_sync_deterministic")) return;
+    bin_abs();
+    static const char *const files[] = {"sync.pd", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "sync.pd", 1, NULL);
+    wav a = wav_read(r.dir, "pd_sync.wav");
+    char from[PATH_MAX + 32], to[PATH_MAX + 32];
+    snprintf(from, sizeof from, "%s/pd_sync.wav", r.dir);
+    snprintf(to, sizeof to, "%s/pd_sync1.wav", r.dir);
+    ck_assert_int_eq(rename(from, to), 0);
+    pd_run(&r, "sync.pd", 1, NULL);
+    wav b = wav_read(r.dir, "pd_sync.wav");
+    ck_assert_int_eq(a.ch, 2);
+    ck_assert_int_eq(b.ch, 2);
+    ck_assert_int_eq((int)a.n, (int)b.n);
+    ck_assert_int_gt((int)a.n, PD_SR / 4);
+    ck_assert(memcmp(a.x, b.x, (size_t)a.n * 2 * sizeof(double)) == 0);
+    render(&r, "--preset steel-e2 --set synth.order=2", "ref_sync.wav");
+    wav c = wav_read(r.dir, "ref_sync.wav");
+    double pa = 0, pc = 0;
+    for (sf_count_t i = 0; i < a.n; i++) pa = fmax(pa, fabs(a.x[2 * i + 1]));
+    for (sf_count_t i = 0; i < c.n && i < a.n; i++) pc = fmax(pc, fabs(c.x[2 * i + 1]));
+    fprintf(stderr, "test_pd: -sync: support.f1 peak %.6g in Pd, %.6g from reissner-render; two "
+                    "runs bit-identical\n", pa, pc);
+    ck_assert_msg(fabs(pa - pc) <= 0.05 * pc, "support.f1 peak %g against %g", pa, pc);
+    free(a.x);
+    free(b.x);
+    free(c.x);
+}
+END_TEST
+
 Suite *pd_suite(void)
 {
     Suite *s = suite_create("pd");
@@ -472,6 +512,7 @@ Suite *pd_suite(void)
     tcase_add_test(tc, pd_cost);
     tcase_add_test(tc, pd_polyphony);
     tcase_add_test(tc, pd_load_warning);
+    tcase_add_test(tc, pd_sync_deterministic);
     suite_add_tcase(s, tc);
     return s;
 }
