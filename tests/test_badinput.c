@@ -242,7 +242,7 @@ START_TEST(render_nonfinite_input)
                       sizeof err, out, sizeof out);
     ck_assert_msg(rc == 1, "exit %d; stderr %s", rc, err);
     ck_assert_msg(strstr(err, "non-finite") && strstr(err, "2 non-finite") &&
-                      strstr(err, "t = 0.0480"),
+                      strstr(err, "t = 0.0500"), /* the NaN at sample 2400, exactly */
                   "stderr: %s", err);
     ck_assert_msg(strstr(out, "faults: 2"), "stdout: %s", out);
     /* the file written holds only finite values */

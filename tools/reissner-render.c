@@ -321,8 +321,16 @@ int main(int argc, char **argv)
                 fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
                                 "or went non-finite near t = %.4f s\n",
                         pos / fs);
-            else if (first_fault < 0)
+            else if (first_fault < 0) {
+                /* a non-finite input sample is located exactly; a fault of the state or the
+                 * outputs only to its block */
                 first_fault = (double)pos;
+                for (size_t i = 0; i < n; i++)
+                    if (!isfinite(inbuf[i])) {
+                        first_fault = (double)(pos + i);
+                        break;
+                    }
+            }
             rc = 1;
         }
         for (size_t i = 0; i < n; i++)
