@@ -838,6 +838,13 @@ START_TEST(test_conflict_names_keys)
     ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
     ck_assert_ptr_nonnull(strstr(err, "string.young = 100000 Pa"));
     ck_assert_ptr_nonnull(strstr(err, "string.young >= "));
+    /* a fractional sample rate is refused, not written as another (issue 17 item 8) */
+    reissner_scene_default(&s);
+    tu_set(&s, "synth.sample_rate", "44100.5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.sample_rate = 44100.5 Hz"));
+    tu_set(&s, "synth.sample_rate", "44100");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
 }
 END_TEST
 

@@ -1516,6 +1516,12 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
     }
 
     if ((st = rs_strategy_check_bc(&t, err))) return st;
+    if (t.sample_rate != floor(t.sample_rate))
+        return rs_error(err, REISSNER_EINVAL,
+                        "synth.sample_rate = %.10g Hz is not a whole number of Hz (accepted: an "
+                        "integer from 1000 to 1e6 Hz: sound files store whole rates, so a "
+                        "fractional one would be written as another)",
+                        t.sample_rate);
     if (t.source_interval > 1 && t.synth_hold != REISSNER_HOLD_CUBIC)
         return rs_error(err, REISSNER_EINVAL,
                         "synth.source_interval = %d needs synth.hold = cubic (synth.hold = %s "
