@@ -221,6 +221,52 @@ START_TEST(render_diverged_exit_status)
 }
 END_TEST
 
+/* The README's Quick start shows what `make demo` prints: every line of that block but the
+ * timing (`compute:`) appears, as it is, in a fresh render's summary (issue 17: the README
+ * omitted the faults: line).  Read from README.md at the repository root (the tests' working
+ * directory); skipped with a note if it is not there. */
+START_TEST(readme_demo_output)
+{
+    FILE *f = fopen("README.md", "r");
+    if (!f) {
+        fprintf(stderr, "badinput: README.md not in the working directory: readme_demo_output "
+                        "skipped\n");
+        return;
+    }
+    static char readme[1 << 17], err[16384], out[16384];
+    size_t n = fread(readme, 1, sizeof readme - 1, f);
+    readme[n] = 0;
+    fclose(f);
+    const char *a = strstr(readme, "`make demo` ends with the summary");
+    ck_assert_ptr_nonnull(a);
+    a = strstr(a, "```\n");
+    ck_assert_ptr_nonnull(a);
+    a += 4;
+    const char *b = strstr(a, "```");
+    ck_assert_ptr_nonnull(b);
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/out", scratch());
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(run_tool("reissner-render", "--preset steel-e2 -o out/demo.wav", err,
+                              sizeof err, out, sizeof out), 0);
+    int lines = 0;
+    for (const char *l = a; l < b;) {
+        const char *e = strchr(l, '\n');
+        if (!e || e > b) break;
+        char line[512];
+        size_t len = (size_t)(e - l) < sizeof line - 1 ? (size_t)(e - l) : sizeof line - 1;
+        memcpy(line, l, len);
+        line[len] = 0;
+        l = e + 1;
+        if (!len || !strncmp(line, "compute:", 8) || !strncmp(line, "build/bin/", 10)) continue;
+        lines++;
+        ck_assert_msg(strstr(out, line) != NULL, "README line not in the render's summary:\n%s\n"
+                                                 "summary:\n%s", line, out);
+    }
+    ck_assert_int_ge(lines, 10);
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -636,6 +682,7 @@ Suite *badinput_suite(void)
     tcase_add_test(tc, render_nonfinite_input);
     tcase_add_test(tc, render_no_progress_in_files);
     tcase_add_test(tc, render_diverged_exit_status);
+    tcase_add_test(tc, readme_demo_output);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);
