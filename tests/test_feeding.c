@@ -91,40 +91,21 @@ END_TEST
 
 #define NS 2880 /* 60 ms at 48 kHz */
 
+/* Per-order outputs of a preset's strike with extra keys (render_kv, below); render() is the
+ * feeding set's: tolerance tol, every step. */
+static void render_kv(const char *preset, int order, double amp, const char *const (*kv)[2],
+                      int nkv, const double *input, double *tot, double *nl, int *lat, int *D,
+                      double *pred, double *feed_pred);
+
 /* Render a preset's strike at order N, amplitude A, tolerance tol: y[c] the output of channel c
  * (support.f2, support.f1), nl[c] its orders >= 2; *pred_db the summary's predicted error. */
 static void render(const char *preset, int order, double amp, const char *tol, double *y,
                    double *nl, double *pred_db)
 {
-    reissner_scene s;
-    char err[REISSNER_ERRLEN], v[32];
-    ck_assert_int_eq(reissner_scene_preset(&s, preset, err), 0);
-    snprintf(v, sizeof v, "%d", order);
-    tu_set(&s, "synth.order", v);
-    snprintf(v, sizeof v, "%g", amp);
-    tu_set(&s, "excite.amplitude", v);
-    tu_set(&s, "synth.tolerance", tol);
-    tu_set(&s, "synth.source_interval", "1"); /* the feeding set alone (the interval: below) */
-    tu_set(&s, "listen.quantity", "support.f2 support.f1");
-    reissner_model *m;
-    reissner_synth *sy;
-    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
-    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
-    reissner_model_feeding(m, NULL, NULL, pred_db);
-    static double in[NS], parts[6][NS];
-    reissner_scene_excitation(reissner_model_scene(m), reissner_model_sample_rate(m), 0, NS, in);
-    double *out[6];
-    for (int q = 0; q < 2 * order; q++) out[q] = parts[q];
-    ck_assert_int_eq(reissner_synth_process_orders(sy, in, out, NS), 0);
-    for (int c = 0; c < 2; c++)
-        for (int i = 0; i < NS; i++) {
-            double a = 0;
-            for (int k = 2; k <= order; k++) a += parts[c * order + k - 1][i];
-            nl[c * NS + i] = a;
-            y[c * NS + i] = a + parts[c * order][i];
-        }
-    reissner_synth_free(sy);
-    reissner_model_free(m);
+    const char *const kv[][2] = {{"synth.tolerance", tol},
+                                 {"synth.source_interval", "1"}}; /* the feeding set alone */
+    int lat;
+    render_kv(preset, order, amp, kv, 2, NULL, y, nl, &lat, NULL, NULL, pred_db);
 }
 
 static double rel_db(const double *y, const double *r, const double *ref, size_t n)
@@ -277,7 +258,8 @@ END_TEST
 
 /* Per-order outputs (2 channels × order) of a scene with extra keys, and the synth's latency. */
 static void render_kv(const char *preset, int order, double amp, const char *const (*kv)[2],
-                      int nkv, const double *input, double *tot, int *lat, int *D, double *pred)
+                      int nkv, const double *input, double *tot, double *nl, int *lat, int *D,
+                      double *pred, double *feed_pred)
 {
     reissner_scene s;
     char err[REISSNER_ERRLEN], v[32];
@@ -293,6 +275,7 @@ static void render_kv(const char *preset, int order, double amp, const char *con
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
     if (D) *D = reissner_model_source_interval(m, pred);
+    if (feed_pred) reissner_model_feeding(m, NULL, NULL, feed_pred);
     static double in[NS], parts[6][NS];
     if (input) memcpy(in, input, sizeof in);
     else reissner_scene_excitation(reissner_model_scene(m), reissner_model_sample_rate(m), 0, NS, in);
@@ -302,8 +285,9 @@ static void render_kv(const char *preset, int order, double amp, const char *con
     for (int c = 0; c < 2; c++)
         for (int i = 0; i < NS; i++) {
             double a = 0;
-            for (int k = 1; k <= order; k++) a += parts[c * order + k - 1][i];
-            tot[c * NS + i] = a;
+            for (int k = 2; k <= order; k++) a += parts[c * order + k - 1][i];
+            if (nl) nl[c * NS + i] = a;
+            tot[c * NS + i] = a + parts[c * order][i];
         }
     *lat = reissner_synth_latency(sy);
     reissner_synth_free(sy);
@@ -328,8 +312,8 @@ START_TEST(interval_within_budget)
                 const double amp = ia ? 0.9 : 0.3;
                 int la, lb, D;
                 double pred;
-                render_kv(presets[p], order, amp, NULL, 0, NULL, a, &la, &D, &pred);
-                render_kv(presets[p], order, amp, one, 1, NULL, b, &lb, NULL, NULL);
+                render_kv(presets[p], order, amp, NULL, 0, NULL, a, NULL, &la, &D, &pred, NULL);
+                render_kv(presets[p], order, amp, one, 1, NULL, b, NULL, &lb, NULL, NULL, NULL);
                 chosen_above_1 += D > 1;
                 const int sh = la - lb;
                 ck_assert(sh >= 0 && sh < 16);
@@ -368,8 +352,8 @@ START_TEST(interval_replay_is_foh)
     static const char *const foh[][2] = {{"synth.hold", "foh"}, {"synth.modes", "16"}};
     for (int order = 2; order <= 3; order++) {
         int la, lb;
-        render_kv("steel-e2", order, 0.3, cub, 2, noise, a, &la, NULL, NULL);
-        render_kv("steel-e2", order, 0.3, foh, 2, noise, b, &lb, NULL, NULL);
+        render_kv("steel-e2", order, 0.3, cub, 2, noise, a, NULL, &la, NULL, NULL, NULL);
+        render_kv("steel-e2", order, 0.3, foh, 2, noise, b, NULL, &lb, NULL, NULL, NULL);
         const int sh = la - lb;
         ck_assert_int_eq(sh, (3 + order - 1) / order); /* M = N by default */
         for (int c = 0; c < 2; c++)
