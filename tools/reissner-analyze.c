@@ -43,7 +43,8 @@ static void usage(FILE *f)
             "  --kernel-output Q output quantity of the map (default support.f1)\n"
             "  --kernel-position X   its position, fraction of the length (default 0.3)\n"
             "  --shape PNG --times T1,T2,..   deformed centroid line of the scene at those times\n"
-            "  --shape-scale S   displacement magnification (default: 15 %% of the length at peak)\n"
+            "  --shape-scale S   displacement magnification (default: a round factor, 1, 2 or 5\n"
+            "                    x 10^n, bringing the peak to 6-15 %% of the length)\n"
             "  --plot-fmax HZ    upper frequency of the spectrum pictures (default min(fs/2, 5000))\n"
             "  --size WxH        picture size in pixels (default 800x500)\n"
             "  --quiet           no table (pictures and errors only)\n"
@@ -331,11 +332,22 @@ static int pic_spectrum(const char *path, int W, int H, const double *mag, size_
     new_picture(W, H, &sf, &cr);
     double mx = -300;
     for (size_t k = 0; k <= N / 2; k++) mx = fmax(mx, 20 * log10(mag[k] + 1e-300));
+    const int silent = !(mx > -299);
+    if (silent) mx = 0;
     double top = ceil(mx / 10) * 10 + 5;
     axes a = {cr, 80, H - 60.0, W - 30.0, 40, 0, fhi, top - 110, top};
     char title[400];
-    snprintf(title, sizeof title, "Spectrum of %s (Blackman-Harris %zu)", name, N);
+    snprintf(title, sizeof title, "Spectrum of %s (Blackman-Harris %zu)%s", name, N,
+             silent ? ": silent" : "");
     draw_axes(&a, title, "frequency [Hz]", "amplitude [dB re 1 unit]", 1);
+    if (silent) { /* say so on the picture, not an empty frame */
+        cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
+        cairo_set_font_size(cr, 16);
+        cairo_move_to(cr, 0.5 * (a.x0 + a.x1) - 170, 0.5 * (a.y0 + a.y1));
+        cairo_show_text(cr, "this channel is silent: every sample is 0");
+        fprintf(stderr, "reissner-analyze: note: %s is silent (every sample 0): the spectrum "
+                        "is empty\n", name);
+    }
     clip_axes(&a);
     /* theoretical modes */
     double dash[2] = {4, 3};
@@ -659,7 +671,10 @@ static int pic_shape(const char *path, int W, int H, const reissner_scene *scene
             dmax = fmax(dmax, hypot(p[1], p[2]));
         }
     double S = scale_user > 0 ? scale_user : dmax > 0 ? 0.15 * ell / dmax : 1.0;
-    if (scale_user <= 0 && S > 1) S = pow(10, floor(log10(S))); /* a round factor */
+    if (scale_user <= 0 && S > 1) { /* a round factor 1, 2 or 5 × 10^n at most S: 6-15 % */
+        const double e = pow(10, floor(log10(S))), m = S / e;
+        S = e * (m >= 5 ? 5 : m >= 2 ? 2 : 1);
+    }
     cairo_surface_t *sf;
     cairo_t *cr;
     new_picture(W, H, &sf, &cr);
@@ -887,7 +902,9 @@ int main(int argc, char **argv)
     }
     int status = 0;
     if (p_kernel && (status = pic_kernel(p_kernel, W, H, &scene, kout, kpos, 0))) return status;
+    if (p_kernel) printf("wrote %s: the order-2 kernel map (%dx%d)\n", p_kernel, W, H);
     if (p_shape && (status = pic_shape(p_shape, W, H, &scene, times, ntimes, shape_scale))) return status;
+    if (p_shape) printf("wrote %s: the beam's shape at %d times (%dx%d)\n", p_shape, ntimes, W, H);
     if (!file) {
         if (p_kernel || p_shape) return 0;
         return fail("no input file (see --help)");
