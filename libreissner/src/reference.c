@@ -21,7 +21,8 @@
 #include "reissner/se3.h"
 #include "reissner/synth.h"
 
-#define NODES 2
+#define NODES 2    /* the collocation integrator (D9) */
+#define SNODES 3   /* the stiff integrator (D12) */
 #define REF_CAP_DEFAULT 512
 #define FP_MAXIT 60
 #define AA_M 6
@@ -59,6 +60,14 @@ struct reissner_reference {
     double *aaF, *aaG; /* AA_M × (NODES n): differences of residuals f = g(x) − x and of g(x) */
     double *aaf, *aag; /* previous f and g */
     reissner_reference_stats stats;
+    /* the stiff integrator (D12): per mode, per node i, rows (x, v) of
+     * [x0, v0, g_0 .. g_{s-1}] → (x_i, v_i); the previous step's node values of N */
+    int ns, nn;       /* nodes (2 or 3), ns × n */
+    double c[SNODES]; /* node positions in the step */
+    double ext[SNODES * SNODES]; /* extrapolation of N: N_i ≈ Σ_k ext[i s + k] N_prev_k */
+    double *tab;      /* n × ns × 2 × (2 + ns) */
+    double *Nprev;    /* ns × n */
+    int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
 };
 
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
@@ -75,7 +84,7 @@ void reissner_reference_free(reissner_reference *r)
     reissner_modal_free(&r->modal);
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
-    double *arrs[] = {r->stepc, r->proj, r->r0, r->fldl,
+    double *arrs[] = {r->stepc, r->tab, r->Nprev, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
@@ -88,6 +97,194 @@ static double *alloc0(size_t n, int *fail)
     double *p = calloc(n ? n : 1, sizeof(double));
     if (!p) *fail = 1;
     return p;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * The stiff integrator's per-mode step tables (D12) */
+
+/* Modes with ω h above this are integrated by the L-stable collocation; at or below it their
+ * linear flow is exact.  Below π with a margin: exponential collocation resonates with the node
+ * sampling near ω h = π (D9), and the classical collocation damps free oscillations of modes
+ * it does not resolve. */
+#define REF_THETA 2.0
+/* The automatic step resolves the highest source frequency, ref_order × cutoff, to ω h ≤ this. */
+#define REF_SRC_THETA 2.0
+
+/* Γ_m(τ) = ∫0^τ e^{A(τ−u)} e2 u^m du for A = [[0, 1], [−ω², −2σ]], m = 0 … mmax (D12):
+ * the series Σ_n A^n e2 τ^{n+m+1} m!/(n+m+1)! while ρ = (ω + 2σ) τ ≤ 2 (or ω = 0), else the
+ * recursion Γ_0 = A⁻¹(Φ − I) e2, Γ_m = A⁻¹(m Γ_{m−1} − τ^m e2) (no cancellation for ρ > 2). */
+static void gamma_moments(double om, double sig, double tau, const double phi[4], int mmax,
+                          double G[][2])
+{
+    double rho = (om + 2.0 * sig) * tau;
+    if (om == 0.0 || rho <= 2.0) {
+        for (int m = 0; m <= mmax; m++) {
+            double w0 = 0.0, w1 = 1.0; /* A^n e2 τ^n */
+            double coef = tau;         /* τ^{m+1} m!/(n+m+1)! at n = 0: τ^{m+1}/(m+1) */
+            for (int q = 0; q < m; q++) coef *= tau;
+            coef /= (m + 1);
+            double s0 = 0, s1 = 0;
+            for (int nn = 0; nn < 400; nn++) {
+                s0 += coef * w0;
+                s1 += coef * w1;
+                double t0 = tau * w1, t1 = tau * (-om * om * w0 - 2.0 * sig * w1);
+                w0 = t0, w1 = t1;
+                coef /= (nn + m + 2);
+                if (nn > 8 && fabs(coef * w0) <= 1e-18 * fabs(s0) &&
+                    fabs(coef * w1) <= 1e-18 * fabs(s1))
+                    break;
+            }
+            G[m][0] = s0, G[m][1] = s1;
+        }
+        return;
+    }
+    const double iw2 = 1.0 / (om * om); /* A⁻¹ = [[−2σ, −1], [ω², 0]] / ω² */
+    double y0 = phi[1], y1 = phi[3] - 1.0; /* (Φ − I) e2 */
+    G[0][0] = iw2 * (-2.0 * sig * y0 - y1);
+    G[0][1] = y0;
+    double tm = 1.0;
+    for (int m = 1; m <= mmax; m++) {
+        tm *= tau;
+        double z0 = m * G[m - 1][0], z1 = m * G[m - 1][1] - tm;
+        G[m][0] = iw2 * (-2.0 * sig * z0 - z1);
+        G[m][1] = z0;
+    }
+}
+
+/* Solve the s × s system S y = b in place (partial pivoting, s ≤ SNODES; several right sides). */
+static int small_solve(int s, double *S, double *B, int nrhs)
+{
+    for (int k = 0; k < s; k++) {
+        int piv = k;
+        for (int i = k + 1; i < s; i++)
+            if (fabs(S[i * s + k]) > fabs(S[piv * s + k])) piv = i;
+        if (!(fabs(S[piv * s + k]) > 0)) return -1;
+        if (piv != k) {
+            for (int q = 0; q < s; q++) {
+                double t = S[k * s + q]; S[k * s + q] = S[piv * s + q]; S[piv * s + q] = t;
+            }
+            for (int q = 0; q < nrhs; q++) {
+                double t = B[k * nrhs + q]; B[k * nrhs + q] = B[piv * nrhs + q];
+                B[piv * nrhs + q] = t;
+            }
+        }
+        for (int i = k + 1; i < s; i++) {
+            double f = S[i * s + k] / S[k * s + k];
+            for (int q = k; q < s; q++) S[i * s + q] -= f * S[k * s + q];
+            for (int q = 0; q < nrhs; q++) B[i * nrhs + q] -= f * B[k * nrhs + q];
+        }
+    }
+    for (int k = s - 1; k >= 0; k--)
+        for (int q = 0; q < nrhs; q++) {
+            double v = B[k * nrhs + q];
+            for (int i = k + 1; i < s; i++) v -= S[k * s + i] * B[i * nrhs + q];
+            B[k * nrhs + q] = v / S[k * s + k];
+        }
+    return 0;
+}
+
+/* The step table of one mode (D12): T[(i·2 + row)·(2 + s) + col], col 0, 1: x0, v0; col 2 + k:
+ * the node value g_k of the forcing.  Exponential (the forcing the Lagrange polynomial through
+ * the node values, the flow exact) when ω h ≤ REF_THETA, else the classical Radau IIA
+ * collocation of the mode (its stage equations solved exactly: (I + 2σhA + ω²h²A²) V =
+ * v0 1 − ω² h x0 A 1 + h A g, X = x0 1 + h A V).  Returns 1 for a stiff mode. */
+static int mode_table(const reissner_reference *r, const reissner_mode *m, const double A[],
+                      const double L[], double *T, char *err, reissner_status *st)
+{
+    const int S = r->ns, W = 2 + S;
+    const double h = r->h, om = m->omega, sig = m->sigma;
+    *st = REISSNER_OK;
+    if (om * h <= REF_THETA) {
+        for (int i = 0; i < S; i++) {
+            double tau = r->c[i] * h, G[SNODES][2];
+            reissner_resonator z;
+            if ((*st = reissner_resonator_design(om, sig, tau, REISSNER_HOLD_ZOH, &z, err)))
+                return 0;
+            gamma_moments(om, sig, tau, z.phi, S - 1, G);
+            for (int row = 0; row < 2; row++) {
+                double *t = &T[(i * 2 + row) * W];
+                t[0] = z.phi[2 * row];
+                t[1] = z.phi[2 * row + 1];
+                for (int k = 0; k < S; k++) {
+                    double a = 0, hm = 1.0;
+                    for (int q = 0; q < S; q++, hm *= h) a += L[k * S + q] * G[q][row] / hm;
+                    t[2 + k] = a;
+                }
+            }
+        }
+        return 0;
+    }
+    double Smat[SNODES * SNODES], B[SNODES * (2 + SNODES)];
+    for (int i = 0; i < S; i++)
+        for (int j = 0; j < S; j++) {
+            double a2 = 0;
+            for (int q = 0; q < S; q++) a2 += A[i * S + q] * A[q * S + j];
+            Smat[i * S + j] = (i == j) + 2.0 * sig * h * A[i * S + j] + om * om * h * h * a2;
+        }
+    for (int i = 0; i < S; i++) {
+        double ra = 0;
+        for (int q = 0; q < S; q++) ra += A[i * S + q];
+        B[i * W + 0] = -om * om * h * ra; /* x0 */
+        B[i * W + 1] = 1.0;               /* v0 */
+        for (int k = 0; k < S; k++) B[i * W + 2 + k] = h * A[i * S + k];
+    }
+    if (small_solve(S, Smat, B, W)) {
+        *st = rs_error(err, REISSNER_ENUM, "reference: singular stage matrix (omega %g, h %g)",
+                       om, h);
+        return 0;
+    }
+    for (int i = 0; i < S; i++) {
+        double *tx = &T[(i * 2 + 0) * W], *tv = &T[(i * 2 + 1) * W];
+        for (int q = 0; q < W; q++) {
+            double a = 0;
+            for (int k = 0; k < S; k++) a += A[i * S + k] * B[k * W + q];
+            tv[q] = B[i * W + q];
+            tx[q] = h * a + (q == 0);
+        }
+    }
+    return 1;
+}
+
+/* Nodes, Butcher matrix, Lagrange basis and extrapolation of the stiff integrator, and every
+ * mode's table (D12). */
+static reissner_status stiff_plan(reissner_reference *r, char *err)
+{
+    const int S = r->ns = SNODES;
+    r->nn = S * r->n;
+    const double q6 = sqrt(6.0);
+    r->c[0] = (4.0 - q6) / 10.0, r->c[1] = (4.0 + q6) / 10.0, r->c[2] = 1.0;
+    const double A[SNODES * SNODES] = {
+        (88.0 - 7.0 * q6) / 360.0,    (296.0 - 169.0 * q6) / 1800.0, (-2.0 + 3.0 * q6) / 225.0,
+        (296.0 + 169.0 * q6) / 1800.0, (88.0 + 7.0 * q6) / 360.0,    (-2.0 - 3.0 * q6) / 225.0,
+        (16.0 - q6) / 36.0,           (16.0 + q6) / 36.0,            1.0 / 9.0};
+    /* Lagrange basis ℓ_k(u) = Σ_q L[k s + q] u^q through the nodes; extrapolation ℓ_k(1 + c_i) */
+    double L[SNODES * SNODES];
+    for (int k = 0; k < S; k++) {
+        double p[SNODES + 1] = {1.0}, den = 1.0;
+        int deg = 0;
+        for (int m = 0; m < S; m++) {
+            if (m == k) continue;
+            for (int q = deg + 1; q > 0; q--) p[q] = p[q - 1] - r->c[m] * p[q];
+            p[0] = -r->c[m] * p[0];
+            deg++;
+            den *= r->c[k] - r->c[m];
+        }
+        for (int q = 0; q < S; q++) L[k * S + q] = p[q] / den;
+    }
+    for (int i = 0; i < S; i++)
+        for (int k = 0; k < S; k++) {
+            double u = 1.0 + r->c[i], v = 0, um = 1.0;
+            for (int q = 0; q < S; q++, um *= u) v += L[k * S + q] * um;
+            r->ext[i * S + k] = v;
+        }
+    r->n_stiff = 0;
+    const size_t per = (size_t)S * 2 * (2 + S);
+    for (int j = 0; j < r->n; j++) {
+        reissner_status st;
+        r->n_stiff += mode_table(r, &r->modal.modes[j], A, L, &r->tab[(size_t)j * per], err, &st);
+        if (st) return st;
+    }
+    return REISSNER_OK;
 }
 
 reissner_status reissner_reference_create(const reissner_scene *scene, reissner_reference **out,
@@ -124,7 +321,12 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
      * the nonlinear forcing and grows (measured: an undamped axial mode at ω h = 3.05); the
      * highest source frequency (order × cutoff) is resolved likewise. */
     if (s->ref_substeps > 0) r->substeps = s->ref_substeps;
-    else {
+    else if (s->ref_integrator == REISSNER_REF_STIFF) {
+        /* the stiff integrator (D12): the step resolves the highest source frequency only */
+        double om = 2.0 * RS_PI * s->ref_order * cutoff;
+        r->substeps = (int)ceil(om / (r->fs * REF_SRC_THETA));
+        if (r->substeps < 1) r->substeps = 1;
+    } else {
         double om = 2.0 * RS_PI * s->ref_order * cutoff;
         int msub = 0;
         for (int mm = (int)ceil(om / r->fs); mm <= 4096 && !msub; mm++) {
@@ -139,6 +341,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
         r->substeps = msub ? msub : 4096;
     }
     r->h = 1.0 / (r->fs * r->substeps);
+    r->ns = NODES;
+    r->nn = NODES * n;
 
     /* quadrature: P = (order + 2) kmax, about πP/4 + 9 P^{1/3} Gauss–Legendre points (§6) */
     double P = (s->ref_order + 2.0) * (kmax > 0 ? kmax : 1);
@@ -157,11 +361,13 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->etad = alloc0((size_t)n, &fail);
     r->bN0 = alloc0((size_t)n, &fail);
     r->bN1 = alloc0((size_t)n, &fail);
-    r->N = alloc0((size_t)n * NODES, &fail);
-    r->Nnew = alloc0((size_t)n * NODES, &fail);
-    r->nodeeta = alloc0((size_t)n * NODES, &fail);
-    r->nodeetad = alloc0((size_t)n * NODES, &fail);
-    r->nodeacc = alloc0((size_t)n * NODES, &fail);
+    r->N = alloc0((size_t)n * SNODES, &fail);
+    r->Nnew = alloc0((size_t)n * SNODES, &fail);
+    r->nodeeta = alloc0((size_t)n * SNODES, &fail);
+    r->nodeetad = alloc0((size_t)n * SNODES, &fail);
+    r->nodeacc = alloc0((size_t)n * SNODES, &fail);
+    r->tab = alloc0((size_t)n * SNODES * 2 * (2 + SNODES), &fail);
+    r->Nprev = alloc0((size_t)n * SNODES, &fail);
     r->beta0 = alloc0((size_t)n, &fail);
     r->beta1 = alloc0((size_t)n, &fail);
     r->amp = alloc0(3 * 6 * K1, &fail);
@@ -170,10 +376,10 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->PQ = alloc0(2 * 6 * (np > (size_t)r->nl ? np : (size_t)r->nl), &fail);
     r->Rk = alloc0(6 * K1, &fail);
     r->wscale = alloc0((size_t)n, &fail);
-    r->aaF = alloc0((size_t)AA_M * NODES * n, &fail);
-    r->aaG = alloc0((size_t)AA_M * NODES * n, &fail);
-    r->aaf = alloc0((size_t)NODES * n, &fail);
-    r->aag = alloc0((size_t)NODES * n, &fail);
+    r->aaF = alloc0((size_t)AA_M * SNODES * n, &fail);
+    r->aaG = alloc0((size_t)AA_M * SNODES * n, &fail);
+    r->aaf = alloc0((size_t)SNODES * n, &fail);
+    r->aag = alloc0((size_t)SNODES * n, &fail);
     if (fail) {
         st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (%d modes, %d points)", n,
                       r->np);
@@ -208,6 +414,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
             c[7] = tau * f.g1[1];
         }
     }
+    if (s->ref_integrator == REISSNER_REF_STIFF && (st = stiff_plan(r, err))) goto fail;
     /* the rest residual (zero but for rounding of the prestress terms) */
     residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
     *out = r;
@@ -225,6 +432,7 @@ void reissner_reference_reset(reissner_reference *r)
     memset(r->etad, 0, n * sizeof(double));
     memset(r->bN0, 0, n * sizeof(double));
     memset(r->bN1, 0, n * sizeof(double));
+    memset(r->Nprev, 0, n * SNODES * sizeof(double));
     r->fprev = 0;
 }
 
@@ -251,6 +459,7 @@ void reissner_reference_set_state(reissner_reference *r, const double *eta, cons
     if (etadot) memcpy(r->etad, etadot, (size_t)r->n * sizeof(double));
     memset(r->bN0, 0, (size_t)r->n * sizeof(double));
     memset(r->bN1, 0, (size_t)r->n * sizeof(double));
+    memset(r->Nprev, 0, (size_t)r->n * SNODES * sizeof(double));
 }
 
 void reissner_reference_get_stats(const reissner_reference *r, reissner_reference_stats *st)
@@ -362,7 +571,7 @@ static inline void mode_state(const reissner_reference *r, int j, int t, double 
  * ~ |b|/R), while AA converges in a few iterations (measured). */
 static void anderson_update(reissner_reference *r, int it)
 {
-    const int nn = NODES * r->n;
+    const int nn = r->nn;
     double *f = r->Nnew; /* becomes f_k below, g_k kept in aag after */
     int m = it < AA_M ? it : AA_M;
     int slot = it % AA_M;
@@ -513,6 +722,89 @@ static int ref_step(reissner_reference *r, double Fa, double Fs)
     return ok;
 }
 
+/* One internal step of the stiff integrator (D12); input force linear over the step,
+ * F(τ) = Fa + Fs τ.  Every mode's node states are linear in its start state and the node values
+ * g_k = p_j F(c_k h) + N_j(c_k h) of its forcing (the table of mode_table); the node values of N
+ * are the fixed point, solved as for D9. */
+static int stiff_step(reissner_reference *r, double Fa, double Fs)
+{
+    const int n = r->n, S = r->ns, W = 2 + S;
+    const double h = r->h;
+    const size_t per = (size_t)S * 2 * W;
+    for (int i = 0; i < S; i++)
+        for (int j = 0; j < n; j++) {
+            double v = 0;
+            for (int k = 0; k < S; k++) v += r->ext[i * S + k] * r->Nprev[k * n + j];
+            r->N[i * n + j] = v;
+        }
+    int it, ok = 0;
+    double resid = 0, dprev = INFINITY;
+    for (it = 0; it < FP_MAXIT; it++) {
+        double dmax = 0, nmax = 0, lmax = 0;
+        for (int j = 0; j < n; j++) {
+            const reissner_mode *m = &r->modal.modes[j];
+            const double *T = &r->tab[(size_t)j * per];
+            double g[SNODES];
+            for (int k = 0; k < S; k++) g[k] = r->proj[j] * (Fa + Fs * r->c[k] * h) + r->N[k * n + j];
+            for (int i = 0; i < S; i++) {
+                const double *tx = &T[(i * 2) * W], *tv = &T[(i * 2 + 1) * W];
+                double xx = tx[0] * r->eta[j] + tx[1] * r->etad[j];
+                double vv = tv[0] * r->eta[j] + tv[1] * r->etad[j];
+                for (int k = 0; k < S; k++) xx += tx[2 + k] * g[k], vv += tv[2 + k] * g[k];
+                r->nodeeta[i * n + j] = xx;
+                r->nodeetad[i * n + j] = vv;
+                r->nodeacc[i * n + j] = g[i] - 2.0 * m->sigma * vv - m->omega * m->omega * xx;
+            }
+        }
+        for (int i = 0; i < S; i++) {
+            double lin;
+            nonlinear(r, &r->nodeeta[i * n], &r->nodeetad[i * n], &r->nodeacc[i * n],
+                      Fa + Fs * r->c[i] * h, &r->Nnew[i * n], &lin);
+            if (lin > lmax) lmax = lin;
+        }
+        for (int k = 0; k < S * n; k++) {
+            double w = r->wscale[k % n];
+            double d = w * fabs(r->Nnew[k] - r->N[k]);
+            if (d > dmax) dmax = d;
+            if (w * fabs(r->Nnew[k]) > nmax) nmax = w * fabs(r->Nnew[k]);
+        }
+        resid = dmax;
+#ifdef REF_TRACE
+        fprintf(stderr, "stiff step %lu it %d dmax/(nmax+lmax) %.3e nmax/lmax %.3e\n",
+                r->stats.steps, it, dmax / (nmax + lmax), nmax / lmax);
+#endif
+        if (!isfinite(dmax)) break;
+        /* the convergence test of D9 */
+        if (dmax <= 1e-12 * (nmax + lmax) ||
+            (it >= 2 && dmax > 0.5 * dprev && dmax <= 1e-6 * nmax + 1e-10 * lmax)) {
+            memcpy(r->N, r->Nnew, (size_t)(S * n) * sizeof(double));
+            ok = 1;
+            break;
+        }
+        dprev = dmax;
+        anderson_update(r, it);
+    }
+    r->stats.steps++;
+    r->stats.iterations += (unsigned long)(it + 1);
+    if (resid > r->stats.max_residual) r->stats.max_residual = resid;
+    /* advance with the converged (or last) node values: the last node is the step's end */
+    for (int j = 0; j < n; j++) {
+        const double *T = &r->tab[(size_t)j * per];
+        const double *tx = &T[((S - 1) * 2) * W], *tv = &T[((S - 1) * 2 + 1) * W];
+        double g[SNODES];
+        for (int k = 0; k < S; k++) g[k] = r->proj[j] * (Fa + Fs * r->c[k] * h) + r->N[k * n + j];
+        double xx = tx[0] * r->eta[j] + tx[1] * r->etad[j];
+        double vv = tv[0] * r->eta[j] + tv[1] * r->etad[j];
+        for (int k = 0; k < S; k++) xx += tx[2 + k] * g[k], vv += tv[2 + k] * g[k];
+        r->eta[j] = xx;
+        r->etad[j] = vv;
+        r->beta0[j] = g[S - 1]; /* forcing at the step end, for the outputs */
+        for (int k = 0; k < S; k++) r->Nprev[k * n + j] = r->N[k * n + j];
+    }
+    if (!ok) r->stats.failures++;
+    return ok;
+}
+
 /* Fields (u, u′, u″, u̇, ü) at one point X from the modal state. */
 static void state_point(const reissner_reference *r, double X, const double *acc,
                         reissner_point *pt)
@@ -558,7 +850,9 @@ reissner_status reissner_reference_process(reissner_reference *r, const double *
         double f0 = r->fprev, slope = 0;
         if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
         for (int k = 0; k < m; k++)
-            if (!ref_step(r, f0 + slope * k * r->h, slope)) st = REISSNER_ENUM;
+            if (!(r->ns == SNODES ? stiff_step(r, f0 + slope * k * r->h, slope)
+                                  : ref_step(r, f0 + slope * k * r->h, slope)))
+                st = REISSNER_ENUM;
         r->fprev = f;
         /* outputs at t_n: η̈ from the collocation forcing at the step end, with the input's right
          * limit F[n] (for ZOH the force jumps to F[n] at t_n) */

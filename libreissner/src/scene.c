@@ -227,7 +227,7 @@ enum {
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
-    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
+    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS, K_RF_INTEGRATOR,
     K_COUNT
 };
 
@@ -266,6 +266,7 @@ static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
 static const char *const nm_onoff[] = {"on", "off", NULL};
+static const char *const nm_integrator[] = {"collocation", "stiff", NULL};
 
 #define OFF(f) offsetof(reissner_scene, f)
 #define AREA_MIN (RS_PI * REISSNER_RADIUS_MIN * REISSNER_RADIUS_MIN)
@@ -369,6 +370,8 @@ static const keydef keys[K_COUNT] = {
      W_HEAVY},
     {K_RF_SUBSTEPS, S_REFERENCE, "substeps", T_INT, OFF(ref_substeps), 0, 1000, 0, NULL, "",
      "0 = auto", W_LIGHT},
+    {K_RF_INTEGRATOR, S_REFERENCE, "integrator", T_ENUM, 0, 0, 0, 0, nm_integrator, "", NULL,
+     W_LIGHT},
 };
 
 static double *real_field(reissner_scene *s, const keydef *k)
@@ -401,6 +404,7 @@ static int enum_get(const reissner_scene *s, int id)
     case K_SY_STRATEGY: return (int)s->strategy;
     case K_SY_FAMILIES: return s->all_families;
     case K_SY_QUASISTATIC: return s->no_quasistatic;
+    case K_RF_INTEGRATOR: return (int)s->ref_integrator;
     }
     return -1;
 }
@@ -418,6 +422,7 @@ static void enum_set(reissner_scene *s, int id, int v)
     case K_SY_STRATEGY: s->strategy = (reissner_strategy)v; break;
     case K_SY_FAMILIES: s->all_families = v; break;
     case K_SY_QUASISTATIC: s->no_quasistatic = v; break;
+    case K_RF_INTEGRATOR: s->ref_integrator = (reissner_ref_integrator)v; break;
     }
 }
 
@@ -545,6 +550,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->ref_order = 3;
     s->ref_cap = 0;
     s->ref_substeps = 0;
+    s->ref_integrator = REISSNER_REF_STIFF;
 }
 
 void reissner_scene_default(reissner_scene *s)

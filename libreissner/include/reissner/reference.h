@@ -9,11 +9,17 @@
  * loss).  r_j is assembled by Gauss–Legendre quadrature of the pointwise weak vectors (P, Q) and
  * the load by its own rule on the load's support (a point load: one node).
  *
- * Time integration: exponential Gauss collocation with s = 3 nodes per internal step (D9): on a
- * step the forcing p_j F(t) + N_j(t) is the polynomial through its values at the nodes (plus the
- * held input), and each mode's linear flow is integrated exactly for it (Van Loan), so the axial
- * and shear modes at hundreds of kHz are no stability constraint; the node values of N solve a
- * fixed point, iterated to 1e-13.  The input samples are reconstructed by the scene's
+ * Time integration ([reference] integrator):
+ *   stiff (default, D12): Radau IIA collocation with s = 3 nodes per internal step; each mode
+ *     with ω h ≤ 2 is integrated exactly (exponentially) for the polynomial forcing through the
+ *     node values, each faster mode (the shear branch, high axial modes) by the classical,
+ *     L-stable collocation of its own linear equation, so the step is set by the audio band's
+ *     sources (reference.order × cutoff at ω h ≤ 2), not by the fastest mode;
+ *   collocation (D9): exponential Radau collocation with s = 2 nodes c = (1/3, 1), every mode's
+ *     flow exact, every mode resolved (ω h ≤ 1) or damped within a step (σ h ≥ 1).
+ * Either way the node values of N solve a fixed point (Anderson acceleration) to changes below
+ * 1e-12 of the linear terms, or to stagnation at the rounding floor; a step that does not get
+ * there is counted (reissner_reference_stats.failures).  The input samples are reconstructed by the scene's
  * [excite] hold, exactly as in the synth.  Outputs are the exact nonlinear quantities: u, the
  * world displacement V(a) b and its rates, the support wrench R(0) Λ(0) − Λ0. */
 #ifndef REISSNER_REFERENCE_H

@@ -31,6 +31,11 @@ typedef enum {
     REISSNER_STRATEGY_FFT = 2,        /* FFTW r2r on a de-aliased grid, twist free only */
     REISSNER_STRATEGY_TENSOR = 3      /* sparse order-2 coupling tensors, twist free only */
 } reissner_strategy;
+/* The reference solver's time integrator (reference.h, MATH D9, D12). */
+typedef enum {
+    REISSNER_REF_COLLOCATION = 0, /* exponential Radau collocation, 2 nodes, every mode resolved */
+    REISSNER_REF_STIFF = 1        /* 3-node Radau IIA: exponential where resolved, L-stable above */
+} reissner_ref_integrator;
 
 typedef struct {
     char preset[REISSNER_NAMELEN]; /* the preset the scene started from */
@@ -79,6 +84,7 @@ typedef struct {
     int ref_order;        /* families reached up to this order set the reference mode set */
     int ref_cap;          /* cap on reference modes per family, 0 = default */
     int ref_substeps;     /* internal steps per (internal) sample, 0 = automatic */
+    reissner_ref_integrator ref_integrator; /* the reference's time integrator */
 
     /* [listen] pending position list.  `listen.position` and `listen.quantity` are separate keys
      * that may come in either order, so the last position list given is kept here until it is
