@@ -68,10 +68,16 @@ struct reissner_reference {
     double *tab;      /* n × ns × 2 × (2 + ns) */
     double *Nprev;    /* ns × n */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
+    double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
+    double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
+    double *symbuf;   /* its allocation */
 };
 
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
                      double F, double *rj);
+static void nonlinear(reissner_reference *r, const double *x, const double *xd, const double *xa,
+                      double F, double *Nout, double *lin);
+static int grid_symmetric(const rs_grid *g);
 
 /* Radau IIA nodes: the last node is the step end (stiffly accurate), so the stiff shear and
  * axial modes end each step on the collocation forcing rather than on an extrapolation of it.
@@ -84,7 +90,7 @@ void reissner_reference_free(reissner_reference *r)
     reissner_modal_free(&r->modal);
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
-    double *arrs[] = {r->stepc, r->tab, r->Nprev, r->proj, r->r0, r->fldl,
+    double *arrs[] = {r->stepc, r->tab, r->Nprev, r->symbuf, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
@@ -109,6 +115,9 @@ static double *alloc0(size_t n, int *fail)
 #define REF_THETA 2.0
 /* The automatic step resolves the highest source frequency, ref_order × cutoff, to ω h ≤ this. */
 #define REF_SRC_THETA 2.0
+#ifndef REF_TOL
+#define REF_TOL 1e-12 /* the fixed point's tolerance, relative to the linear terms (D12) */
+#endif
 
 /* Γ_m(τ) = ∫0^τ e^{A(τ−u)} e2 u^m du for A = [[0, 1], [−ω², −2σ]], m = 0 … mmax (D12):
  * the series Σ_n A^n e2 τ^{n+m+1} m!/(n+m+1)! while ρ = (ω + 2σ) τ ≤ 2 (or ω = 0), else the
@@ -287,6 +296,80 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
     return REISSNER_OK;
 }
 
+static int gl_points(double P)
+{
+    int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
+    return np < 16 ? 16 : np;
+}
+
+/* N at a state by a Gauss–Legendre rule of np points (the rule's own rest residual subtracted);
+ * the reference's grid is that rule on return. */
+static reissner_status rule_nonlinear(reissner_reference *r, int np, const double *x,
+                                      const double *xd, const double *xa, double F, double *Nout,
+                                      double *lin, char *err)
+{
+    reissner_status st;
+    rs_grid_free(&r->grid);
+    r->np = np;
+    if ((st = rs_grid_init(&r->grid, &r->modal, np, NULL, NULL, err))) return st;
+    r->symw = grid_symmetric(&r->grid) ? r->symbuf : NULL;
+    memset(r->r0, 0, (size_t)r->n * sizeof(double));
+    residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
+    nonlinear(r, x, xd, xa, F, Nout, lin);
+    return REISSNER_OK;
+}
+
+/* The pointwise rule checked, not assumed (§6): the integrand of r_j is not a trigonometric
+ * polynomial, so the rule is compared with one of twice the points at a test state, the static
+ * deflection under twice the scene's force amplitude with the velocity and acceleration of a
+ * free oscillation of that size (η_j = A p_j/ω_j², η̇_j = A p_j/ω_j, η̈_j = −A p_j: every mode
+ * the load reaches, high ones overweighted against a strike's spectrum).  The rule grows by half
+ * until N agrees with the doubled rule within REF_RULE_TOL of its size (weighted as the fixed
+ * point) or within 1e-13 of the linear terms (their rounding floor), at most np_max points; the error is reported (reissner_reference_rule_error). */
+#define REF_RULE_TOL 1e-9
+#ifndef REF_RULE_P0
+#define REF_RULE_P0 3.0 /* the first rule tried: P = 3 kmax */
+#endif
+static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
+{
+    const int n = r->n;
+    double A = 2.0 * fabs(r->scene.excite_amplitude);
+    if (!(A > 0)) A = 1.0;
+    double *x = r->nodeeta, *xd = r->nodeetad, *xa = r->nodeacc; /* 3n each: n used */
+    double *Na = r->N, *Nb = r->Nnew;
+    for (int j = 0; j < n; j++) {
+        const reissner_mode *m = &r->modal.modes[j];
+        double p = A * r->proj[j];
+        x[j] = m->omega > 0 ? p / (m->omega * m->omega) : 0.0;
+        xd[j] = m->omega > 0 ? p / m->omega : 0.0;
+        xa[j] = m->omega > 0 ? -p : 0.0;
+    }
+    reissner_status st;
+    int np = r->np;
+    double e = INFINITY;
+    for (;;) {
+        double lin;
+        if ((st = rule_nonlinear(r, 2 * np, x, xd, xa, A, Nb, &lin, err)) ||
+            (st = rule_nonlinear(r, np, x, xd, xa, A, Na, &lin, err)))
+            return st;
+        double d = 0, sz = 0;
+        for (int j = 0; j < n; j++) {
+            d = fmax(d, r->wscale[j] * fabs(Na[j] - Nb[j]));
+            sz = fmax(sz, r->wscale[j] * fabs(Nb[j]));
+        }
+        e = sz > 0 ? d / sz : 0.0;
+        /* done when within the tolerance, or below the rounding floor of the linear terms (at
+         * tiny amplitudes N is itself mostly that floor: the fixed point's own limit, D9) */
+        if (e <= REF_RULE_TOL || d <= 1e-13 * lin || np >= np_max) break;
+        np = (int)ceil(1.5 * np);
+        if (np > np_max) np = np_max;
+    }
+    r->rule_error = e;
+    memset(r->N, 0, (size_t)r->nn * sizeof(double));
+    memset(r->Nnew, 0, (size_t)r->nn * sizeof(double));
+    return REISSNER_OK;
+}
+
 reissner_status reissner_reference_create(const reissner_scene *scene, reissner_reference **out,
                                           char *err)
 {
@@ -296,6 +379,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     reissner_reference *r = calloc(1, sizeof *r);
     if (!r) return rs_error(err, REISSNER_ENOMEM, "reference: out of memory");
     r->scene = *scene;
+    r->rule_error = NAN;
     if ((st = reissner_scene_validate(&r->scene, err))) goto fail;
     const reissner_scene *s = &r->scene;
     if ((st = reissner_beam_init(&r->beam, &s->beam, err))) goto fail;
@@ -344,12 +428,15 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->ns = NODES;
     r->nn = NODES * n;
 
-    /* quadrature: P = (order + 2) kmax, about πP/4 + 9 P^{1/3} Gauss–Legendre points (§6) */
+    /* quadrature: P = (order + 2) kmax, about πP/4 + 9 P^{1/3} Gauss–Legendre points (§6), for
+     * the collocation integrator; the stiff one sizes its rule by a doubling check below, from
+     * P = 3 kmax up to at most 4× the points of P = (order + 2) kmax */
     double P = (s->ref_order + 2.0) * (kmax > 0 ? kmax : 1);
-    r->np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
-    if (r->np < 16) r->np = 16;
+    r->np = gl_points(P);
+    const int np_max = 4 * r->np;
+    if (s->ref_integrator == REISSNER_REF_STIFF) r->np = gl_points(REF_RULE_P0 * (kmax > 0 ? kmax : 1));
     int fail = 0;
-    const size_t K1 = (size_t)kmax + 1, np = (size_t)r->np;
+    const size_t K1 = (size_t)kmax + 1, np = 2 * (size_t)np_max; /* work buffers: the check too */
     if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
     if ((st = rs_grid_init_load(&r->lgrid, &r->modal, s->excite_position, s->excite_width, err)))
         goto fail;
@@ -368,6 +455,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->nodeacc = alloc0((size_t)n * SNODES, &fail);
     r->tab = alloc0((size_t)n * SNODES * 2 * (2 + SNODES), &fail);
     r->Nprev = alloc0((size_t)n * SNODES, &fail);
+    r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
     r->beta0 = alloc0((size_t)n, &fail);
     r->beta1 = alloc0((size_t)n, &fail);
     r->amp = alloc0(3 * 6 * K1, &fail);
@@ -385,6 +473,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
                       r->np);
         goto fail;
     }
+    /* the stiff integrator folds the symmetric Gauss grid (the collocation one stays as it was) */
+    if (s->ref_integrator == REISSNER_REF_STIFF && grid_symmetric(&r->grid)) r->symw = r->symbuf;
     memset(&r->unit_load, 0, sizeof r->unit_load);
     r->unit_load.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     for (int i = 0; i < 3; i++) {
@@ -414,7 +504,9 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
             c[7] = tau * f.g1[1];
         }
     }
-    if (s->ref_integrator == REISSNER_REF_STIFF && (st = stiff_plan(r, err))) goto fail;
+    if (s->ref_integrator == REISSNER_REF_STIFF &&
+        ((st = stiff_plan(r, err)) || (st = size_rule(r, np_max, err))))
+        goto fail;
     /* the rest residual (zero but for rounding of the prestress terms) */
     residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
     *out = r;
@@ -444,6 +536,8 @@ const reissner_modal *reissner_reference_modal(const reissner_reference *r)
 double reissner_reference_sample_rate(const reissner_reference *r) { return r ? r->fs : NAN; }
 int reissner_reference_substeps(const reissner_reference *r) { return r ? r->substeps : 0; }
 int reissner_reference_n_points(const reissner_reference *r) { return r ? r->np : 0; }
+double reissner_reference_rule_error(const reissner_reference *r) { return r ? r->rule_error : NAN; }
+int reissner_reference_stiff_modes(const reissner_reference *r) { return r ? r->n_stiff : 0; }
 
 void reissner_reference_get_state(const reissner_reference *r, double *eta, double *etadot)
 {
@@ -493,12 +587,122 @@ static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
     }
 }
 
+/* The main grid's fields and projection by its mirror symmetry (Gauss–Legendre points are
+ * symmetric about L/2): trig(q_k (L − X)) = ±(−1)^k trig(q_k X) (+ for cos, − for sin), so each
+ * row is the sum E + O of its even- and odd-k parts on the first half of the points and
+ * ±(E − O) on the mirrored half; the projection likewise folds the integrand.  The same sums as
+ * rs_grid_fields / rs_grid_project (fieldgrid.h) in half the operations. */
+static int grid_symmetric(const rs_grid *g)
+{
+    for (int p = 0; p < g->np; p++)
+        if (fabs(g->X[p] + g->X[g->np - 1 - p] - g->L) > 1e-13 * g->L ||
+            g->w[p] != g->w[g->np - 1 - p])
+            return 0;
+    return 1;
+}
+
+static void sym_fields(reissner_reference *r, const double *a0, const double *a1,
+                       const double *a2, double *fld)
+{
+    const rs_grid *g = &r->grid;
+    const size_t np = (size_t)g->np, K1 = g->K1, hc = (np + 1) / 2, h2 = np / 2;
+    double *acc = r->symw; /* 5 rows × {E, O} × hc */
+    for (int c = 0; c < 6; c++) {
+        double *rows[5];
+        for (int f = 0; f < 5; f++) rows[f] = &fld[(size_t)(f * 6 + c) * np];
+        if (!g->comp_used[c]) {
+            for (int f = 0; f < 5; f++) memset(rows[f], 0, np * sizeof(double));
+            continue;
+        }
+        const int isc = reissner_component_is_cos(g->twist, c);
+        memset(acc, 0, 10 * hc * sizeof(double));
+        for (size_t k = 0; k < K1; k++) {
+            double b0 = a0[c * K1 + k], b1 = a1 ? a1[c * K1 + k] : 0, b2 = a2 ? a2[c * K1 + k] : 0;
+            if (b0 == 0 && b1 == 0 && b2 == 0) continue;
+            const double q = (double)k * RS_PI / g->L;
+            const double *T = isc ? &g->C[k * np] : &g->S[k * np];
+            const double *D = isc ? &g->S[k * np] : &g->C[k * np];
+            const double dq = isc ? -q * b0 : q * b0, ddq = -q * q * b0;
+            double *e = acc + (k & 1) * hc; /* row f's E or O: acc + (2f + parity) hc */
+            double *u = e, *du = e + 2 * hc, *ddu = e + 4 * hc, *ut = e + 6 * hc,
+                   *utt = e + 8 * hc;
+            if (b0 != 0)
+                for (size_t p = 0; p < hc; p++) {
+                    u[p] += b0 * T[p];
+                    du[p] += dq * D[p];
+                    ddu[p] += ddq * T[p];
+                }
+            if (b1 != 0)
+                for (size_t p = 0; p < hc; p++) ut[p] += b1 * T[p];
+            if (b2 != 0)
+                for (size_t p = 0; p < hc; p++) utt[p] += b2 * T[p];
+        }
+        for (int f = 0; f < 5; f++) {
+            /* the row's trig: the basis for u, u″, u̇, ü; the other one for u′ */
+            const int cosrow = (f == 1) ? !isc : isc;
+            const double sg = cosrow ? 1.0 : -1.0;
+            const double *E = acc + (size_t)(2 * f) * hc, *O = E + hc;
+            double *d = rows[f];
+            for (size_t p = 0; p < h2; p++) {
+                d[p] = E[p] + O[p];
+                d[np - 1 - p] = sg * (E[p] - O[p]);
+            }
+            if (hc > h2) d[h2] = E[h2] + O[h2];
+        }
+    }
+}
+
+static void sym_project(reissner_reference *r, const double *P, const double *Q, double *Rk)
+{
+    const rs_grid *g = &r->grid;
+    const size_t np = (size_t)g->np, K1 = g->K1, hc = (np + 1) / 2, h2 = np / 2;
+    double *fw = r->symw; /* P even/odd, Q even/odd folds: 4 × hc */
+    memset(Rk, 0, 6 * K1 * sizeof(double));
+    for (int c = 0; c < 6; c++) {
+        if (!g->comp_used[c]) continue;
+        const int isc = reissner_component_is_cos(g->twist, c);
+        const double *Pc = &P[c * np], *Qc = &Q[c * np];
+        int zp = 1, zq = 1;
+        for (size_t p = 0; p < np && zp; p++) zp = Pc[p] == 0.0;
+        for (size_t p = 0; p < np && zq; p++) zq = Qc[p] == 0.0;
+        if (zp && zq) continue;
+        const double sP = isc ? 1.0 : -1.0, sQ = -sP; /* P meets the basis, Q its derivative */
+        double *PE = fw, *PO = fw + hc, *QE = fw + 2 * hc, *QO = fw + 3 * hc;
+        for (size_t p = 0; p < h2; p++) {
+            PE[p] = Pc[p] + sP * Pc[np - 1 - p];
+            PO[p] = Pc[p] - sP * Pc[np - 1 - p];
+            QE[p] = Qc[p] + sQ * Qc[np - 1 - p];
+            QO[p] = Qc[p] - sQ * Qc[np - 1 - p];
+        }
+        if (hc > h2) PE[h2] = PO[h2] = Pc[h2], QE[h2] = QO[h2] = Qc[h2];
+        for (size_t k = 0; k < K1; k++) {
+            const double q = (double)k * RS_PI / g->L;
+            const double *T = isc ? &g->C[k * np] : &g->S[k * np];
+            const double *D = isc ? &g->S[k * np] : &g->C[k * np];
+            const double *pp = (k & 1) ? PO : PE, *qq = (k & 1) ? QO : QE;
+            double sp = 0, sq = 0;
+            if (!zp)
+                for (size_t p = 0; p < hc; p++) sp += T[p] * pp[p];
+            if (!zq)
+                for (size_t p = 0; p < hc; p++) sq += D[p] * qq[p];
+            Rk[c * K1 + k] = sp + (isc ? -q : q) * sq;
+        }
+    }
+}
+
 /* The exact projected weak residual r_j (D5) for modal state (x, xd, xa) and input force F. */
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
                      double F, double *rj)
 {
     const size_t np = (size_t)r->np, nl = (size_t)r->nl, K1 = (size_t)r->kmax + 1;
-    grid_fields(r, &r->grid, x, xd, xa, r->fld);
+    if (r->symw) {
+        double *a0 = r->amp, *a1 = r->amp + 6 * K1, *a2 = r->amp + 12 * K1;
+        rs_grid_amp(&r->grid, &r->modal, x, a0);
+        if (xd) rs_grid_amp(&r->grid, &r->modal, xd, a1);
+        if (xa) rs_grid_amp(&r->grid, &r->modal, xa, a2);
+        sym_fields(r, a0, xd ? a1 : NULL, xa ? a2 : NULL, r->fld);
+    } else
+        grid_fields(r, &r->grid, x, xd, xa, r->fld);
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
         double P[6], Q[6];
@@ -509,7 +713,8 @@ static void residual(reissner_reference *r, const double *x, const double *xd, c
             r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
         }
     }
-    rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
+    if (r->symw) sym_project(r, r->PQ, r->PQ + 6 * np, r->Rk);
+    else rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
     /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
     if (F != 0) {
         grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl);
@@ -775,7 +980,7 @@ static int stiff_step(reissner_reference *r, double Fa, double Fs)
 #endif
         if (!isfinite(dmax)) break;
         /* the convergence test of D9 */
-        if (dmax <= 1e-12 * (nmax + lmax) ||
+        if (dmax <= REF_TOL * (nmax + lmax) ||
             (it >= 2 && dmax > 0.5 * dprev && dmax <= 1e-6 * nmax + 1e-10 * lmax)) {
             memcpy(r->N, r->Nnew, (size_t)(S * n) * sizeof(double));
             ok = 1;
