@@ -5,7 +5,8 @@
 #                   libraries export exactly the functions their public headers declare
 #   make sanitize   the same suite under AddressSanitizer + UBSan
 #   make valgrind   the suite under valgrind (no fork)
-#   make check-long the long extremes (tests/test_extremes.c with REISSNER_LONG=1)
+#   make check-long the long extremes and reference runs (REISSNER_LONG=1: tests/test_extremes.c,
+#                   tests/test_reference.c)
 #   make fuzz       libFuzzer (clang, installed if missing) on every fuzz/fuzz_*.c, FUZZ_TIME s each
 #   make demo       install missing packages, build, render the default scene
 #   make bench      benchmarks
@@ -186,6 +187,7 @@ sanitize:
 # The long cases of the extremes table (orders 2-3 on the full mode set, ...): minutes.
 check-long: $(TEST_BIN) $(TOOLS)
 	REISSNER_LONG=1 REISSNER_VERBOSE=1 REISSNER_BIN=$(BUILD)/bin $(TEST_BIN) extremes
+	REISSNER_LONG=1 REISSNER_VERBOSE=1 $(TEST_BIN) reference
 
 valgrind: $(TEST_BIN) $(TOOLS)
 	CK_FORK=no REISSNER_VALGRIND=1 REISSNER_BIN=$(BUILD)/bin REISSNER_QUICK=1 valgrind --error-exitcode=1 --leak-check=full \

@@ -62,9 +62,12 @@ END_TEST
 
 /* Undamped, after a strong strike: the exact energy (the solver's quadrature of D4's energy) is
  * conserved by the semi-discrete system, so its drift measures the time integrator alone and
- * must fall at its order (3: two Radau nodes) as the step halves.  Asserted: measured order
- * ≥ 3 − 0.2, at steps where the drift is far above rounding (measured 2.99, 3.00). */
-START_TEST(reference_energy_order)
+ * must fall at its order as the step halves, three step sizes: 2s − 1 = 3 for the collocation
+ * integrator (two Radau nodes, D9), 5 for the stiff one (three Radau IIA nodes, D12; on this bar
+ * every mode has ω h ≤ 1.5, so every mode is integrated exponentially at all three steps).
+ * Asserted: measured order ≥ 3 − 0.2 and ≥ 5 − 0.2, at steps where the drift is far above
+ * rounding (measured 2.99, 3.00 and 5.00, 4.92). */
+static void energy_order(const char *integrator, double order)
 {
     double drift[3];
     int subs[3] = {1, 2, 4};
@@ -79,6 +82,7 @@ START_TEST(reference_energy_order)
         tu_set(&s, "loss.sigma1", "0");
         tu_set(&s, "excite.amplitude", "50");
         tu_set(&s, "excite.duration", "0.002");
+        tu_set(&s, "reference.integrator", integrator);
         char sub[8];
         snprintf(sub, sizeof sub, "%d", subs[t]);
         tu_set(&s, "reference.substeps", sub);
@@ -98,15 +102,22 @@ START_TEST(reference_energy_order)
             const reissner_modal *mb = reissner_reference_modal(r);
             double wmax = 0;
             for (int j = 0; j < mb->n; j++) wmax = fmax(wmax, mb->modes[j].omega);
-            printf("energy: substeps %d: %d modes, max omega h %.3f, E = %.6e, drift %.3e\n",
-                   subs[t], mb->n, wmax / (8000.0 * subs[t]), e0, drift[t]);
+            printf("energy (%s): substeps %d: %d modes, max omega h %.3f, E = %.6e, drift %.3e\n",
+                   integrator, subs[t], mb->n, wmax / (8000.0 * subs[t]), e0, drift[t]);
         }
         reissner_reference_free(r);
     }
     double p1 = log2(drift[0] / drift[1]), p2 = log2(drift[1] / drift[2]);
-    if (tu_verbose()) printf("energy: observed orders %.2f %.2f\n", p1, p2);
-    ck_assert_msg(p1 >= 2.8 && p2 >= 2.8, "observed orders %.2f %.2f (drifts %.3e %.3e %.3e)", p1,
-                  p2, drift[0], drift[1], drift[2]);
+    if (tu_verbose()) printf("energy (%s): observed orders %.2f %.2f\n", integrator, p1, p2);
+    ck_assert_msg(p1 >= order - 0.2 && p2 >= order - 0.2,
+                  "%s: observed orders %.2f %.2f (drifts %.3e %.3e %.3e)", integrator, p1, p2,
+                  drift[0], drift[1], drift[2]);
+}
+
+START_TEST(reference_energy_order)
+{
+    energy_order("collocation", 3.0);
+    energy_order("stiff", 5.0);
 }
 END_TEST
 
@@ -301,17 +312,186 @@ START_TEST(reference_phantom_partials)
 }
 END_TEST
 
+/* Step-size resonances (D12): the 1-mode steel string, undamped (5 modes: bending k = 1, the two
+ * MHz shear modes, axial k = 1, 2), with the sample rate chosen so that the axial k = 2 mode sits
+ * at ω h = π, 2π or 3π, each ± 1 %, and the bending mode set ringing at 1 mm (its tension
+ * modulation drives the axial modes: the nonlinear coupling).  The exponential collocation (D9)
+ * resonates there (measured: non-finite after 193 steps at ω h = π); the stiff integrator takes
+ * those modes by the L-stable collocation.  The axial modes start away from their quasi-static
+ * response to the bending state, and that free oscillation, 3.2e-3 of the energy, is damped
+ * within the first steps; after 200 steps the energy must stay within 1e-6 of its value, with no
+ * unconverged step, over 2·10⁴ steps (10⁶ in make check-long; measured drift 3e-11 at π, 1.5e-9
+ * at 2π, 1.8e-8 at 3π over 2·10⁴ steps, the last from the bending mode's own error at
+ * ω h = 0.1, growing linearly).  And the collocation integrator must fail the same test at π
+ * (so that it can fail). */
+static double resonance_drift(const char *integrator, double target, long nsteps, int *bad)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    tu_set(&s, "synth.modes", "1");
+    tu_set(&s, "loss.sigma0", "0");
+    tu_set(&s, "loss.sigma1", "0");
+    tu_set(&s, "reference.substeps", "1");
+    tu_set(&s, "reference.integrator", integrator);
+    tu_set(&s, "listen.quantity", "b2");
+    tu_set(&s, "listen.position", "0.3");
+    char err[REISSNER_ERRLEN], buf[64];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_reference_modal(r);
+    int ja = find_mode(mb, REISSNER_FAM_AXIAL, REISSNER_BRANCH_MAIN, 2);
+    ck_assert_int_ge(ja, 0);
+    double wa = mb->modes[ja].omega;
+    reissner_reference_free(r);
+    snprintf(buf, sizeof buf, "%.17g", wa / target); /* h = 1/fs: ω_a h = target */
+    tu_set(&s, "synth.sample_rate", buf);
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    mb = reissner_reference_modal(r);
+    ck_assert_int_eq(reissner_reference_substeps(r), 1);
+    ck_assert(fabs(mb->modes[ja].omega / reissner_reference_sample_rate(r) - target) < 1e-9);
+    int j1 = find_mode(mb, REISSNER_FAM_PLANE2, REISSNER_BRANCH_MAIN, 1);
+    ck_assert_int_ge(j1, 0);
+    double eta[16] = {0}, ed[16] = {0};
+    ck_assert_int_le(mb->n, 16);
+    eta[j1] = 1e-3 / mb->modes[j1].coef[4];
+    reissner_reference_set_state(r, eta, ed);
+    double y, *yo[1] = {&y}, e0 = 0, dmax = 0;
+    *bad = 0;
+    for (long t = 1; t <= nsteps; t++) {
+        if (reissner_reference_process(r, NULL, yo, 1) != REISSNER_OK) {
+            *bad = 1;
+            dmax = INFINITY;
+            break;
+        }
+        if (t == 200) e0 = reissner_reference_energy(r);
+        if (t > 200 && (t % 100 == 0 || t == nsteps)) {
+            double e = reissner_reference_energy(r);
+            dmax = fmax(dmax, isfinite(e) ? fabs(e - e0) / e0 : INFINITY);
+        }
+    }
+    reissner_reference_stats st;
+    reissner_reference_get_stats(r, &st);
+    if (st.failures) *bad = 1;
+    reissner_reference_free(r);
+    return dmax;
+}
+
+START_TEST(reference_resonance)
+{
+    const long N = tu_long() ? 1000000 : tu_quick() ? 2000 : 20000;
+    const double f[3] = {0.99, 1.0, 1.01};
+    for (int m = 1; m <= 3; m++)
+        for (int i = 0; i < 3; i++) {
+            int bad;
+            double target = m * PI * f[i], d = resonance_drift("stiff", target, N, &bad);
+            if (tu_verbose())
+                printf("resonance: omega h = %d pi x %.2f: drift %.3e over %ld steps%s\n", m,
+                       f[i], d, N, bad ? " (failed steps)" : "");
+            ck_assert_msg(!bad, "omega h = %g: unconverged or non-finite steps", target);
+            ck_assert_msg(d < 1e-6, "omega h = %g: energy drift %.3e", target, d);
+        }
+    int bad;
+    double d = resonance_drift("collocation", PI, 2000, &bad);
+    if (tu_verbose()) printf("resonance: collocation at pi: drift %.3e%s\n", d, bad ? " (failed)" : "");
+    ck_assert_msg(bad || d > 1e-6, "the collocation integrator should resonate at pi (drift %.3e)", d);
+}
+END_TEST
+
+/* The two integrators agree where both converge: the 8-mode steel string (synth.order = 3, so
+ * 3× oversampled), undamped, the default 0.3 N strike, 1.5 ms (the strike and its start),
+ * support.f1 and support.f2 (both parities), the stiff integrator at its automatic step (1 per
+ * internal sample) against the collocation one at its own (89 per sample).  What limits it: the
+ * stiff integrator's error at one step per sample (−109 dB measured against itself at 8 steps over
+ * 20 ms) and the fixed points' tolerances.  Asserted: below −100 dB (measured −120 dB over 2 ms).
+ * And at 10 N (where the collocation integrator does not converge from 3 N on) the stiff one
+ * converges at every step, with the energy after the strike conserved to 1e-6. */
+static void eight_mode_scene(reissner_scene *s, const char *amp)
+{
+    reissner_scene_default(s);
+    tu_set(s, "synth.modes", "8");
+    tu_set(s, "synth.order", "3");
+    tu_set(s, "loss.sigma0", "0");
+    tu_set(s, "loss.sigma1", "0");
+    tu_set(s, "excite.amplitude", amp);
+    tu_set(s, "listen.quantity", "support.f1, support.f2");
+    tu_set(s, "listen.position", "0, 0");
+}
+
+START_TEST(reference_stiff_agrees)
+{
+    enum { NS = 216 }; /* 1.5 ms at 144 kHz */
+    static double in[NS + 1], y[2][NS], z[2][NS];
+    double *yo[2] = {y[0], y[1]}, *zo[2] = {z[0], z[1]};
+    const char *integ[2] = {"stiff", "collocation"};
+    char err[REISSNER_ERRLEN];
+    for (int v = 0; v < 2; v++) {
+        reissner_scene s;
+        eight_mode_scene(&s, "0.3");
+        tu_set(&s, "reference.integrator", integ[v]);
+        reissner_reference *r;
+        ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+        ck_assert(fabs(reissner_reference_sample_rate(r) - 144000) < 1e-6);
+        reissner_scene_excitation(&s, 144000, 0, NS, in);
+        ck_assert_int_eq(reissner_reference_process(r, in, v ? zo : yo, NS), REISSNER_OK);
+        reissner_reference_stats st;
+        reissner_reference_get_stats(r, &st);
+        if (tu_verbose())
+            printf("agree: %s: %d steps per sample, %.2f iterations per step\n", integ[v],
+                   reissner_reference_substeps(r), (double)st.iterations / st.steps);
+        ck_assert_int_eq(st.failures, 0);
+        reissner_reference_free(r);
+    }
+    double d1 = rel_db(y[0], z[0], NS), d2 = rel_db(y[1], z[1], NS);
+    double e = 0, a = 0;
+    for (int c = 0; c < 2; c++)
+        for (int i = 0; i < NS; i++) e += pow(y[c][i] - z[c][i], 2), a += z[c][i] * z[c][i];
+    if (tu_verbose())
+        printf("agree: stiff vs collocation: %.1f dB (f1 %.1f, f2 %.1f)\n", 10 * log10(e / a), d1, d2);
+    ck_assert_msg(10 * log10(e / a) < -100, "stiff vs collocation %.1f dB", 10 * log10(e / a));
+}
+END_TEST
+
+START_TEST(reference_strong_strike)
+{
+    reissner_scene s;
+    eight_mode_scene(&s, "10");
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    enum { NS = 432 }; /* 3 ms at 144 kHz; the strike lasts 1 ms */
+    static double in[NS], y[2][NS];
+    double *yo[2] = {y[0], y[1]};
+    reissner_scene_excitation(&s, 144000, 0, NS, in);
+    ck_assert_int_eq(reissner_reference_process(r, in, yo, 160), REISSNER_OK);
+    double e0 = reissner_reference_energy(r);
+    ck_assert_int_eq(reissner_reference_process(r, in + 160, yo, NS - 160), REISSNER_OK);
+    double e1 = reissner_reference_energy(r);
+    reissner_reference_stats st;
+    reissner_reference_get_stats(r, &st);
+    if (tu_verbose())
+        printf("10 N: %lu steps, %.2f iterations per step, %lu refined, %lu unconverged, E %.6e -> "
+               "%.6e (drift %.2e)\n", st.steps, (double)st.iterations / st.steps, st.refined,
+               st.failures, e0, e1, fabs(e1 - e0) / e0);
+    ck_assert_int_eq(st.failures, 0);
+    ck_assert_msg(fabs(e1 - e0) < 1e-6 * e0, "energy drift %.3e", fabs(e1 - e0) / e0);
+    reissner_reference_free(r);
+}
+END_TEST
+
 Suite *reference_suite(void)
 {
     Suite *s = suite_create("reference");
     TCase *tc = tcase_create("exact");
-    tcase_set_timeout(tc, 300);
+    tcase_set_timeout(tc, tu_long() ? 7200 : 300);
     tcase_add_test(tc, reference_tiny_equals_linear);
+    tcase_add_test(tc, reference_resonance);
     if (!tu_quick()) { /* the long runs (20 s) stay out of valgrind's quick pass */
         tcase_add_test(tc, reference_energy_order);
         tcase_add_test(tc, reference_angular_momentum);
         tcase_add_test(tc, reference_pitch_glide);
         tcase_add_test(tc, reference_phantom_partials);
+        tcase_add_test(tc, reference_stiff_agrees);
+        tcase_add_test(tc, reference_strong_strike);
     }
     suite_add_tcase(s, tc);
     return s;

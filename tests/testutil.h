@@ -56,6 +56,13 @@ static inline void tu_set(reissner_scene *s, const char *k, const char *v)
     ck_assert_msg(reissner_scene_set(s, k, v, err) == REISSNER_OK, "%s = %s: %s", k, v, err);
 }
 
+/* Non-zero for the long runs of make check-long (REISSNER_LONG=1). */
+static inline int tu_long(void)
+{
+    const char *v = getenv("REISSNER_LONG");
+    return v && *v && *v != '0';
+}
+
 /* Non-zero when the suite runs in its reduced form (valgrind, REISSNER_QUICK=1). */
 static inline int tu_quick(void)
 {

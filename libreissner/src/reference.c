@@ -25,7 +25,9 @@
 #define SNODES 3   /* the stiff integrator (D12) */
 #define REF_CAP_DEFAULT 512
 #define FP_MAXIT 60
+#ifndef AA_M
 #define AA_M 6
+#endif
 
 struct reissner_reference {
     reissner_scene scene;
@@ -64,8 +66,10 @@ struct reissner_reference {
      * [x0, v0, g_0 .. g_{s-1}] → (x_i, v_i); the previous step's node values of N */
     int ns, nn;       /* nodes (2 or 3), ns × n */
     double c[SNODES]; /* node positions in the step */
-    double ext[SNODES * SNODES]; /* extrapolation of N: N_i ≈ Σ_k ext[i s + k] N_prev_k */
-    double *tab;      /* n × ns × 2 × (2 + ns) */
+    double *tab;      /* REF_LEVELS × n × ns × 2 × (2 + ns): level l for the step h/2^l */
+    double Lc[SNODES * SNODES]; /* Lagrange basis through the nodes, monomial coefficients */
+    double hprev;     /* the last step's length (the extrapolation of N) */
+    double *save;     /* REF_LEVELS × n × (2 + ns): the state before a step, for a retry */
     double *Nprev;    /* ns × n */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
@@ -90,7 +94,7 @@ void reissner_reference_free(reissner_reference *r)
     reissner_modal_free(&r->modal);
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
-    double *arrs[] = {r->stepc, r->tab, r->Nprev, r->symbuf, r->proj, r->r0, r->fldl,
+    double *arrs[] = {r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
@@ -113,8 +117,10 @@ static double *alloc0(size_t n, int *fail)
  * sampling near ω h = π (D9), and the classical collocation damps free oscillations of modes
  * it does not resolve. */
 #define REF_THETA 2.0
-/* The automatic step resolves the highest source frequency, ref_order × cutoff, to ω h ≤ this. */
-#define REF_SRC_THETA 2.0
+/* A step whose fixed point does not converge within FP_COARSE iterations is redone as two of
+ * half the length, down to h/2^(REF_LEVELS − 1) (there FP_MAXIT iterations, then counted). */
+#define REF_LEVELS 6
+#define FP_COARSE 30
 #ifndef REF_TOL
 #define REF_TOL 1e-12 /* the fixed point's tolerance, relative to the linear terms (D12) */
 #endif
@@ -197,11 +203,12 @@ static int small_solve(int s, double *S, double *B, int nrhs)
  * the node values, the flow exact) when ω h ≤ REF_THETA, else the classical Radau IIA
  * collocation of the mode (its stage equations solved exactly: (I + 2σhA + ω²h²A²) V =
  * v0 1 − ω² h x0 A 1 + h A g, X = x0 1 + h A V).  Returns 1 for a stiff mode. */
-static int mode_table(const reissner_reference *r, const reissner_mode *m, const double A[],
-                      const double L[], double *T, char *err, reissner_status *st)
+static int mode_table(const reissner_reference *r, double h, const reissner_mode *m,
+                      const double A[], const double L[], double *T, char *err,
+                      reissner_status *st)
 {
     const int S = r->ns, W = 2 + S;
-    const double h = r->h, om = m->omega, sig = m->sigma;
+    const double om = m->omega, sig = m->sigma;
     *st = REISSNER_OK;
     if (om * h <= REF_THETA) {
         for (int i = 0; i < S; i++) {
@@ -254,8 +261,8 @@ static int mode_table(const reissner_reference *r, const reissner_mode *m, const
     return 1;
 }
 
-/* Nodes, Butcher matrix, Lagrange basis and extrapolation of the stiff integrator, and every
- * mode's table (D12). */
+/* Nodes, Butcher matrix and Lagrange basis of the stiff integrator, and every mode's table at
+ * every refinement level (D12). */
 static reissner_status stiff_plan(reissner_reference *r, char *err)
 {
     const int S = r->ns = SNODES;
@@ -266,7 +273,7 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
         (88.0 - 7.0 * q6) / 360.0,    (296.0 - 169.0 * q6) / 1800.0, (-2.0 + 3.0 * q6) / 225.0,
         (296.0 + 169.0 * q6) / 1800.0, (88.0 + 7.0 * q6) / 360.0,    (-2.0 - 3.0 * q6) / 225.0,
         (16.0 - q6) / 36.0,           (16.0 + q6) / 36.0,            1.0 / 9.0};
-    /* Lagrange basis ℓ_k(u) = Σ_q L[k s + q] u^q through the nodes; extrapolation ℓ_k(1 + c_i) */
+    /* Lagrange basis ℓ_k(u) = Σ_q L[k s + q] u^q through the nodes */
     double L[SNODES * SNODES];
     for (int k = 0; k < S; k++) {
         double p[SNODES + 1] = {1.0}, den = 1.0;
@@ -280,19 +287,18 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
         }
         for (int q = 0; q < S; q++) L[k * S + q] = p[q] / den;
     }
-    for (int i = 0; i < S; i++)
-        for (int k = 0; k < S; k++) {
-            double u = 1.0 + r->c[i], v = 0, um = 1.0;
-            for (int q = 0; q < S; q++, um *= u) v += L[k * S + q] * um;
-            r->ext[i * S + k] = v;
-        }
+    memcpy(r->Lc, L, sizeof L);
     r->n_stiff = 0;
     const size_t per = (size_t)S * 2 * (2 + S);
-    for (int j = 0; j < r->n; j++) {
-        reissner_status st;
-        r->n_stiff += mode_table(r, &r->modal.modes[j], A, L, &r->tab[(size_t)j * per], err, &st);
-        if (st) return st;
-    }
+    for (int l = 0; l < REF_LEVELS; l++)
+        for (int j = 0; j < r->n; j++) {
+            reissner_status st;
+            int k = mode_table(r, ldexp(r->h, -l), &r->modal.modes[j], A, L,
+                               &r->tab[((size_t)l * r->n + j) * per], err, &st);
+            if (st) return st;
+            if (l == 0) r->n_stiff += k;
+        }
+    r->hprev = r->h;
     return REISSNER_OK;
 }
 
@@ -406,9 +412,11 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
      * highest source frequency (order × cutoff) is resolved likewise. */
     if (s->ref_substeps > 0) r->substeps = s->ref_substeps;
     else if (s->ref_integrator == REISSNER_REF_STIFF) {
-        /* the stiff integrator (D12): the step resolves the highest source frequency only */
-        double om = 2.0 * RS_PI * s->ref_order * cutoff;
-        r->substeps = (int)ceil(om / (r->fs * REF_SRC_THETA));
+        /* the stiff integrator (D12): every mode of the audio band (up to the cutoff) is
+         * integrated exactly, ω h ≤ REF_THETA; a step whose fixed point does not converge is
+         * refined (stiff_advance) */
+        double om = 2.0 * RS_PI * cutoff;
+        r->substeps = (int)ceil(om / (r->fs * REF_THETA));
         if (r->substeps < 1) r->substeps = 1;
     } else {
         double om = 2.0 * RS_PI * s->ref_order * cutoff;
@@ -453,7 +461,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->nodeeta = alloc0((size_t)n * SNODES, &fail);
     r->nodeetad = alloc0((size_t)n * SNODES, &fail);
     r->nodeacc = alloc0((size_t)n * SNODES, &fail);
-    r->tab = alloc0((size_t)n * SNODES * 2 * (2 + SNODES), &fail);
+    r->tab = alloc0((size_t)REF_LEVELS * n * SNODES * 2 * (2 + SNODES), &fail);
+    r->save = alloc0((size_t)REF_LEVELS * n * (2 + SNODES), &fail);
     r->Nprev = alloc0((size_t)n * SNODES, &fail);
     r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
     r->beta0 = alloc0((size_t)n, &fail);
@@ -525,6 +534,7 @@ void reissner_reference_reset(reissner_reference *r)
     memset(r->bN0, 0, n * sizeof(double));
     memset(r->bN1, 0, n * sizeof(double));
     memset(r->Nprev, 0, n * SNODES * sizeof(double));
+    r->hprev = r->h;
     r->fprev = 0;
 }
 
@@ -931,24 +941,34 @@ static int ref_step(reissner_reference *r, double Fa, double Fs)
  * F(τ) = Fa + Fs τ.  Every mode's node states are linear in its start state and the node values
  * g_k = p_j F(c_k h) + N_j(c_k h) of its forcing (the table of mode_table); the node values of N
  * are the fixed point, solved as for D9. */
-static int stiff_step(reissner_reference *r, double Fa, double Fs)
+static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, int maxit)
 {
-    const int n = r->n, S = r->ns, W = 2 + S;
-    const double h = r->h;
+    const int n = r->n, S = SNODES, W = 2 + S;
+    const double h = ldexp(r->h, -level);
     const size_t per = (size_t)S * 2 * W;
+    const double *tab = &r->tab[(size_t)level * n * per];
+    /* initial guess: the previous step's node values, extrapolated by their Lagrange polynomial
+     * to this step's nodes (the previous step may have had another length) */
+    double ext[SNODES * SNODES];
+    for (int i = 0; i < S; i++)
+        for (int k = 0; k < S; k++) {
+            double u = 1.0 + r->c[i] * h / r->hprev, v = 0, um = 1.0;
+            for (int q = 0; q < S; q++, um *= u) v += r->Lc[k * S + q] * um;
+            ext[i * S + k] = v;
+        }
     for (int i = 0; i < S; i++)
         for (int j = 0; j < n; j++) {
             double v = 0;
-            for (int k = 0; k < S; k++) v += r->ext[i * S + k] * r->Nprev[k * n + j];
+            for (int k = 0; k < S; k++) v += ext[i * S + k] * r->Nprev[k * n + j];
             r->N[i * n + j] = v;
         }
     int it, ok = 0;
     double resid = 0, dprev = INFINITY;
-    for (it = 0; it < FP_MAXIT; it++) {
+    for (it = 0; it < maxit; it++) {
         double dmax = 0, nmax = 0, lmax = 0;
         for (int j = 0; j < n; j++) {
             const reissner_mode *m = &r->modal.modes[j];
-            const double *T = &r->tab[(size_t)j * per];
+            const double *T = &tab[(size_t)j * per];
             double g[SNODES];
             for (int k = 0; k < S; k++) g[k] = r->proj[j] * (Fa + Fs * r->c[k] * h) + r->N[k * n + j];
             for (int i = 0; i < S; i++) {
@@ -975,8 +995,17 @@ static int stiff_step(reissner_reference *r, double Fa, double Fs)
         }
         resid = dmax;
 #ifdef REF_TRACE
-        fprintf(stderr, "stiff step %lu it %d dmax/(nmax+lmax) %.3e nmax/lmax %.3e\n",
-                r->stats.steps, it, dmax / (nmax + lmax), nmax / lmax);
+        {
+            int kb = 0;
+            for (int k = 0; k < S * n; k++)
+                if (r->wscale[k % n] * fabs(r->Nnew[k] - r->N[k]) >=
+                    r->wscale[kb % n] * fabs(r->Nnew[kb] - r->N[kb]))
+                    kb = k;
+            const reissner_mode *mb = &r->modal.modes[kb % n];
+            fprintf(stderr, "stiff step %lu it %d dmax/(nmax+lmax) %.3e nmax/lmax %.3e worst: node %d fam %d br %d k %d wh %.2f\n",
+                    r->stats.steps, it, dmax / (nmax + lmax), nmax / lmax, kb / n, mb->family,
+                    mb->branch, mb->k, mb->omega * h);
+        }
 #endif
         if (!isfinite(dmax)) break;
         /* the convergence test of D9 */
@@ -991,10 +1020,11 @@ static int stiff_step(reissner_reference *r, double Fa, double Fs)
     }
     r->stats.steps++;
     r->stats.iterations += (unsigned long)(it + 1);
-    if (resid > r->stats.max_residual) r->stats.max_residual = resid;
+    /* a step about to be redone shorter does not count for the residual */
+    if ((ok || maxit == FP_MAXIT) && resid > r->stats.max_residual) r->stats.max_residual = resid;
     /* advance with the converged (or last) node values: the last node is the step's end */
     for (int j = 0; j < n; j++) {
-        const double *T = &r->tab[(size_t)j * per];
+        const double *T = &tab[(size_t)j * per];
         const double *tx = &T[((S - 1) * 2) * W], *tv = &T[((S - 1) * 2 + 1) * W];
         double g[SNODES];
         for (int k = 0; k < S; k++) g[k] = r->proj[j] * (Fa + Fs * r->c[k] * h) + r->N[k * n + j];
@@ -1006,8 +1036,33 @@ static int stiff_step(reissner_reference *r, double Fa, double Fs)
         r->beta0[j] = g[S - 1]; /* forcing at the step end, for the outputs */
         for (int k = 0; k < S; k++) r->Nprev[k * n + j] = r->N[k * n + j];
     }
-    if (!ok) r->stats.failures++;
+    r->hprev = h;
     return ok;
+}
+
+/* Advance by h/2^level from the current state (F(τ) = Fa + Fs τ): one step, or, when its fixed
+ * point does not converge, the same interval again as two steps of half the length (D12). */
+static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
+{
+    const int n = r->n, S = r->ns, fine = level + 1 >= REF_LEVELS;
+    double *sv = &r->save[(size_t)level * n * (2 + S)];
+    const double hp = r->hprev;
+    memcpy(sv, r->eta, (size_t)n * sizeof(double));
+    memcpy(sv + n, r->etad, (size_t)n * sizeof(double));
+    memcpy(sv + 2 * n, r->Nprev, (size_t)(S * n) * sizeof(double));
+    if (stiff_step(r, level, Fa, Fs, fine ? FP_MAXIT : FP_COARSE)) return 1;
+    if (fine) {
+        r->stats.failures++; /* kept, and counted: an unconverged step */
+        return 0;
+    }
+    memcpy(r->eta, sv, (size_t)n * sizeof(double));
+    memcpy(r->etad, sv + n, (size_t)n * sizeof(double));
+    memcpy(r->Nprev, sv + 2 * n, (size_t)(S * n) * sizeof(double));
+    r->hprev = hp;
+    r->stats.refined++;
+    const double hh = ldexp(r->h, -level - 1);
+    int ok = stiff_advance(r, level + 1, Fa, Fs);
+    return stiff_advance(r, level + 1, Fa + Fs * hh, Fs) && ok;
 }
 
 /* Fields (u, u′, u″, u̇, ü) at one point X from the modal state. */
@@ -1055,7 +1110,7 @@ reissner_status reissner_reference_process(reissner_reference *r, const double *
         double f0 = r->fprev, slope = 0;
         if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
         for (int k = 0; k < m; k++)
-            if (!(r->ns == SNODES ? stiff_step(r, f0 + slope * k * r->h, slope)
+            if (!(r->ns == SNODES ? stiff_advance(r, 0, f0 + slope * k * r->h, slope)
                                   : ref_step(r, f0 + slope * k * r->h, slope)))
                 st = REISSNER_ENUM;
         r->fprev = f;

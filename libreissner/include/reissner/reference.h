@@ -76,9 +76,12 @@ REISSNER_API void reissner_reference_set_state(reissner_reference *r, const doub
 REISSNER_API double reissner_reference_energy(const reissner_reference *r);
 REISSNER_API void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[3]);
 
-/* Diagnostics: total fixed-point iterations and steps so far, and the largest final residual. */
+/* Diagnostics: total fixed-point iterations and steps so far (refined steps counted at their
+ * own length), the unconverged steps (failures: the fixed point did not converge, the step was
+ * taken with its last iterate; a rendering with any is not a reference), the steps the stiff
+ * integrator redid as two of half the length (refined), and the largest final residual. */
 typedef struct {
-    unsigned long steps, iterations, failures;
+    unsigned long steps, iterations, failures, refined;
     double max_residual;
 } reissner_reference_stats;
 REISSNER_API void reissner_reference_get_stats(const reissner_reference *r,
