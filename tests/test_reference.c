@@ -419,7 +419,7 @@ static void eight_mode_scene(reissner_scene *s, const char *amp)
 
 START_TEST(reference_stiff_agrees)
 {
-    enum { NS = 216 }; /* 1.5 ms at 144 kHz */
+    enum { NS = 72 }; /* 1.5 ms at 48 kHz (the reference runs at 144 kHz and decimates) */
     static double in[NS + 1], y[2][NS], z[2][NS];
     double *yo[2] = {y[0], y[1]}, *zo[2] = {z[0], z[1]};
     const char *integ[2] = {"stiff", "collocation"};
@@ -430,8 +430,9 @@ START_TEST(reference_stiff_agrees)
         tu_set(&s, "reference.integrator", integ[v]);
         reissner_reference *r;
         ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
-        ck_assert(fabs(reissner_reference_sample_rate(r) - 144000) < 1e-6);
-        reissner_scene_excitation(&s, 144000, 0, NS, in);
+        ck_assert(fabs(reissner_reference_internal_rate(r) - 144000) < 1e-6);
+        ck_assert(fabs(reissner_reference_sample_rate(r) - 48000) < 1e-6);
+        reissner_scene_excitation(&s, 48000, 0, NS, in);
         ck_assert_int_eq(reissner_reference_process(r, in, v ? zo : yo, NS), REISSNER_OK);
         reissner_reference_stats st;
         reissner_reference_get_stats(r, &st);
@@ -458,13 +459,13 @@ START_TEST(reference_strong_strike)
     char err[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
-    enum { NS = 432 }; /* 3 ms at 144 kHz; the strike lasts 1 ms */
+    enum { NS = 144 }; /* 3 ms at 48 kHz; the strike lasts 1 ms */
     static double in[NS], y[2][NS];
     double *yo[2] = {y[0], y[1]};
-    reissner_scene_excitation(&s, 144000, 0, NS, in);
-    ck_assert_int_eq(reissner_reference_process(r, in, yo, 160), REISSNER_OK);
+    reissner_scene_excitation(&s, 48000, 0, NS, in);
+    ck_assert_int_eq(reissner_reference_process(r, in, yo, 54), REISSNER_OK);
     double e0 = reissner_reference_energy(r);
-    ck_assert_int_eq(reissner_reference_process(r, in + 160, yo, NS - 160), REISSNER_OK);
+    ck_assert_int_eq(reissner_reference_process(r, in + 54, yo, NS - 54), REISSNER_OK);
     double e1 = reissner_reference_energy(r);
     reissner_reference_stats st;
     reissner_reference_get_stats(r, &st);

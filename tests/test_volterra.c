@@ -89,23 +89,15 @@ static void errors(const char *amp, double err[3][2])
         tu_set(&sn, "synth.order", o);
         run_orders(&sn, y[N - 1], &lat);
     }
-    /* reference at the internal rate, held input replicated, same decimator */
+    /* the reference at the internal rate (it holds the input and decimates by the same filter) */
     char errs[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, errs) == 0, "%s", errs);
-    reissner_decimator *d;
-    ck_assert_int_eq(reissner_decimator_create(3, 2, 48000, 20000, 120, &d, NULL), 0);
-    ck_assert_int_eq(reissner_decimator_delay(d), lat);
-    static double in[NS], zin[3 * NS], z[2][3 * NS], ref[2][NS];
+    ck_assert_int_eq(reissner_reference_latency(r), lat);
+    static double in[NS], ref[2][NS];
     reissner_scene_excitation(&s, 48000, 0, NS, in);
-    for (int t = 0; t < 3 * NS; t++) zin[t] = in[t / 3]; /* ZOH at 48 kHz = repeated samples */
-    double *zo[2] = {z[0], z[1]};
-    reissner_reference_process(r, zin, zo, 3 * NS);
-    for (int t = 0, k = 0; t < 3 * NS; t++) {
-        double xy[2] = {z[0][t], z[1][t]}, yy[2];
-        if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
-    }
-    reissner_decimator_free(d);
+    double *zo[2] = {ref[0], ref[1]};
+    reissner_reference_process(r, in, zo, NS);
     reissner_reference_free(r);
     for (int N = 1; N <= 3; N++)
         for (int o = 0; o < 2; o++) {
@@ -250,9 +242,9 @@ static double axial_error(int qs_on)
         nqs += reissner_model_modal(m)->modes[j].family == REISSNER_FAM_AXIAL &&
                !reissner_model_modal(m)->modes[j].dynamic;
     ck_assert_int_gt(nqs, 5);
-    static double in[N16], y[2][N16], zin[3 * N16], z[2][3 * N16], ref[2][N16];
+    static double in[N16], y[2][N16], ref[2][N16];
     static int have_ref = 0; /* the reference is the same for both calls */
-    double *yo[2] = {y[0], y[1]}, *zo[2] = {z[0], z[1]};
+    double *yo[2] = {y[0], y[1]}, *zo[2] = {ref[0], ref[1]};
     reissner_scene_excitation(&s, 16000, 0, N16, in);
     reissner_synth_process(sy, in, yo, N16);
     if (!have_ref) {
@@ -260,15 +252,8 @@ static double axial_error(int qs_on)
         tu_set(&sr, "synth.quasistatic", "on");
         reissner_reference *r;
         ck_assert_msg(reissner_reference_create(&sr, &r, err) == 0, "%s", err);
-        for (int t = 0; t < 3 * N16; t++) zin[t] = in[t / 3];
-        reissner_reference_process(r, zin, zo, 3 * N16);
-        reissner_decimator *d;
-        ck_assert_int_eq(reissner_decimator_create(3, 2, 16000, reissner_model_cutoff(m), 120, &d, NULL), 0);
-        for (int t = 0, k = 0; t < 3 * N16; t++) {
-            double xy[2] = {z[0][t], z[1][t]}, yy[2];
-            if (reissner_decimator_push(d, xy, yy)) ref[0][k] = yy[0], ref[1][k] = yy[1], k++;
-        }
-        reissner_decimator_free(d);
+        ck_assert_int_eq(reissner_reference_latency(r), reissner_synth_latency(sy));
+        reissner_reference_process(r, in, zo, N16);
         reissner_reference_free(r);
         have_ref = 1;
     }
@@ -395,7 +380,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
     tu_set(&s, "listen.position", "0.37,0.37,0.37,0.37");
     const int nq = 4, ord[4] = {2, 2, 3, 3}, ns = (int)(NS * fs / 48000);
     static double y[3][4][3][NS];
-    double cut = 0;
+    int lat = -1;
     for (int N = 2; N <= 3; N++) {
         reissner_scene sn = s;
         char o[16];
@@ -406,7 +391,7 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
         reissner_synth *sy;
         ck_assert_msg(reissner_model_create(&sn, &m, err) == 0, "%s", err);
         ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
-        cut = reissner_model_cutoff(m);
+        lat = reissner_synth_latency(sy);
         int nqs = 0;
         for (int j = 0; j < reissner_model_modal(m)->n; j++)
             nqs += reissner_model_modal(m)->modes[j].family == REISSNER_FAM_AXIAL &&
@@ -424,20 +409,11 @@ static void rates_case(double fs, double limit, int qs_rates_expected, double ou
     char errs[REISSNER_ERRLEN];
     reissner_reference *r;
     ck_assert_msg(reissner_reference_create(&s, &r, errs) == 0, "%s", errs);
-    reissner_decimator *d;
-    ck_assert_int_eq(reissner_decimator_create(3, nq, fs, cut, 120, &d, NULL), 0);
-    static double in[NS], zin[3 * NS], z[4][3 * NS], ref[4][NS];
+    ck_assert_int_eq(reissner_reference_latency(r), lat);
+    static double in[NS], ref[4][NS];
     reissner_scene_excitation(&s, fs, 0, (size_t)ns, in);
-    for (int t = 0; t < 3 * ns; t++) zin[t] = in[t / 3];
-    double *zo[4] = {z[0], z[1], z[2], z[3]};
-    reissner_reference_process(r, zin, zo, (size_t)(3 * ns));
-    for (int t = 0, k = 0; t < 3 * ns; t++) {
-        double xy[4] = {z[0][t], z[1][t], z[2][t], z[3][t]}, yy[4];
-        if (reissner_decimator_push(d, xy, yy))
-            for (int q = 0; q < nq; q++) ref[q][k] = yy[q];
-        if (t % 3 == 2) k++;
-    }
-    reissner_decimator_free(d);
+    double *zo[4] = {ref[0], ref[1], ref[2], ref[3]};
+    reissner_reference_process(r, in, zo, (size_t)ns);
     reissner_reference_free(r);
     const char *nm[4] = {"b1.vel", "x1.vel", "x2.vel", "x2.acc"};
     for (int q = 0; q < nq; q++) {

@@ -96,36 +96,30 @@ static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir,
     }
     double t0 = bu_now();
     reissner_reference *ref;
-    if (reissner_reference_create(s, &ref, err)) return -1;
-    reissner_decimator *d;
-    double pass = fmin(reissner_scene_effective_cutoff(s), 0.45 * s->sample_rate);
-    if (reissner_decimator_create(M, 2, s->sample_rate, pass, 120.0, &d, err)) {
-        reissner_reference_free(ref);
+    reissner_scene sm = *s;
+    char mv[16];
+    snprintf(mv, sizeof mv, "%d", M);
+    /* the reference runs at M·fs (the synth's internal rate for that oversampling) and decimates
+     * by the synth's filter itself */
+    if (reissner_scene_set(&sm, "synth.oversample", mv, err) ||
+        reissner_reference_create(&sm, &ref, err))
         return -1;
-    }
     double *in = calloc((size_t)ns + 1, sizeof *in);
     if (!in) {
-        reissner_decimator_free(d);
         reissner_reference_free(ref);
         snprintf(err, REISSNER_ERRLEN, "bench: out of memory");
         return -1;
     }
     reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns + 1, in);
-    int k = 0, rc = 0;
-    for (int t = 0; t < ns && !rc; t++)
-        for (int sub = 0; sub < M; sub++) {
-            double fz = in[t], z0, z1, *zo[2] = {&z0, &z1}, xy[2], yy[2];
-            if (s->excite_hold == REISSNER_HOLD_FOH) fz += (in[t + 1] - in[t]) * sub / M;
-            if (reissner_reference_process(ref, &fz, zo, 1) != REISSNER_OK) {
-                snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
-                rc = -1;
-                break;
-            }
-            xy[0] = z0, xy[1] = z1;
-            if (reissner_decimator_push(d, xy, yy) && k < ns) r0[k] = yy[0], r1[k] = yy[1], k++;
+    int rc = 0;
+    for (int t = 0; t < ns && !rc; t++) {
+        double *zo[2] = {&r0[t], &r1[t]};
+        if (reissner_reference_process(ref, &in[t], zo, 1) != REISSNER_OK) {
+            snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
+            rc = -1;
         }
+    }
     free(in);
-    reissner_decimator_free(d);
     reissner_reference_free(ref);
     if (rc) return -1;
     *secs = bu_now() - t0;

@@ -26,6 +26,14 @@ static double now(void)
     return ts.tv_sec + 1e-9 * ts.tv_nsec;
 }
 
+/* Process CPU time (the machine may be shared: wall time alone says little). */
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+}
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -48,34 +56,10 @@ static void usage(FILE *f)
                "  --quiet         print nothing but errors\n");
 }
 
-/* The reference at M times the output rate: the held input replicated (ZOH) or interpolated
- * (FOH) at the internal rate, outputs decimated by the synth's filter.  Output t is the decimated
- * frame at internal index t·M (the decimator is aligned to index 0). */
-static reissner_status reference_oversampled(reissner_reference *ref, reissner_decimator *dec,
-                                             int M, reissner_hold hold, const double *force,
-                                             size_t pos, size_t n, int nch, double **outp)
-{
-    reissner_status st = REISSNER_OK;
-    double y[REISSNER_MAX_OUTPUTS], frame[REISSNER_MAX_OUTPUTS], *fp[REISSNER_MAX_OUTPUTS];
-    for (int o = 0; o < nch; o++) fp[o] = &frame[o];
-    for (size_t i = 0; i < n; i++) {
-        size_t t = pos + i;
-        for (int sub = 0; sub < M; sub++) {
-            double f = force[t];
-            if (hold == REISSNER_HOLD_FOH) f += (force[t + 1] - force[t]) * sub / M;
-            if (reissner_reference_process(ref, &f, fp, 1) != REISSNER_OK) st = REISSNER_ENUM;
-            if (reissner_decimator_push(dec, frame, y))
-                for (int o = 0; o < nch; o++) outp[o][i] = y[o];
-        }
-    }
-    return st;
-}
-
 /* Everything main allocates, so that every exit path frees it (leak checkers stay quiet). */
 static reissner_model *model;
 static reissner_synth *syn;
 static reissner_reference *ref;
-static reissner_decimator *ref_dec;
 static float *interleaved;
 static double *data, *force, *force_file;
 static SNDFILE *out_file;
@@ -91,8 +75,7 @@ static void cleanup(void)
     reissner_synth_free(syn);
     reissner_model_free(model);
     reissner_reference_free(ref);
-    reissner_decimator_free(ref_dec);
-    syn = NULL, model = NULL, ref = NULL, ref_dec = NULL;
+    syn = NULL, model = NULL, ref = NULL;
 }
 
 static int fail(const char *msg)
@@ -234,21 +217,12 @@ int main(int argc, char **argv)
     }
 
     /* plan: the Volterra synth, or the exact reference solver (slow: its cost is printed) */
-    int ref_over = 1;
     double t0 = now();
     if (reissner_scene_validate(&scene, err)) return fail(err);
     const int use_ref = scene.engine == REISSNER_ENGINE_REFERENCE;
     if (use_ref) {
+        /* it runs at the synth's internal rate and decimates by the synth's filter itself */
         if (reissner_reference_create(&scene, &ref, err)) return fail(err);
-        ref_over = (int)llround(reissner_reference_sample_rate(ref) / scene.sample_rate);
-        if (ref_over > 1) {
-            /* the reference runs at the synth's internal rate; its outputs come back through
-             * the same linear-phase decimator as the synth's (MATH §6) */
-            double pass = fmin(reissner_scene_effective_cutoff(&scene), 0.45 * scene.sample_rate);
-            if (reissner_decimator_create(ref_over, scene.n_outputs, scene.sample_rate, pass,
-                                          120.0, &ref_dec, err))
-                return fail(err);
-        }
     } else {
         if (reissner_model_create(&scene, &model, err)) return fail(err);
         if (reissner_synth_create(model, &syn, err)) return fail(err);
@@ -287,7 +261,7 @@ int main(int argc, char **argv)
     for (int o = 0; o < nch; o++) outp[o] = outbuf[o];
     if (!interleaved || !data) return fail("out of memory for the output");
 
-    /* the whole force signal (one sample of look-ahead for the reference's FOH) */
+    /* the whole force signal */
     force = calloc(total + 2, sizeof *force);
     if (!force) return fail("out of memory for the input");
     if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
@@ -298,26 +272,21 @@ int main(int argc, char **argv)
     } else {
         reissner_scene_excitation(sc, fs, 0, total + 1, force);
     }
-    double t1 = now(), last = t1;
+    double t1 = now(), last = t1, c1 = cpu_now();
     int shown = 0, rc = 0;
     double first_fault = -1; /* sample position of the first block with a fault */
     for (size_t pos = 0; pos < total; pos += BLOCK) {
         size_t n = total - pos < BLOCK ? total - pos : BLOCK;
         memcpy(inbuf, force + pos, n * sizeof *inbuf);
-        reissner_status pst = use_ref && ref_dec
-                                  ? reference_oversampled(ref, ref_dec, ref_over,
-                                                          sc->excite_hold, force, pos, n, nch,
-                                                          outp)
-                              : use_ref ? reissner_reference_process(ref, inbuf, outp, n)
+        reissner_status pst = use_ref     ? reissner_reference_process(ref, inbuf, outp, n)
                           : per_order ? reissner_synth_process_orders(syn, inbuf, outp, n)
                                       : reissner_synth_process(syn, inbuf, outp, n);
         if (pst != REISSNER_OK) {
-            if (use_ref)
+            if (use_ref && first_fault < 0)
                 fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
-                                "or went non-finite near t = %.4f s\n",
+                                "or went non-finite near t = %.4f s (the count follows)\n",
                         pos / fs);
-            else if (first_fault < 0)
-                first_fault = (double)pos;
+            if (first_fault < 0) first_fault = (double)pos;
             rc = 1;
         }
         for (size_t i = 0; i < n; i++)
@@ -332,7 +301,7 @@ int main(int argc, char **argv)
             shown = 1;
         }
     }
-    double t_run = now() - t1;
+    double t_run = now() - t1, c_run = cpu_now() - c1;
     if (shown) fprintf(stderr, "\n");
     if (syn) {
         reissner_synth_status ss;
@@ -393,20 +362,35 @@ int main(int argc, char **argv)
             const reissner_modal *mb = reissner_reference_modal(ref);
             reissner_reference_stats rs;
             reissner_reference_get_stats(ref, &rs);
+            const int stiff = sc->ref_integrator == REISSNER_REF_STIFF;
             printf("engine: exact reference solver, %d modes (all dynamic), %d quadrature points, "
                    "%d internal steps per sample\n",
                    mb->n, reissner_reference_n_points(ref), reissner_reference_substeps(ref));
+            if (stiff)
+                printf("  integrator: stiff (3-node Radau IIA; %d modes above omega h = 2 by the "
+                       "L-stable collocation); pointwise rule checked against its double: %.2g\n",
+                       reissner_reference_stiff_modes(ref), reissner_reference_rule_error(ref));
+            else
+                printf("  integrator: collocation (2-node exponential Radau, every mode "
+                       "resolved)\n");
             for (int f = 0; f < REISSNER_NFAM; f++)
                 if (mb->set.kmax[f] >= 0)
                     printf("  %-8s k <= %d (first reached at order %d)\n",
                            reissner_family_name((reissner_family)f), mb->set.kmax[f],
                            mb->set.first_order[f]);
-            printf("  fixed point: %.2f iterations per step, %lu steps unconverged\n",
-                   rs.steps ? (double)rs.iterations / rs.steps : 0.0, rs.failures);
-            if (ref_dec)
-                printf("latency: %d samples (run at %dx the output rate, decimated by the synth's "
+            printf("  fixed point: %.2f iterations per step, %lu steps refined, %lu steps "
+                   "unconverged, %lu non-finite resets\n",
+                   rs.steps ? (double)rs.iterations / rs.steps : 0.0, rs.refined, rs.failures,
+                   rs.resets);
+            if (rs.failures || rs.resets)
+                printf("  NOT CONVERGED: %lu unconverged steps, %lu resets: this rendering is not "
+                       "the exact solution (exit status 1)\n",
+                       rs.failures, rs.resets);
+            if (reissner_reference_internal_rate(ref) > sc->sample_rate)
+                printf("latency: %d samples (run at %gx the output rate, decimated by the synth's "
                        "linear-phase filter)\n",
-                       reissner_decimator_delay(ref_dec), ref_over);
+                       reissner_reference_latency(ref),
+                       reissner_reference_internal_rate(ref) / sc->sample_rate);
         }
         printf("excite: %s %s %s at %.4g of the length, direction (%.3g, %.3g, %.3g), %s "
                "%g%s\n",
@@ -459,13 +443,24 @@ int main(int argc, char **argv)
         printf("wrote %s: %zu frames, %d channels, %.0f Hz, %.3f s\n", outpath, total, nch, fs, dur);
         double rtf = t_run > 0 ? dur / t_run : INFINITY;
         if (rtf >= 1.0)
-            printf("compute: plan %.3f s, render %.3f s, real-time factor %.1fx (%.1f ns per "
-                   "output sample)\n",
-                   t_plan, t_run, rtf, 1e9 * t_run / (double)total);
+            printf("compute: plan %.3f s, render %.3f s (CPU %.3f s), real-time factor %.1fx "
+                   "(%.1f ns per output sample)\n",
+                   t_plan, t_run, c_run, rtf, 1e9 * t_run / (double)total);
         else
-            printf("compute: plan %.3f s, render %.3f s, %.4g s of compute per second of sound "
-                   "(%.4g ms per output sample)\n",
-                   t_plan, t_run, t_run / dur, 1e3 * t_run / (double)total);
+            printf("compute: plan %.3f s, render %.3f s (CPU %.3f s), %.4g s of compute per "
+                   "second of sound (CPU %.4g s; %.4g ms per output sample)\n",
+                   t_plan, t_run, c_run, t_run / dur, c_run / dur, 1e3 * t_run / (double)total);
+    }
+    if (ref) {
+        reissner_reference_stats rs;
+        reissner_reference_get_stats(ref, &rs);
+        if (rs.failures || rs.resets) {
+            fprintf(stderr,
+                    "reissner-render: error: the reference solver left %lu steps unconverged and "
+                    "reset %lu times: the output is not the exact solution\n",
+                    rs.failures, rs.resets);
+            rc = 1;
+        }
     }
     cleanup();
     return rc;

@@ -15,6 +15,7 @@
 #include "fieldgrid.h"
 #include "outputs.h"
 #include "internal.h"
+#include "reissner/decimator.h"
 #include "reissner/operators.h"
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
@@ -75,6 +76,11 @@ struct reissner_reference {
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
     double *symbuf;   /* its allocation */
+    /* input and output at the scene's rate: M internal samples per output sample (D10) */
+    int M;
+    double fs_out, fout_prev;
+    reissner_decimator *dec; /* NULL for M = 1 */
+    double *frame, *yout;
 };
 
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
@@ -94,7 +100,8 @@ void reissner_reference_free(reissner_reference *r)
     reissner_modal_free(&r->modal);
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
-    double *arrs[] = {r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->proj, r->r0, r->fldl,
+    reissner_decimator_free(r->dec);
+    double *arrs[] = {r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->frame, r->yout, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
@@ -391,6 +398,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     if ((st = reissner_beam_init(&r->beam, &s->beam, err))) goto fail;
     int over = s->oversample > 0 ? s->oversample : s->order;
     r->fs = s->sample_rate * over;
+    r->M = over;
+    r->fs_out = s->sample_rate;
     double cutoff = reissner_scene_effective_cutoff(s);
     unsigned fam = reissner_input_families(s->load_type, s->excite_direction);
     reissner_modeset set;
@@ -465,6 +474,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->save = alloc0((size_t)REF_LEVELS * n * (2 + SNODES), &fail);
     r->Nprev = alloc0((size_t)n * SNODES, &fail);
     r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
+    r->frame = alloc0(REISSNER_MAX_OUTPUTS, &fail);
+    r->yout = alloc0(REISSNER_MAX_OUTPUTS, &fail);
     r->beta0 = alloc0((size_t)n, &fail);
     r->beta1 = alloc0((size_t)n, &fail);
     r->amp = alloc0(3 * 6 * K1, &fail);
@@ -481,6 +492,15 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
         st = rs_error(err, REISSNER_ENOMEM, "reference: out of memory (%d modes, %d points)", n,
                       r->np);
         goto fail;
+    }
+    if (r->M > 1) {
+        /* the synth's decimator (D10): same passband, attenuation and alignment (the frames of
+         * output sample t are internal instants tM − M + 1 .. tM; output t is the one at tM) */
+        double pass = fmin(cutoff, 0.45 * s->sample_rate);
+        int nch = s->n_outputs > 0 ? s->n_outputs : 1;
+        if ((st = reissner_decimator_create(r->M, nch, s->sample_rate, pass, 120.0, &r->dec, err)))
+            goto fail;
+        reissner_decimator_align(r->dec, 1);
     }
     /* the stiff integrator folds the symmetric Gauss grid (the collocation one stays as it was) */
     if (s->ref_integrator == REISSNER_REF_STIFF && grid_symmetric(&r->grid)) r->symw = r->symbuf;
@@ -536,6 +556,11 @@ void reissner_reference_reset(reissner_reference *r)
     memset(r->Nprev, 0, n * SNODES * sizeof(double));
     r->hprev = r->h;
     r->fprev = 0;
+    r->fout_prev = 0;
+    if (r->dec) {
+        reissner_decimator_reset(r->dec);
+        reissner_decimator_align(r->dec, 1);
+    }
 }
 
 /* Accessors of a NULL reference give NULL, NaN or 0. */
@@ -543,7 +568,12 @@ const reissner_modal *reissner_reference_modal(const reissner_reference *r)
 {
     return r ? &r->modal : NULL;
 }
-double reissner_reference_sample_rate(const reissner_reference *r) { return r ? r->fs : NAN; }
+double reissner_reference_sample_rate(const reissner_reference *r) { return r ? r->fs_out : NAN; }
+double reissner_reference_internal_rate(const reissner_reference *r) { return r ? r->fs : NAN; }
+int reissner_reference_latency(const reissner_reference *r)
+{
+    return r && r->dec ? reissner_decimator_delay(r->dec) : 0;
+}
 int reissner_reference_substeps(const reissner_reference *r) { return r ? r->substeps : 0; }
 int reissner_reference_n_points(const reissner_reference *r) { return r ? r->np : 0; }
 double reissner_reference_rule_error(const reissner_reference *r) { return r ? r->rule_error : NAN; }
@@ -1091,47 +1121,84 @@ static double output_value(const reissner_reference *r, const reissner_output *o
     return rs_output_exact(&r->beam, o, X, &pt);
 }
 
+/* One internal sample: advance to the next internal instant with the input's value f there (the
+ * hold of the scene over the interval), and write the exact outputs at that instant into frame.
+ * 1 if every step converged and everything stayed finite; a non-finite state resets to rest. */
+static int internal_sample(reissner_reference *r, double f, double *frame, int *nonfinite)
+{
+    const int m = r->substeps;
+    const double hs = 1.0 / r->fs;
+    double *acc = r->nodeacc; /* reuse: accelerations at the sample instant */
+    int ok = 1;
+    /* input over [t_{n−1}, t_n]: ZOH holds F[n−1]; FOH is linear F[n−1] → F[n] */
+    double f0 = r->fprev, slope = 0;
+    if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
+    for (int k = 0; k < m; k++)
+        if (!(r->ns == SNODES ? stiff_advance(r, 0, f0 + slope * k * r->h, slope)
+                              : ref_step(r, f0 + slope * k * r->h, slope)))
+            ok = 0;
+    r->fprev = f;
+    /* outputs at t_n: η̈ from the collocation forcing at the step end, with the input's right
+     * limit F[n] (for ZOH the force jumps to F[n] at t_n) */
+    for (int j = 0; j < r->n; j++) {
+        const reissner_mode *md = &r->modal.modes[j];
+        double g = r->beta0[j] + r->proj[j] * (f - (f0 + slope * hs));
+        acc[j] = g - 2.0 * md->sigma * r->etad[j] - md->omega * md->omega * r->eta[j];
+    }
+    double chk = 0;
+    for (int o = 0; o < r->scene.n_outputs; o++) {
+        frame[o] = output_value(r, &r->scene.outputs[o], acc);
+        chk += frame[o] - frame[o]; /* NaN for a non-finite output */
+    }
+    for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
+    *nonfinite = !isfinite(chk);
+    return ok && !*nonfinite;
+}
+
+/* Back to rest after a non-finite value, the decimator's history included. */
+static void nonfinite_reset(reissner_reference *r)
+{
+    reissner_reference_reset(r);
+    r->stats.resets++;
+}
+
 reissner_status reissner_reference_process(reissner_reference *r, const double *in,
                                            double *const *out, size_t n)
 {
     if (!r || (!out && n > 0)) return REISSNER_EINVAL;
     reissner_status st = REISSNER_OK;
-    const int m = r->substeps;
-    const double hs = 1.0 / r->fs;
-    double *acc = r->nodeacc; /* reuse: accelerations at the sample instant */
+    const int M = r->M, no = r->scene.n_outputs;
+    const int foh = r->scene.excite_hold == REISSNER_HOLD_FOH;
     for (size_t t = 0; t < n; t++) {
         double f = in ? in[t] : 0.0;
         if (!isfinite(f)) { /* as the synth: back to rest, report (the sample is taken as 0) */
-            reissner_reference_reset(r);
+            nonfinite_reset(r);
             f = 0;
             st = REISSNER_ENUM;
         }
-        /* input over [t_{n−1}, t_n]: ZOH holds F[n−1]; FOH is linear F[n−1] → F[n] */
-        double f0 = r->fprev, slope = 0;
-        if (r->scene.excite_hold == REISSNER_HOLD_FOH) slope = (f - f0) / hs;
-        for (int k = 0; k < m; k++)
-            if (!(r->ns == SNODES ? stiff_advance(r, 0, f0 + slope * k * r->h, slope)
-                                  : ref_step(r, f0 + slope * k * r->h, slope)))
-                st = REISSNER_ENUM;
-        r->fprev = f;
-        /* outputs at t_n: η̈ from the collocation forcing at the step end, with the input's right
-         * limit F[n] (for ZOH the force jumps to F[n] at t_n) */
-        for (int j = 0; j < r->n; j++) {
-            const reissner_mode *md = &r->modal.modes[j];
-            double g = r->beta0[j] + r->proj[j] * (f - (f0 + slope * hs));
-            acc[j] = g - 2.0 * md->sigma * r->etad[j] - md->omega * md->omega * r->eta[j];
+        /* the output interval [t − 1, t] is M internal samples; the input at internal instant
+         * t − 1 + sub/M: FOH linear from the previous output sample, ZOH held, with the new
+         * sample's value only at the interval's end (its right limit, as the synth's runtime) */
+        const double fa = r->fout_prev;
+        int bad = 0;
+        for (int sub = 1; sub <= M; sub++) {
+            double fi = foh ? fa + (f - fa) * sub / M : (sub < M ? fa : f), *fr = r->frame;
+            int nf;
+            if (!internal_sample(r, fi, fr, &nf)) st = REISSNER_ENUM;
+            if (nf) {
+                nonfinite_reset(r);
+                bad = 1;
+                break;
+            }
+            if (M == 1) {
+                for (int o = 0; o < no; o++) out[o][t] = fr[o];
+            } else if (reissner_decimator_push(r->dec, fr, r->yout)) {
+                for (int o = 0; o < no; o++) out[o][t] = r->yout[o];
+            }
         }
-        double chk = 0;
-        for (int o = 0; o < r->scene.n_outputs; o++) {
-            out[o][t] = output_value(r, &r->scene.outputs[o], acc);
-            chk += out[o][t] - out[o][t]; /* NaN for a non-finite output */
-        }
-        for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
-        if (!isfinite(chk)) {
-            reissner_reference_reset(r);
-            for (int o = 0; o < r->scene.n_outputs; o++) out[o][t] = 0;
-            st = REISSNER_ENUM;
-        }
+        if (bad)
+            for (int o = 0; o < no; o++) out[o][t] = 0;
+        r->fout_prev = bad ? 0.0 : f;
     }
     return st;
 }

@@ -25,6 +25,7 @@
 #ifndef REISSNER_REFERENCE_H
 #define REISSNER_REFERENCE_H
 #include "common.h"
+#include "decimator.h"
 #include "modal.h"
 #include "scene.h"
 
@@ -34,20 +35,28 @@ extern "C" {
 
 typedef struct reissner_reference reissner_reference;
 
-/* Plan the reference solver of a scene (validated first, copied).  Sample rate: the scene's
- * synth.sample_rate times the synth's oversampling (1 at order 1), internal step: that period
- * divided by [reference] substeps (0 = automatic: the highest source frequency, order·cutoff,
- * resolved to ωh ≤ 1). */
+/* Plan the reference solver of a scene (validated first, copied).  It runs at the synth's
+ * internal rate, the scene's synth.sample_rate times the synth's oversampling M (1 at order 1),
+ * with [reference] substeps internal steps per internal sample (0 = automatic: stiff, every mode
+ * up to the cutoff at ω h ≤ 2; collocation, every mode resolved, ω h ≤ 1, or damped within a
+ * step, σ h ≥ 1), and takes its input and gives its outputs at synth.sample_rate, like the synth:
+ * the input held or interpolated over the internal samples by the scene's [excite] hold, the
+ * outputs decimated by the synth's linear-phase filter (D10; latency below). */
 REISSNER_API reissner_status reissner_reference_create(const reissner_scene *scene,
                                                        reissner_reference **out, char *err);
 REISSNER_API void reissner_reference_free(reissner_reference *r);
 REISSNER_API void reissner_reference_reset(reissner_reference *r);
 
-/* The reference's modal basis (all modes dynamic), sample rate and internal steps per sample. */
+/* The reference's modal basis (all modes dynamic); the rate of process() (the scene's
+ * synth.sample_rate) and the internal rate (M times it); internal steps per internal sample; the
+ * points of the pointwise rule; the outputs' delay in samples (the decimator's, as
+ * reissner_synth_latency; 0 for M = 1): output i represents time (i − latency)/fs. */
 REISSNER_API const reissner_modal *reissner_reference_modal(const reissner_reference *r);
 REISSNER_API double reissner_reference_sample_rate(const reissner_reference *r);
+REISSNER_API double reissner_reference_internal_rate(const reissner_reference *r);
 REISSNER_API int reissner_reference_substeps(const reissner_reference *r);
 REISSNER_API int reissner_reference_n_points(const reissner_reference *r);
+REISSNER_API int reissner_reference_latency(const reissner_reference *r);
 
 /* The pointwise rule's own error: with the stiff integrator the Gauss–Legendre rule is sized at
  * plan time by a doubling check (from the points of P = 3 kmax, growing by half until the
@@ -59,9 +68,10 @@ REISSNER_API int reissner_reference_n_points(const reissner_reference *r);
 REISSNER_API double reissner_reference_rule_error(const reissner_reference *r);
 REISSNER_API int reissner_reference_stiff_modes(const reissner_reference *r);
 
-/* Process n samples (same contract as reissner_synth_process): in[i] the input force, out[o][i]
- * the exact outputs.  Returns REISSNER_ENUM when the fixed point did not converge or a value went
- * non-finite (the solver then resets to rest). */
+/* Process n samples at synth.sample_rate (same contract as reissner_synth_process): in[i] the
+ * input force (NULL = silence), out[o][i] the exact outputs, decimated when M > 1.  Returns
+ * REISSNER_ENUM when a step's fixed point did not converge (stats.failures) or a value went
+ * non-finite (the solver then resets to rest, stats.resets; that output sample is 0). */
 REISSNER_API reissner_status reissner_reference_process(reissner_reference *r, const double *in,
                                                         double *const *out, size_t n);
 
@@ -79,9 +89,10 @@ REISSNER_API void reissner_reference_angular_momentum(const reissner_reference *
 /* Diagnostics: total fixed-point iterations and steps so far (refined steps counted at their
  * own length), the unconverged steps (failures: the fixed point did not converge, the step was
  * taken with its last iterate; a rendering with any is not a reference), the steps the stiff
- * integrator redid as two of half the length (refined), and the largest final residual. */
+ * integrator redid as two of half the length (refined), the resets to rest after a non-finite
+ * value (resets), and the largest final residual. */
 typedef struct {
-    unsigned long steps, iterations, failures, refined;
+    unsigned long steps, iterations, failures, refined, resets;
     double max_residual;
 } reissner_reference_stats;
 REISSNER_API void reissner_reference_get_stats(const reissner_reference *r,
