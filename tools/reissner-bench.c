@@ -603,6 +603,7 @@ static void usage(FILE *f)
             "       reissner-bench --accuracy [--preset NAME] [--quick] [--csv FILE] [--plot PREFIX]\n"
             "                      [--cache DIR]\n"
             "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE] [--cache DIR]\n"
+            "       reissner-bench --reference [--quick] [--csv FILE]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
             "  then the real-time factor of the default scene (steel-e2, order 1, 48 kHz).\n"
@@ -618,6 +619,10 @@ static void usage(FILE *f)
             "                are cached in --cache DIR (default ./reissner-ref-cache)\n"
             "  --domain      the amplitude where order 3 stops improving on order 1, with the\n"
             "                convergence indicators there (their thresholds' calibration)\n"
+            "  --reference   the exact reference solver: CPU and wall seconds of compute per\n"
+            "                second of sound of both integrators (default and 8-mode scenes,\n"
+            "                0.001-10 N), unconverged steps, and the stiff integrator's error\n"
+            "                against 4x its substeps over 20 ms at 0.3 N\n"
             "  --decay [S]   instead: ns/sample per second of a decaying strike, order 1 for S\n"
             "                seconds (default 60, 1 to 3600) and order 2 for S/4 (denormals)\n"
             "  --help        this text\n");
@@ -627,11 +632,12 @@ int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c 
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
 int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
+int rbench_reference(int quick, FILE *csv); /* common_rbench.c */
 
 int main(int argc, char **argv)
 {
     const char *csv = NULL, *plot = NULL, *preset = "steel-e2", *cache = "reissner-ref-cache";
-    int quick = 0, orders = 0, accuracy = 0, domain = 0;
+    int quick = 0, orders = 0, accuracy = 0, domain = 0, reference = 0;
     double decay = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
@@ -647,6 +653,8 @@ int main(int argc, char **argv)
             accuracy = 1;
         } else if (!strcmp(a, "--domain")) {
             domain = 1;
+        } else if (!strcmp(a, "--reference")) {
+            reference = 1;
         } else if (!strcmp(a, "--cache")) {
             if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --cache needs a directory");
             cache = argv[++i];
@@ -679,6 +687,16 @@ int main(int argc, char **argv)
                      a[0] == '-' ? "option" : "argument", a);
             return fail(msg);
         }
+    }
+    if (reference) {
+        FILE *cf = NULL;
+        if (csv && !(cf = fopen(csv, "w"))) {
+            snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
+            return fail(msg);
+        }
+        int rc = rbench_reference(quick, cf) ? 1 : 0;
+        if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
+        return rc;
     }
     if (accuracy || domain) {
         FILE *cf = NULL;
