@@ -83,6 +83,7 @@ static void energy_order(const char *integrator, double order)
         tu_set(&s, "excite.amplitude", "50");
         tu_set(&s, "excite.duration", "0.002");
         tu_set(&s, "reference.integrator", integrator);
+        tu_set(&s, "reference.tolerance", "1e-14"); /* the fixed point far below the drifts */
         char sub[8];
         snprintf(sub, sizeof sub, "%d", subs[t]);
         tu_set(&s, "reference.substeps", sub);

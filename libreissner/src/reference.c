@@ -128,9 +128,11 @@ static double *alloc0(size_t n, int *fail)
  * half the length, down to h/2^(REF_LEVELS − 1) (there FP_MAXIT iterations, then counted). */
 #define REF_LEVELS 6
 #define FP_COARSE 30
-#ifndef REF_TOL
-#define REF_TOL 1e-12 /* the fixed point's tolerance, relative to the linear terms (D12) */
-#endif
+/* The stiff fixed point's tolerance, relative to the linear terms, is reference.tolerance (D12;
+ * default 1e-9; the collocation integrator keeps 1e-12).  Measured, 1e-9 against 1e-12: the outputs
+ * equal to -168 dB (8-mode scene, 0.3 N, 20 ms), the same distance to the collocation integrator
+ * (-132.1 dB) and to 8x the substeps on the default scene (-89.2 dB at one step per sample),
+ * energy drift 9.5e-10 over 1 s lossless; 1.3 to 3x fewer iterations. */
 
 /* Γ_m(τ) = ∫0^τ e^{A(τ−u)} e2 u^m du for A = [[0, 1], [−ω², −2σ]], m = 0 … mmax (D12):
  * the series Σ_n A^n e2 τ^{n+m+1} m!/(n+m+1)! while ρ = (ω + 2σ) τ ≤ 2 (or ω = 0), else the
@@ -341,7 +343,7 @@ static reissner_status rule_nonlinear(reissner_reference *r, int np, const doubl
  * point) or within 1e-13 of the linear terms (their rounding floor), at most np_max points; the error is reported (reissner_reference_rule_error). */
 #define REF_RULE_TOL 1e-9
 #ifndef REF_RULE_P0
-#define REF_RULE_P0 3.0 /* the first rule tried: P = 3 kmax */
+#define REF_RULE_P0 2.0 /* the first rule tried: P = 2 kmax */
 #endif
 static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
 {
@@ -447,7 +449,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
 
     /* quadrature: P = (order + 2) kmax, about πP/4 + 9 P^{1/3} Gauss–Legendre points (§6), for
      * the collocation integrator; the stiff one sizes its rule by a doubling check below, from
-     * P = 3 kmax up to at most 4× the points of P = (order + 2) kmax */
+     * P = 2 kmax (the linear terms exactly) up to at most 4× the points of P = (order + 2) kmax */
     double P = (s->ref_order + 2.0) * (kmax > 0 ? kmax : 1);
     r->np = gl_points(P);
     const int np_max = 4 * r->np;
@@ -1039,7 +1041,7 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
 #endif
         if (!isfinite(dmax)) break;
         /* the convergence test of D9 */
-        if (dmax <= REF_TOL * (nmax + lmax) ||
+        if (dmax <= r->scene.ref_tolerance * (nmax + lmax) ||
             (it >= 2 && dmax > 0.5 * dprev && dmax <= 1e-6 * nmax + 1e-10 * lmax)) {
             memcpy(r->N, r->Nnew, (size_t)(S * n) * sizeof(double));
             ok = 1;

@@ -227,7 +227,7 @@ enum {
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
-    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS, K_RF_INTEGRATOR,
+    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS, K_RF_INTEGRATOR, K_RF_TOLERANCE,
     K_COUNT
 };
 
@@ -372,6 +372,8 @@ static const keydef keys[K_COUNT] = {
      "0 = auto", W_LIGHT},
     {K_RF_INTEGRATOR, S_REFERENCE, "integrator", T_ENUM, 0, 0, 0, 0, nm_integrator, "", NULL,
      W_LIGHT},
+    {K_RF_TOLERANCE, S_REFERENCE, "tolerance", T_REAL, OFF(ref_tolerance), 1e-15, 1e-6, 0, NULL,
+     "", "the stiff integrator's fixed-point tolerance, relative to the linear terms", W_LIGHT},
 };
 
 static double *real_field(reissner_scene *s, const keydef *k)
@@ -551,6 +553,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->ref_cap = 0;
     s->ref_substeps = 0;
     s->ref_integrator = REISSNER_REF_STIFF;
+    s->ref_tolerance = 1e-9;
 }
 
 void reissner_scene_default(reissner_scene *s)

@@ -18,8 +18,9 @@
  *   collocation (D9): exponential Radau collocation with s = 2 nodes c = (1/3, 1), every mode's
  *     flow exact, every mode resolved (ω h ≤ 1) or damped within a step (σ h ≥ 1).
  * Either way the node values of N solve a fixed point (Anderson acceleration) to changes below
- * 1e-12 of the linear terms, or to stagnation at the rounding floor; a step that does not get
- * there is counted (reissner_reference_stats.failures).  The input samples are reconstructed by the scene's
+ * 1e-9 (stiff) or 1e-12 (collocation) of the linear terms, or to stagnation at the rounding floor;
+ * the stiff integrator redoes a step that does not get there as two halves (up to 5 times), and a
+ * step that still does not is counted (reissner_reference_stats.failures).  The input samples are reconstructed by the scene's
  * [excite] hold, exactly as in the synth.  Outputs are the exact nonlinear quantities: u, the
  * world displacement V(a) b and its rates, the support wrench R(0) Λ(0) − Λ0. */
 #ifndef REISSNER_REFERENCE_H
@@ -59,7 +60,7 @@ REISSNER_API int reissner_reference_n_points(const reissner_reference *r);
 REISSNER_API int reissner_reference_latency(const reissner_reference *r);
 
 /* The pointwise rule's own error: with the stiff integrator the Gauss–Legendre rule is sized at
- * plan time by a doubling check (from the points of P = 3 kmax, growing by half until the
+ * plan time by a doubling check (from the points of P = 2 kmax, growing by half until the
  * nonlinear forcing N at a test state, the static deflection under twice the scene's force
  * amplitude, agrees with a rule of twice the points within 1e-9 of its size); this returns that
  * relative difference (NaN for the collocation integrator, whose rule is P = (order + 2) kmax

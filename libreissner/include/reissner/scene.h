@@ -85,6 +85,7 @@ typedef struct {
     int ref_cap;          /* cap on reference modes per family, 0 = default */
     int ref_substeps;     /* internal steps per (internal) sample, 0 = automatic */
     reissner_ref_integrator ref_integrator; /* the reference's time integrator */
+    double ref_tolerance; /* the stiff integrator's fixed-point tolerance (relative) */
 
     /* [listen] pending position list.  `listen.position` and `listen.quantity` are separate keys
      * that may come in either order, so the last position list given is kept here until it is
