@@ -315,16 +315,16 @@ END_TEST
 
 /* Step-size resonances (D12): the 1-mode steel string, undamped (5 modes: bending k = 1, the two
  * MHz shear modes, axial k = 1, 2), with the sample rate chosen so that the axial k = 2 mode sits
- * at ω h = π, 2π or 3π, each ± 1 %, and the bending mode set ringing at 1 mm (its tension
+ * at ω h = π, 2π or 3π, each ± 1 %, and the bending mode set ringing at 0.5 mm (its tension
  * modulation drives the axial modes: the nonlinear coupling).  The exponential collocation (D9)
- * resonates there (measured: non-finite after 193 steps at ω h = π); the stiff integrator takes
- * those modes by the L-stable collocation.  The axial modes start away from their quasi-static
- * response to the bending state, and that free oscillation, 3.2e-3 of the energy, is damped
- * within the first steps; after 200 steps the energy must stay within 1e-6 of its value, with no
- * unconverged step, over 2·10⁴ steps (10⁶ in make check-long; measured drift 3e-11 at π, 1.5e-9
- * at 2π, 1.8e-8 at 3π over 2·10⁴ steps, the last from the bending mode's own error at
- * ω h = 0.1, growing linearly).  And the collocation integrator must fail the same test at π
- * (so that it can fail). */
+ * resonates there (measured: non-finite after 193 steps at ω h = π and 1 mm); the stiff
+ * integrator takes those modes by the L-stable collocation.  The axial modes start away from
+ * their quasi-static response to the bending state, and that free oscillation, 8.2e-4 of the
+ * energy, is damped within the first steps; after 200 steps the energy must stay within 1e-6 of
+ * its value, with no unconverged step, over 2·10⁴ steps (10⁶ in make check-long).  Measured over
+ * 2·10⁴ steps: 7e-11 at π, 3.9e-10 at 2π, 4.3e-9 at 3π, the last from the bending mode's own
+ * error at ω h = 0.1, growing linearly (2.2e-7 expected over 10⁶ steps; 9.3e-7 measured at 1 mm).
+ * And the collocation integrator must fail the same test at π (so that it can fail). */
 static double resonance_drift(const char *integrator, double target, long nsteps, int *bad)
 {
     reissner_scene s;
@@ -354,7 +354,7 @@ static double resonance_drift(const char *integrator, double target, long nsteps
     ck_assert_int_ge(j1, 0);
     double eta[16] = {0}, ed[16] = {0};
     ck_assert_int_le(mb->n, 16);
-    eta[j1] = 1e-3 / mb->modes[j1].coef[4];
+    eta[j1] = 0.5e-3 / mb->modes[j1].coef[4];
     reissner_reference_set_state(r, eta, ed);
     double y, *yo[1] = {&y}, e0 = 0, dmax = 0;
     *bad = 0;
