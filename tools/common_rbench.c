@@ -100,7 +100,7 @@ int rbench_reference(int quick, FILE *csv)
         {"8-mode", 1, "3", "stiff", 5e-3, 2e-3},
         {"8-mode", 1, "10", "stiff", 5e-3, 2e-3},
         {"8-mode", 1, "0.3", "collocation", 2e-3, 5e-4},
-        {"8-mode", 1, "3", "collocation", 5e-4, 2e-4},
+        {"8-mode", 1, "3", "collocation", 3e-3, 5e-4},
     };
     printf("Reference solver cost (s of compute per s of sound; CPU of this thread, wall beside)\n"
            "%-8s %6s %-11s %7s %5s %6s %5s %9s %9s %7s %7s %7s %6s\n", "scene", "amp N",
