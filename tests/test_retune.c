@@ -88,7 +88,8 @@ static int candidates(const char *cur, char c[][128])
     static const char *const words[] = {"fixed",      "free",    "strike", "signal", "force",
                                         "torque",     "dead",    "follower", "zoh",  "foh",
                                         "volterra",   "reference", "auto", "quadrature", "fft",
-                                        "tensor",     "all",     "on",     "off"};
+                                        "tensor",     "all",     "on",     "off",
+                                        "stiff",      "collocation"};
     static const char *const qtys[] = {"b3", "b2.vel", "b1", "support.f2", "support.f1"};
     int k = 0;
     double x;
