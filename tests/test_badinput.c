@@ -143,6 +143,8 @@ static const flag_case FLAGS[] = {
     {"reissner-bench", "--bogus", 2, {"unknown option", "--bogus"}},
     {"reissner-bench", "extra", 2, {"unknown argument", "extra"}},
     {"reissner-bench", "--csv", 2, {"--csv", "needs a file name"}},
+    {"reissner-bench", "--accuracy --truth bogus", 2, {"--truth", "bogus", "full"}},
+    {"reissner-bench", "--truth", 2, {"--truth", "needs"}},
     {"reissner-bench", "--plot", 2, {"--plot", "needs a file name"}},
     {"reissner-bench", "--csv /nonexistent-dir/x.csv", 2, {"--csv", "/nonexistent-dir/x.csv"}},
     {"reissner-bench", "--plot /nonexistent-dir/x.png", 2, {"--plot", "/nonexistent-dir/x.png"}},

@@ -79,11 +79,20 @@ static uint64_t ab_key(const reissner_scene *s, int M, int ns)
     return h;
 }
 
+/* The truth: the reference on the sweep's K = 8 mode set (0), or on the scene's full mode set
+ * (1: --truth full, synth.modes = 0 for the reference only). */
+static int ab_truth_full;
+void abench_set_truth_full(int on);
+void abench_set_truth_full(int on) { ab_truth_full = on; }
+
 /* The reference's two channels at the output rate (ns samples), from the cache or computed. */
-static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
+static int ab_reference(const reissner_scene *s0, int M, int ns, const char *dir, double *r0,
                         double *r1, double *secs, char *err)
 {
     char path[1024];
+    reissner_scene sfull = *s0;
+    if (ab_truth_full && reissner_scene_set(&sfull, "synth.modes", "0", err)) return -1;
+    const reissner_scene *s = &sfull; /* the cache key is this scene's text */
     snprintf(path, sizeof path, "%s/ref-%016llx.bin", dir,
              (unsigned long long)ab_key(s, M, ns));
     FILE *f = fopen(path, "rb");
@@ -523,9 +532,12 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
     static ab_row rows[AB_MAXROWS];
     int nr = 0;
     printf("Speed/accuracy of the Volterra knobs: %s, its strike, support.f1 + support.f2, "
-           "first %.0f ms;\ntruth: the exact reference on K = 8 transverse modes at the same "
+           "first %.0f ms;\ntruth: the exact reference (integrator %s) on %s at the same "
            "internal rate and decimator (cached in %s)\n\n",
-           preset, 1e3 * T, cache_dir);
+           preset, 1e3 * T,
+           base.ref_integrator == REISSNER_REF_STIFF ? "stiff" : "collocation",
+           ab_truth_full ? "the scene's full mode set (--truth full)" : "K = 8 transverse modes",
+           cache_dir);
     printf("%9s %5s %5s %4s %4s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
            "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
            "f2 [dB]", "KC", "rho31");

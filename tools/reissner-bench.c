@@ -601,7 +601,7 @@ static void usage(FILE *f)
             "                      [--help]\n"
             "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
             "       reissner-bench --accuracy [--preset NAME] [--quick] [--csv FILE] [--plot PREFIX]\n"
-            "                      [--cache DIR]\n"
+            "                      [--cache DIR] [--truth 8|full]\n"
             "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE] [--cache DIR]\n"
             "       reissner-bench --reference [--quick] [--csv FILE]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
@@ -616,7 +616,9 @@ static void usage(FILE *f)
             "  --accuracy    error against the exact reference and cost of every knob (order,\n"
             "                modes, oversample, hold, strategy) over strike amplitudes; --plot\n"
             "                PREFIX draws PREFIX-pareto.png and PREFIX-amplitude.png; references\n"
-            "                are cached in --cache DIR (default ./reissner-ref-cache)\n"
+            "                are cached in --cache DIR (default ./reissner-ref-cache); --truth\n"
+            "                full takes the reference on the scene's full mode set instead of\n"
+            "                the K = 8 one (modal truncation included in the error)\n"
             "  --domain      the amplitude where order 3 stops improving on order 1, with the\n"
             "                convergence indicators there (their thresholds' calibration)\n"
             "  --reference   the exact reference solver: CPU and wall seconds of compute per\n"
@@ -633,6 +635,7 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
                     const char *cache_dir);
 int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
 int rbench_reference(int quick, FILE *csv); /* common_rbench.c */
+void abench_set_truth_full(int on);         /* common_abench.c */
 
 int main(int argc, char **argv)
 {
@@ -655,6 +658,15 @@ int main(int argc, char **argv)
             domain = 1;
         } else if (!strcmp(a, "--reference")) {
             reference = 1;
+        } else if (!strcmp(a, "--truth")) {
+            if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --truth needs 8 or full");
+            const char *v = argv[++i];
+            if (!strcmp(v, "full")) abench_set_truth_full(1);
+            else if (!strcmp(v, "8")) abench_set_truth_full(0);
+            else {
+                snprintf(msg, sizeof msg, "--truth '%s': unknown (accepted: 8, full)", v);
+                return fail(msg);
+            }
         } else if (!strcmp(a, "--cache")) {
             if (i + 1 >= argc || !argv[i + 1][0]) return fail("option --cache needs a directory");
             cache = argv[++i];
