@@ -73,6 +73,7 @@ struct reissner_reference {
     double *save;     /* REF_LEVELS × n × (2 + ns): the state before a step, for a retry */
     double *Nprev;    /* ns × n */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
+    int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
     double *symbuf;   /* its allocation */
@@ -559,6 +560,7 @@ void reissner_reference_reset(reissner_reference *r)
     r->hprev = r->h;
     r->fprev = 0;
     r->fout_prev = 0;
+    r->aa_slot = r->aa_have = 0;
     if (r->dec) {
         reissner_decimator_reset(r->dec);
         reissner_decimator_align(r->dec, 1);
@@ -596,6 +598,7 @@ void reissner_reference_set_state(reissner_reference *r, const double *eta, cons
     memset(r->bN0, 0, (size_t)r->n * sizeof(double));
     memset(r->bN1, 0, (size_t)r->n * sizeof(double));
     memset(r->Nprev, 0, (size_t)r->n * SNODES * sizeof(double));
+    r->aa_have = 0;
 }
 
 void reissner_reference_get_stats(const reissner_reference *r, reissner_reference_stats *st)
@@ -969,6 +972,84 @@ static int ref_step(reissner_reference *r, double Fa, double Fs)
     return ok;
 }
 
+/* The stiff integrator's Anderson update (D12): as anderson_update, but the history of
+ * differences (ΔF, ΔG) is carried from step to step (the fixed point's slow directions change
+ * little between neighbouring steps), so that the first update of a step already uses them; a
+ * new difference is formed only between two iterates of the same step.  Slots: a ring of AA_M
+ * written at r->aa_slot, r->aa_have of them valid; reset with the state. */
+static void anderson_carry(reissner_reference *r, int first)
+{
+    const int nn = r->nn;
+    double *f = r->Nnew;
+    if (!first) {
+        const int slot = r->aa_slot;
+        for (int k = 0; k < nn; k++) {
+            double w = r->wscale[k % r->n];
+            r->aaF[(size_t)slot * nn + k] = w * (f[k] - r->N[k]) - r->aaf[k];
+            r->aaG[(size_t)slot * nn + k] = f[k] - r->aag[k];
+        }
+        r->aa_slot = (slot + 1) % AA_M;
+        if (r->aa_have < AA_M) r->aa_have++;
+    }
+    for (int k = 0; k < nn; k++) {
+        r->aaf[k] = r->wscale[k % r->n] * (f[k] - r->N[k]);
+        r->aag[k] = f[k];
+    }
+    const int m = r->aa_have;
+    if (m == 0) {
+        memcpy(r->N, f, (size_t)nn * sizeof(double));
+        return;
+    }
+    double A[AA_M * AA_M], bvec[AA_M], gam[AA_M], Lc[AA_M * AA_M];
+    int idx[AA_M];
+    for (int a = 0; a < m; a++) idx[a] = (r->aa_slot - 1 - a + 2 * AA_M) % AA_M;
+    for (int a = 0; a < m; a++) {
+        const double *Fa = &r->aaF[(size_t)idx[a] * nn];
+        double sb = 0;
+        for (int k = 0; k < nn; k++) sb += Fa[k] * r->aaf[k];
+        bvec[a] = sb;
+        for (int c = 0; c <= a; c++) {
+            const double *Fc = &r->aaF[(size_t)idx[c] * nn];
+            double sa = 0;
+            for (int k = 0; k < nn; k++) sa += Fa[k] * Fc[k];
+            A[a * AA_M + c] = A[c * AA_M + a] = sa;
+        }
+    }
+    double tr = 0;
+    for (int a = 0; a < m; a++) tr += A[a * AA_M + a];
+    for (int a = 0; a < m; a++) A[a * AA_M + a] += 1e-12 * tr + 1e-300;
+    int okc = 1;
+    for (int a = 0; a < m && okc; a++)
+        for (int c = 0; c <= a; c++) {
+            double sum = A[a * AA_M + c];
+            for (int k = 0; k < c; k++) sum -= Lc[a * AA_M + k] * Lc[c * AA_M + k];
+            if (a == c) {
+                if (!(sum > 0)) { okc = 0; break; }
+                Lc[a * AA_M + a] = sqrt(sum);
+            } else Lc[a * AA_M + c] = sum / Lc[c * AA_M + c];
+        }
+    if (!okc) {
+        memcpy(r->N, f, (size_t)nn * sizeof(double));
+        r->aa_have = 0; /* a degenerate history: start it again */
+        return;
+    }
+    for (int a = 0; a < m; a++) {
+        double sum = bvec[a];
+        for (int k = 0; k < a; k++) sum -= Lc[a * AA_M + k] * gam[k];
+        gam[a] = sum / Lc[a * AA_M + a];
+    }
+    for (int a = m - 1; a >= 0; a--) {
+        double sum = gam[a];
+        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_M + a] * gam[k];
+        gam[a] = sum / Lc[a * AA_M + a];
+    }
+    for (int k = 0; k < nn; k++) {
+        double x = f[k];
+        for (int a = 0; a < m; a++) x -= r->aaG[(size_t)idx[a] * nn + k] * gam[a];
+        r->N[k] = x;
+    }
+}
+
 /* One internal step of the stiff integrator (D12); input force linear over the step,
  * F(τ) = Fa + Fs τ.  Every mode's node states are linear in its start state and the node values
  * g_k = p_j F(c_k h) + N_j(c_k h) of its forcing (the table of mode_table); the node values of N
@@ -980,7 +1061,9 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
     const size_t per = (size_t)S * 2 * W;
     const double *tab = &r->tab[(size_t)level * n * per];
     /* initial guess: the previous step's node values, extrapolated by their Lagrange polynomial
-     * to this step's nodes (the previous step may have had another length) */
+     * to this step's nodes (the previous step may have had another length: then the carried
+     * Anderson history, which belongs to that length, is dropped) */
+    if (h != r->hprev) r->aa_have = 0;
     double ext[SNODES * SNODES];
     for (int i = 0; i < S; i++)
         for (int k = 0; k < S; k++) {
@@ -1048,7 +1131,7 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
             break;
         }
         dprev = dmax;
-        anderson_update(r, it);
+        anderson_carry(r, it == 0);
     }
     r->stats.steps++;
     r->stats.iterations += (unsigned long)(it + 1);
@@ -1091,6 +1174,7 @@ static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
     memcpy(r->etad, sv + n, (size_t)n * sizeof(double));
     memcpy(r->Nprev, sv + 2 * n, (size_t)(S * n) * sizeof(double));
     r->hprev = hp;
+    r->aa_have = 0;
     r->stats.refined++;
     const double hh = ldexp(r->h, -level - 1);
     int ok = stiff_advance(r, level + 1, Fa, Fs);
