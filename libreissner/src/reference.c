@@ -29,6 +29,11 @@
 #ifndef AA_M
 #define AA_M 6
 #endif
+/* the stiff integrator's Anderson memory (its history is carried across steps, D12): measured
+ * on the default scene, 6 / 12 / 20 / 32 give 3.85 / 3.40 / 3.22 / 3.12 iterations per step at
+ * 0.3 N and 17.7 / 13.1 / 10.0 / 8.1 at 10 N (73, 1, 0, 0 refined steps); 20 costs least */
+#define AA_MS 20
+#define AA_MAX (AA_M > AA_MS ? AA_M : AA_MS)
 
 struct reissner_reference {
     reissner_scene scene;
@@ -487,8 +492,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->PQ = alloc0(2 * 6 * (np > (size_t)r->nl ? np : (size_t)r->nl), &fail);
     r->Rk = alloc0(6 * K1, &fail);
     r->wscale = alloc0((size_t)n, &fail);
-    r->aaF = alloc0((size_t)AA_M * SNODES * n, &fail);
-    r->aaG = alloc0((size_t)AA_M * SNODES * n, &fail);
+    r->aaF = alloc0((size_t)AA_MAX * SNODES * n, &fail);
+    r->aaG = alloc0((size_t)AA_MAX * SNODES * n, &fail);
     r->aaf = alloc0((size_t)SNODES * n, &fail);
     r->aag = alloc0((size_t)SNODES * n, &fail);
     if (fail) {
@@ -975,7 +980,7 @@ static int ref_step(reissner_reference *r, double Fa, double Fs)
 /* The stiff integrator's Anderson update (D12): as anderson_update, but the history of
  * differences (ΔF, ΔG) is carried from step to step (the fixed point's slow directions change
  * little between neighbouring steps), so that the first update of a step already uses them; a
- * new difference is formed only between two iterates of the same step.  Slots: a ring of AA_M
+ * new difference is formed only between two iterates of the same step.  Slots: a ring of AA_MS
  * written at r->aa_slot, r->aa_have of them valid; reset with the state. */
 static void anderson_carry(reissner_reference *r, int first)
 {
@@ -988,8 +993,8 @@ static void anderson_carry(reissner_reference *r, int first)
             r->aaF[(size_t)slot * nn + k] = w * (f[k] - r->N[k]) - r->aaf[k];
             r->aaG[(size_t)slot * nn + k] = f[k] - r->aag[k];
         }
-        r->aa_slot = (slot + 1) % AA_M;
-        if (r->aa_have < AA_M) r->aa_have++;
+        r->aa_slot = (slot + 1) % AA_MS;
+        if (r->aa_have < AA_MS) r->aa_have++;
     }
     for (int k = 0; k < nn; k++) {
         r->aaf[k] = r->wscale[k % r->n] * (f[k] - r->N[k]);
@@ -1000,9 +1005,9 @@ static void anderson_carry(reissner_reference *r, int first)
         memcpy(r->N, f, (size_t)nn * sizeof(double));
         return;
     }
-    double A[AA_M * AA_M], bvec[AA_M], gam[AA_M], Lc[AA_M * AA_M];
-    int idx[AA_M];
-    for (int a = 0; a < m; a++) idx[a] = (r->aa_slot - 1 - a + 2 * AA_M) % AA_M;
+    double A[AA_MS * AA_MS], bvec[AA_MS], gam[AA_MS], Lc[AA_MS * AA_MS];
+    int idx[AA_MS];
+    for (int a = 0; a < m; a++) idx[a] = (r->aa_slot - 1 - a + 2 * AA_MS) % AA_MS;
     for (int a = 0; a < m; a++) {
         const double *Fa = &r->aaF[(size_t)idx[a] * nn];
         double sb = 0;
@@ -1012,21 +1017,21 @@ static void anderson_carry(reissner_reference *r, int first)
             const double *Fc = &r->aaF[(size_t)idx[c] * nn];
             double sa = 0;
             for (int k = 0; k < nn; k++) sa += Fa[k] * Fc[k];
-            A[a * AA_M + c] = A[c * AA_M + a] = sa;
+            A[a * AA_MS + c] = A[c * AA_MS + a] = sa;
         }
     }
     double tr = 0;
-    for (int a = 0; a < m; a++) tr += A[a * AA_M + a];
-    for (int a = 0; a < m; a++) A[a * AA_M + a] += 1e-12 * tr + 1e-300;
+    for (int a = 0; a < m; a++) tr += A[a * AA_MS + a];
+    for (int a = 0; a < m; a++) A[a * AA_MS + a] += 1e-12 * tr + 1e-300;
     int okc = 1;
     for (int a = 0; a < m && okc; a++)
         for (int c = 0; c <= a; c++) {
-            double sum = A[a * AA_M + c];
-            for (int k = 0; k < c; k++) sum -= Lc[a * AA_M + k] * Lc[c * AA_M + k];
+            double sum = A[a * AA_MS + c];
+            for (int k = 0; k < c; k++) sum -= Lc[a * AA_MS + k] * Lc[c * AA_MS + k];
             if (a == c) {
                 if (!(sum > 0)) { okc = 0; break; }
-                Lc[a * AA_M + a] = sqrt(sum);
-            } else Lc[a * AA_M + c] = sum / Lc[c * AA_M + c];
+                Lc[a * AA_MS + a] = sqrt(sum);
+            } else Lc[a * AA_MS + c] = sum / Lc[c * AA_MS + c];
         }
     if (!okc) {
         memcpy(r->N, f, (size_t)nn * sizeof(double));
@@ -1035,13 +1040,13 @@ static void anderson_carry(reissner_reference *r, int first)
     }
     for (int a = 0; a < m; a++) {
         double sum = bvec[a];
-        for (int k = 0; k < a; k++) sum -= Lc[a * AA_M + k] * gam[k];
-        gam[a] = sum / Lc[a * AA_M + a];
+        for (int k = 0; k < a; k++) sum -= Lc[a * AA_MS + k] * gam[k];
+        gam[a] = sum / Lc[a * AA_MS + a];
     }
     for (int a = m - 1; a >= 0; a--) {
         double sum = gam[a];
-        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_M + a] * gam[k];
-        gam[a] = sum / Lc[a * AA_M + a];
+        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_MS + a] * gam[k];
+        gam[a] = sum / Lc[a * AA_MS + a];
     }
     for (int k = 0; k < nn; k++) {
         double x = f[k];
