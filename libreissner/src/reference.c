@@ -79,6 +79,7 @@ struct reissner_reference {
     double *Nprev;    /* ns × n */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
+    double aa_gram[AA_MS * AA_MS]; /* ΔF_a · ΔF_c by physical slot, kept as slots are written */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
     double *symbuf;   /* its allocation */
@@ -995,6 +996,15 @@ static void anderson_carry(reissner_reference *r, int first)
         }
         r->aa_slot = (slot + 1) % AA_MS;
         if (r->aa_have < AA_MS) r->aa_have++;
+        /* the new slot's row of the Gram matrix, against the slots still valid */
+        const double *Fs = &r->aaF[(size_t)slot * nn];
+        for (int a = 0; a < r->aa_have; a++) {
+            const int c = (slot - a + AA_MS) % AA_MS;
+            const double *Fc = &r->aaF[(size_t)c * nn];
+            double sa = 0;
+            for (int k = 0; k < nn; k++) sa += Fs[k] * Fc[k];
+            r->aa_gram[slot * AA_MS + c] = r->aa_gram[c * AA_MS + slot] = sa;
+        }
     }
     for (int k = 0; k < nn; k++) {
         r->aaf[k] = r->wscale[k % r->n] * (f[k] - r->N[k]);
@@ -1013,12 +1023,8 @@ static void anderson_carry(reissner_reference *r, int first)
         double sb = 0;
         for (int k = 0; k < nn; k++) sb += Fa[k] * r->aaf[k];
         bvec[a] = sb;
-        for (int c = 0; c <= a; c++) {
-            const double *Fc = &r->aaF[(size_t)idx[c] * nn];
-            double sa = 0;
-            for (int k = 0; k < nn; k++) sa += Fa[k] * Fc[k];
-            A[a * AA_MS + c] = A[c * AA_MS + a] = sa;
-        }
+        for (int c = 0; c <= a; c++)
+            A[a * AA_MS + c] = A[c * AA_MS + a] = r->aa_gram[idx[a] * AA_MS + idx[c]];
     }
     double tr = 0;
     for (int a = 0; a < m; a++) tr += A[a * AA_MS + a];
