@@ -3,7 +3,8 @@
  * Cost in seconds of compute per second of sound, CPU time of the thread (the machine may be
  * shared) beside wall time, for the default scene (steel-e2, 48 kHz, order 1, 257 reference modes)
  * at 1 mN and 0.3 N over 5 ms, and for the 8-mode scene (synth.modes = 8, synth.order = 3: 3x
- * oversampled, lossless) at 0.3, 1, 3 and 10 N, with the stiff integrator (the default) and the
+ * oversampled, lossless) at 0.3, 1, 3 and 10 N and the lossless default scene at 1, 3 and 10 N
+ * over 20 ms, with the stiff integrator (the default) and the
  * collocation one (over a shorter window: it is 100x slower); the fixed point's iterations per
  * step, refined and unconverged steps and resets.  Then the accuracy of the stiff integrator at
  * its automatic step against itself at 4x the substeps (the converged solution), over 20 ms at
@@ -34,8 +35,9 @@ static int rb_set(reissner_scene *s, const char *k, const char *v)
     return 0;
 }
 
-/* The scene: the default (eight = 0) or the lossless 8-mode one at order 3, listening to
- * support.f1 and support.f2, at amplitude amp, with the integrator and substeps given. */
+/* The scene: the default (eight = 0), the default without loss (eight = 2) or the lossless
+ * 8-mode one at order 3 (eight = 1), listening to support.f1 and support.f2, at amplitude amp,
+ * with the integrator and substeps given. */
 static int rb_scene(reissner_scene *s, int eight, const char *amp, const char *integ, int sub)
 {
     char b[32];
@@ -45,9 +47,9 @@ static int rb_scene(reissner_scene *s, int eight, const char *amp, const char *i
         rb_set(s, "listen.position", "0, 0") || rb_set(s, "excite.amplitude", amp) ||
         rb_set(s, "reference.integrator", integ) || rb_set(s, "reference.substeps", b))
         return 1;
-    if (eight && (rb_set(s, "synth.modes", "8") || rb_set(s, "synth.order", "3") ||
-                  rb_set(s, "loss.sigma0", "0") || rb_set(s, "loss.sigma1", "0")))
+    if (eight == 1 && (rb_set(s, "synth.modes", "8") || rb_set(s, "synth.order", "3")))
         return 1;
+    if (eight && (rb_set(s, "loss.sigma0", "0") || rb_set(s, "loss.sigma1", "0"))) return 1;
     return 0;
 }
 
@@ -101,6 +103,9 @@ int rbench_reference(int quick, FILE *csv)
         {"8-mode", 1, "10", "stiff", 5e-3, 2e-3},
         {"8-mode", 1, "0.3", "collocation", 2e-3, 5e-4},
         {"8-mode", 1, "3", "collocation", 3e-3, 5e-4},
+        {"lossless", 2, "1", "stiff", 20e-3, 1e-3},
+        {"lossless", 2, "3", "stiff", 20e-3, 1e-3},
+        {"lossless", 2, "10", "stiff", 20e-3, 1e-3},
     };
     printf("Reference solver cost (s of compute per s of sound; CPU of this thread, wall beside)\n"
            "%-8s %6s %-11s %7s %5s %6s %5s %9s %9s %7s %7s %7s %6s\n", "scene", "amp N",
