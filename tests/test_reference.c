@@ -480,6 +480,41 @@ START_TEST(reference_strong_strike)
 }
 END_TEST
 
+/* Energy over a long lossless ring-out (D12): the 8-mode scene, undamped, the default 0.3 N
+ * strike; from 2 ms (after the strike) the exact energy must stay within 1e-6 relative, with no
+ * unconverged step, over 1 s in make check-long (measured 9.5e-10; 1.9e-11 with
+ * reference.tolerance = 1e-12) and 50 ms in make check (the drift grows with the fixed point's
+ * tolerance and the step's error, both far below the bound here). */
+START_TEST(reference_energy_drift)
+{
+    reissner_scene s;
+    eight_mode_scene(&s, "0.3");
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const size_t N = tu_long() ? 48000 : tu_quick() ? 480 : 2400, B = 480;
+    static double in[480], y[2][480];
+    double *yo[2] = {y[0], y[1]};
+    reissner_scene_excitation(&s, 48000, 0, 96, in);
+    ck_assert_int_eq(reissner_reference_process(r, in, yo, 96), REISSNER_OK); /* 2 ms */
+    double e0 = reissner_reference_energy(r), dmax = 0;
+    for (size_t t = 96; t < N; t += B) {
+        size_t n = N - t < B ? N - t : B;
+        ck_assert_int_eq(reissner_reference_process(r, NULL, yo, n), REISSNER_OK);
+        dmax = fmax(dmax, fabs(reissner_reference_energy(r) - e0) / e0);
+    }
+    reissner_reference_stats st;
+    reissner_reference_get_stats(r, &st);
+    if (tu_verbose())
+        printf("drift: %.3f s lossless at 0.3 N: relative energy drift %.3e, %.2f iterations per "
+               "step, %lu unconverged\n", N / 48000.0, dmax, (double)st.iterations / st.steps,
+               st.failures);
+    ck_assert_int_eq(st.failures, 0);
+    ck_assert_msg(dmax < 1e-6, "relative energy drift %.3e", dmax);
+    reissner_reference_free(r);
+}
+END_TEST
+
 Suite *reference_suite(void)
 {
     Suite *s = suite_create("reference");
@@ -494,6 +529,7 @@ Suite *reference_suite(void)
         tcase_add_test(tc, reference_phantom_partials);
         tcase_add_test(tc, reference_stiff_agrees);
         tcase_add_test(tc, reference_strong_strike);
+        tcase_add_test(tc, reference_energy_drift);
     }
     suite_add_tcase(s, tc);
     return s;
