@@ -536,7 +536,8 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
            "internal rate and decimator (cached in %s)\n\n",
            preset, 1e3 * T,
            base.ref_integrator == REISSNER_REF_STIFF ? "stiff" : "collocation",
-           ab_truth_full ? "the scene's full mode set (--truth full)" : "K = 8 transverse modes",
+           ab_truth_full ? "the scene's full mode set (--truth full; modes 0 = all)"
+                         : "K = 8 transverse modes",
            cache_dir);
     printf("%9s %5s %5s %4s %4s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
            "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
@@ -564,7 +565,9 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
             for (int N = 1; N <= 3; N++)
                 for (int foh = 1; foh >= 0; foh--)
                     for (int fft = 0; fft <= 1; fft++)
-                        for (int modes = 4; modes <= 8; modes += 4) {
+                        for (int mi = 0; mi < 2; mi++) {
+                            /* K = 8 truth: modes 4 (truncation) and 8; full truth: 8 and all (0) */
+                            const int modes = ab_truth_full ? (mi ? 0 : 8) : (mi ? 8 : 4);
                             if (N == 1 && (!foh || fft)) continue; /* no internal sources */
                             if (quick && (modes == 4 || (!foh && N > 1) || !fft) && N > 1) continue;
                             if (nr >= AB_MAXROWS) break;
