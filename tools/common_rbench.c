@@ -8,7 +8,8 @@
  * collocation one (over a shorter window: it is 100x slower); the fixed point's iterations per
  * step, refined and unconverged steps and resets.  Then the accuracy of the stiff integrator at
  * its automatic step against itself at 4x the substeps (the converged solution), over 20 ms at
- * 0.3 N: 10 log10(Σ (y − r)² / Σ r²) over support.f1 and support.f2 (MATH §8). */
+ * 0.3 N: 10 log10(Σ (y − r)² / Σ r²) over support.f1 and support.f2 (MATH §8); and its observed
+ * order on the default scene, three step sizes against a fourth. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
@@ -162,6 +163,47 @@ int rbench_reference(int quick, FILE *csv)
             fflush(stdout);
         }
         for (int k = 0; k < 4; k++) free(y[k]);
+        if (bad) return 1;
+    }
+    /* the observed order on the default scene: three step sizes (2, 4, 8 substeps) against 16,
+     * the fixed point tightened (reference.tolerance = 1e-13) so that its error stays below the
+     * step's, 0.3 N, 3 ms (1 ms quick: the strike) */
+    {
+        const double T = quick ? 1e-3 : 3e-3;
+        const size_t ns = (size_t)llround(T * 48000);
+        static const int subs[4] = {2, 4, 8, 16};
+        double *y[8];
+        int bad = 0;
+        for (int k = 0; k < 8; k++) bad |= !(y[k] = calloc(ns + 1, sizeof(double)));
+        for (int k = 0; k < 4 && !bad; k++) {
+            reissner_scene s;
+            rb_run run;
+            bad = rb_scene(&s, 0, "0.3", "stiff", subs[k]) ||
+                  rb_set(&s, "reference.tolerance", "1e-13") ||
+                  rb_render(&s, T, y[2 * k], y[2 * k + 1], &run);
+        }
+        if (!bad) {
+            printf("\nObserved order, default scene, 0.3 N, %.0f ms, reference.tolerance = 1e-13: "
+                   "error against 16 substeps\n%5s %9s %9s %7s %7s\n", 1e3 * T, "subs", "f1 dB",
+                   "f2 dB", "f1 ord", "f2 ord");
+            double prev[2] = {0, 0};
+            for (int k = 0; k < 3; k++) {
+                double d[2];
+                for (int c = 0; c < 2; c++) {
+                    double e = 0, r = 0;
+                    for (size_t t = 0; t < ns; t++)
+                        e += pow(y[2 * k + c][t] - y[6 + c][t], 2), r += y[6 + c][t] * y[6 + c][t];
+                    d[c] = 10 * log10(e / r);
+                }
+                if (k)
+                    printf("%5d %9.1f %9.1f %7.2f %7.2f\n", subs[k], d[0], d[1],
+                           (prev[0] - d[0]) / (20 * log10(2.0)), (prev[1] - d[1]) / (20 * log10(2.0)));
+                else
+                    printf("%5d %9.1f %9.1f %7s %7s\n", subs[k], d[0], d[1], "", "");
+                prev[0] = d[0], prev[1] = d[1];
+            }
+        }
+        for (int k = 0; k < 8; k++) free(y[k]);
         if (bad) return 1;
     }
     return 0;
