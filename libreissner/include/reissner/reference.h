@@ -76,7 +76,8 @@ REISSNER_API int reissner_reference_stiff_modes(const reissner_reference *r);
 REISSNER_API reissner_status reissner_reference_process(reissner_reference *r, const double *in,
                                                         double *const *out, size_t n);
 
-/* Modal state (η, η̇) in the reference's mode order: read or set (for tests). */
+/* Modal state (η, η̇) in the reference's mode order: read or set (for tests; setting it keeps
+ * the decimator's history and the input's hold, so with M > 1 the next latency's outputs mix). */
 REISSNER_API void reissner_reference_get_state(const reissner_reference *r, double *eta,
                                                double *etadot);
 REISSNER_API void reissner_reference_set_state(reissner_reference *r, const double *eta,
