@@ -130,10 +130,11 @@ static const flag_case FLAGS[] = {
     {"reissner-render", "--per-order --set synth.engine=reference -o x.wav", 2,
      {"--per-order", "synth.engine"}},
     /* an unconverged reference is flagged and fails (the collocation integrator resonates with
-     * an undamped axial mode at omega h = pi: tests/test_reference.c, reference_resonance) */
+     * an undamped axial mode at omega h = pi: tests/test_reference.c, reference_resonance);
+     * --quiet: no progress bar on stderr when the run is slow (sanitizers) */
     {"reissner-render",
-     "--set synth.engine=reference --set reference.integrator=collocation --set synth.modes=1 "
-     "--set loss.sigma0=0 --set loss.sigma1=0 --set reference.substeps=1 "
+     "--quiet --set synth.engine=reference --set reference.integrator=collocation "
+     "--set synth.modes=1 --set loss.sigma0=0 --set loss.sigma1=0 --set reference.substeps=1 "
      "--set synth.sample_rate=15538 --set synth.duration=0.1 --set excite.amplitude=3 -o x.wav",
      1, {"unconverged", "not the exact solution"}},
     {"reissner-render", "bad.ini -o x.wav", 2, {"bad.ini:3:", "syntax"}},
