@@ -323,7 +323,8 @@ END_TEST
  * energy, is damped within the first steps; after 200 steps the energy must stay within 1e-6 of
  * its value, with no unconverged step, over 2·10⁴ steps (10⁶ in make check-long).  Measured over
  * 2·10⁴ steps: 7e-11 at π, 3.9e-10 at 2π, 4.3e-9 at 3π, the last from the bending mode's own
- * error at ω h = 0.1, growing linearly (2.2e-7 expected over 10⁶ steps; 9.3e-7 measured at 1 mm).
+ * error at ω h = 0.1, growing linearly; over 10⁶ steps 4.6e-10, 1.9e-8 and 2.2e-7 (9.3e-7 at 3π
+ * with the mode at 1 mm, too near the bound: hence 0.5 mm).
  * And the collocation integrator must fail the same test at π (so that it can fail). */
 static double resonance_drift(const char *integrator, double target, long nsteps, int *bad)
 {
