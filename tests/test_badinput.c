@@ -129,6 +129,14 @@ static const flag_case FLAGS[] = {
     {"reissner-render", "--set excite.kind=signal -o x.wav", 2, {"excite.kind = signal", "--input"}},
     {"reissner-render", "--per-order --set synth.engine=reference -o x.wav", 2,
      {"--per-order", "synth.engine"}},
+    /* an unconverged reference is flagged and fails (the collocation integrator resonates with
+     * an undamped axial mode at omega h = pi: tests/test_reference.c, reference_resonance);
+     * --quiet: no progress bar on stderr when the run is slow (sanitizers) */
+    {"reissner-render",
+     "--quiet --set synth.engine=reference --set reference.integrator=collocation "
+     "--set synth.modes=1 --set loss.sigma0=0 --set loss.sigma1=0 --set reference.substeps=1 "
+     "--set synth.sample_rate=15538 --set synth.duration=0.1 --set excite.amplitude=3 -o x.wav",
+     1, {"unconverged", "not the exact solution"}},
     {"reissner-render", "bad.ini -o x.wav", 2, {"bad.ini:3:", "syntax"}},
     {"reissner-render", "garbage.ini -o x.wav", 2, {"garbage.ini:1:"}},
     {"reissner-render", "/ -o x.wav", 2, {"/:1:", "Is a directory"}},
@@ -136,6 +144,8 @@ static const flag_case FLAGS[] = {
     {"reissner-bench", "--bogus", 2, {"unknown option", "--bogus"}},
     {"reissner-bench", "extra", 2, {"unknown argument", "extra"}},
     {"reissner-bench", "--csv", 2, {"--csv", "needs a file name"}},
+    {"reissner-bench", "--accuracy --truth bogus", 2, {"--truth", "bogus", "full"}},
+    {"reissner-bench", "--truth", 2, {"--truth", "needs"}},
     {"reissner-bench", "--plot", 2, {"--plot", "needs a file name"}},
     {"reissner-bench", "--csv /nonexistent-dir/x.csv", 2, {"--csv", "/nonexistent-dir/x.csv"}},
     {"reissner-bench", "--plot /nonexistent-dir/x.png", 2, {"--plot", "/nonexistent-dir/x.png"}},
@@ -218,6 +228,11 @@ START_TEST(render_diverged_exit_status)
     snprintf(args, sizeof args, "%s -o ok.wav", base);
     ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
     ck_assert_ptr_null(strstr(err, "diverged"));
+    /* a fractional rate is refused, not written as another (issue 17 item 8) */
+    ck_assert_int_eq(run_tool("reissner-render", "--set synth.sample_rate=44100.5 -o f.wav", err,
+                              sizeof err, out, sizeof out),
+                     2);
+    ck_assert_ptr_nonnull(strstr(err, "synth.sample_rate = 44100.5 Hz"));
 }
 END_TEST
 

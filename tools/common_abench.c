@@ -81,11 +81,20 @@ static uint64_t ab_key(const reissner_scene *s, int M, int ns)
     return h;
 }
 
+/* The truth: the reference on the sweep's K = 8 mode set (0), or on the scene's full mode set
+ * (1: --truth full, synth.modes = 0 for the reference only). */
+static int ab_truth_full;
+void abench_set_truth_full(int on);
+void abench_set_truth_full(int on) { ab_truth_full = on; }
+
 /* The reference's two channels at the output rate (ns samples), from the cache or computed. */
-static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
+static int ab_reference(const reissner_scene *s0, int M, int ns, const char *dir, double *r0,
                         double *r1, double *secs, char *err)
 {
     char path[1024];
+    reissner_scene sfull = *s0;
+    if (ab_truth_full && reissner_scene_set(&sfull, "synth.modes", "0", err)) return -1;
+    const reissner_scene *s = &sfull; /* the cache key is this scene's text */
     snprintf(path, sizeof path, "%s/ref-%016llx.bin", dir,
              (unsigned long long)ab_key(s, M, ns));
     FILE *f = fopen(path, "rb");
@@ -98,36 +107,30 @@ static int ab_reference(const reissner_scene *s, int M, int ns, const char *dir,
     }
     double t0 = bu_now();
     reissner_reference *ref;
-    if (reissner_reference_create(s, &ref, err)) return -1;
-    reissner_decimator *d;
-    double pass = fmin(reissner_scene_effective_cutoff(s), 0.45 * s->sample_rate);
-    if (reissner_decimator_create(M, 2, s->sample_rate, pass, 120.0, &d, err)) {
-        reissner_reference_free(ref);
+    reissner_scene sm = *s;
+    char mv[16];
+    snprintf(mv, sizeof mv, "%d", M);
+    /* the reference runs at M·fs (the synth's internal rate for that oversampling) and decimates
+     * by the synth's filter itself */
+    if (reissner_scene_set(&sm, "synth.oversample", mv, err) ||
+        reissner_reference_create(&sm, &ref, err))
         return -1;
-    }
     double *in = calloc((size_t)ns + 1, sizeof *in);
     if (!in) {
-        reissner_decimator_free(d);
         reissner_reference_free(ref);
         snprintf(err, REISSNER_ERRLEN, "bench: out of memory");
         return -1;
     }
     reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns + 1, in);
-    int k = 0, rc = 0;
-    for (int t = 0; t < ns && !rc; t++)
-        for (int sub = 0; sub < M; sub++) {
-            double fz = in[t], z0, z1, *zo[2] = {&z0, &z1}, xy[2], yy[2];
-            if (s->excite_hold == REISSNER_HOLD_FOH) fz += (in[t + 1] - in[t]) * sub / M;
-            if (reissner_reference_process(ref, &fz, zo, 1) != REISSNER_OK) {
-                snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
-                rc = -1;
-                break;
-            }
-            xy[0] = z0, xy[1] = z1;
-            if (reissner_decimator_push(d, xy, yy) && k < ns) r0[k] = yy[0], r1[k] = yy[1], k++;
+    int rc = 0;
+    for (int t = 0; t < ns && !rc; t++) {
+        double *zo[2] = {&r0[t], &r1[t]};
+        if (reissner_reference_process(ref, &in[t], zo, 1) != REISSNER_OK) {
+            snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
+            rc = -1;
         }
+    }
     free(in);
-    reissner_decimator_free(d);
     reissner_reference_free(ref);
     if (rc) return -1;
     *secs = bu_now() - t0;
@@ -544,9 +547,13 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
     static ab_row rows[AB_MAXROWS];
     int nr = 0;
     printf("Speed/accuracy of the Volterra knobs: %s, its strike, support.f1 + support.f2, "
-           "first %.0f ms;\ntruth: the exact reference on K = 8 transverse modes at the same "
+           "first %.0f ms;\ntruth: the exact reference (integrator %s) on %s at the same "
            "internal rate and decimator (cached in %s)\n\n",
-           preset, 1e3 * T, cache_dir);
+           preset, 1e3 * T,
+           base.ref_integrator == REISSNER_REF_STIFF ? "stiff" : "collocation",
+           ab_truth_full ? "the scene's full mode set (--truth full; modes 0 = all)"
+                         : "K = 8 transverse modes",
+           cache_dir);
     printf("%9s %5s %5s %4s %8s %-10s %10s %9s %9s %9s %9s %8s %8s\n", "amplitude", "order",
            "modes", "M", "hold", "strategy", "ns/sample", "x rt", "err [dB]", "f1 [dB]",
            "f2 [dB]", "KC", "rho31");
@@ -576,11 +583,14 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
             for (int N = 1; N <= 3; N++)
                 for (int ih = 0; ih < 6; ih++)
                     for (int fft = 0; fft <= 1; fft++)
-                        for (int modes = 4; modes <= 8; modes += 4) {
+                        for (int mi = 0; mi < 2; mi++) {
+                            /* K = 8 truth: modes 4 (truncation) and 8; full truth: 8 and all (0) */
+                            const int modes = ab_truth_full ? (mi ? 0 : 8) : (mi ? 8 : 4);
+                            const int main_row = mi == 1; /* the truth's own mode set */
                             const int hold = hv[ih][0], D = hv[ih][1], foh = hold == 1 && D == 1;
                             if (N == 1 && (ih > 0 || fft || Ms[im] == 1)) continue; /* no internal sources */
                             if (N > 1 && Ms[im] == 1 && hold == 0) continue;
-                            if (N > 1 && (modes == 4 || !fft) && hold != 1) continue;
+                            if (N > 1 && (!main_row || !fft) && hold != 1) continue;
                             if (quick && (modes == 4 || (hold == 0 && N > 1) || !fft || D == 2 || D == 8) && N > 1) continue;
                             if (nr >= AB_MAXROWS) break;
                             char dstr[8];

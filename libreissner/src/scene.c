@@ -227,7 +227,7 @@ enum {
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_INTERVAL, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
-    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
+    K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS, K_RF_INTEGRATOR, K_RF_TOLERANCE,
     K_COUNT
 };
 
@@ -267,6 +267,7 @@ static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
 static const char *const nm_onoff[] = {"on", "off", NULL};
+static const char *const nm_integrator[] = {"collocation", "stiff", NULL};
 
 #define OFF(f) offsetof(reissner_scene, f)
 #define AREA_MIN (RS_PI * REISSNER_RADIUS_MIN * REISSNER_RADIUS_MIN)
@@ -373,6 +374,10 @@ static const keydef keys[K_COUNT] = {
      W_HEAVY},
     {K_RF_SUBSTEPS, S_REFERENCE, "substeps", T_INT, OFF(ref_substeps), 0, 1000, 0, NULL, "",
      "0 = auto", W_LIGHT},
+    {K_RF_INTEGRATOR, S_REFERENCE, "integrator", T_ENUM, 0, 0, 0, 0, nm_integrator, "", NULL,
+     W_LIGHT},
+    {K_RF_TOLERANCE, S_REFERENCE, "tolerance", T_REAL, OFF(ref_tolerance), 1e-15, 1e-6, 0, NULL,
+     "", "the stiff integrator's fixed-point tolerance, relative to the linear terms", W_LIGHT},
 };
 
 static double *real_field(reissner_scene *s, const keydef *k)
@@ -405,6 +410,7 @@ static int enum_get(const reissner_scene *s, int id)
     case K_SY_STRATEGY: return (int)s->strategy;
     case K_SY_FAMILIES: return s->all_families;
     case K_SY_QUASISTATIC: return s->no_quasistatic;
+    case K_RF_INTEGRATOR: return (int)s->ref_integrator;
     }
     return -1;
 }
@@ -422,6 +428,7 @@ static void enum_set(reissner_scene *s, int id, int v)
     case K_SY_STRATEGY: s->strategy = (reissner_strategy)v; break;
     case K_SY_FAMILIES: s->all_families = v; break;
     case K_SY_QUASISTATIC: s->no_quasistatic = v; break;
+    case K_RF_INTEGRATOR: s->ref_integrator = (reissner_ref_integrator)v; break;
     }
 }
 
@@ -549,6 +556,8 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->ref_order = 3;
     s->ref_cap = 0;
     s->ref_substeps = 0;
+    s->ref_integrator = REISSNER_REF_STIFF;
+    s->ref_tolerance = 1e-9;
 }
 
 void reissner_scene_default(reissner_scene *s)
@@ -1516,12 +1525,6 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
     }
 
     if ((st = rs_strategy_check_bc(&t, err))) return st;
-    if (t.sample_rate != floor(t.sample_rate))
-        return rs_error(err, REISSNER_EINVAL,
-                        "synth.sample_rate = %.10g Hz is not a whole number of Hz (accepted: an "
-                        "integer from 1000 to 1e6 Hz: sound files store whole rates, so a "
-                        "fractional one would be written as another)",
-                        t.sample_rate);
     if (t.source_interval > 1 && t.synth_hold != REISSNER_HOLD_CUBIC)
         return rs_error(err, REISSNER_EINVAL,
                         "synth.source_interval = %d needs synth.hold = cubic (synth.hold = %s "
