@@ -100,7 +100,7 @@ END_TEST
  * ring-out after it), for one preset, order, strategy and mode cap; -1 if the scene is refused
  * (a strategy the scene cannot take). */
 static long process_heap_calls(const char *preset, int order, const char *strategy, int modes,
-                               int blocks, char *what, size_t nwhat)
+                               int blocks, const char *series, char *what, size_t nwhat)
 {
     reissner_scene s;
     char err[REISSNER_ERRLEN], v[32];
@@ -110,9 +110,11 @@ static long process_heap_calls(const char *preset, int order, const char *strate
     snprintf(v, sizeof v, "%d", modes);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.modes", v, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.strategy", strategy, err), 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.series", series, err), 0);
     reissner_model *m;
     reissner_synth *sy;
-    snprintf(what, nwhat, "%s order %d strategy %s modes %d", preset, order, strategy, modes);
+    snprintf(what, nwhat, "%s order %d strategy %s modes %d series %s", preset, order, strategy,
+             modes, series);
     if (reissner_model_create(&s, &m, err) != REISSNER_OK) return -1;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s: %s", what, err);
     const int no = reissner_model_n_outputs(m);
@@ -150,7 +152,8 @@ START_TEST(process_never_allocates)
                      * per block: its allocations are the same code path as at a cap of 16 */
                     if (full && order == 3 && si == 1) continue;
                     long c = process_heap_calls(presets[p], order, strategies[si],
-                                                full ? 0 : 16, full ? 3 : 6, what, sizeof what);
+                                                full ? 0 : 16, full ? 3 : 6, "truncated", what,
+                                                sizeof what);
                     if (c < 0) continue;
                     runs++;
                     if (c > 0) {
@@ -158,6 +161,19 @@ START_TEST(process_never_allocates)
                         fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
                     }
                 }
+    /* the renormalised series (order 1: MATH §10): the strike (coefficients every sample) and
+     * the ring-out (every 32), 24 blocks of 64 samples; a cap of 16 modes keeps the plan's Γ
+     * cheap (the process path is the same at any count) */
+    for (int p = 0; presets[p]; p++) {
+        long c = process_heap_calls(presets[p], 1, "auto", 16, 24, "renormalised", what,
+                                    sizeof what);
+        ck_assert_msg(c >= 0, "%s: refused", what);
+        runs++;
+        if (c > 0) {
+            failures++;
+            fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
+        }
+    }
     fprintf(stderr, "noalloc: %d configurations, %d with heap calls in process\n", runs,
             failures);
     ck_assert_int_gt(runs, 60);

@@ -6,6 +6,7 @@
 #include <string.h>
 #include "internal.h"
 #include "model.h"
+#include "renorm.h"
 #include "strategy.h"
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j from a modal state: count entries x[i], v[i] of mode
@@ -98,6 +99,8 @@ void reissner_model_free(reissner_model *m)
     free(m->outc);
     free(m->res);
     free(m->kc_w);
+    free(m->rn_mode);
+    free(m->rn_gamma);
     free(m);
 }
 
@@ -170,6 +173,36 @@ static reissner_status model_arrays(reissner_model *m, char *err)
     return st;
 }
 
+/* synth.series = renormalised (MATH §10): the order-1 resonators of the input families that can
+ * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D12).  Orders ≥ 2
+ * and oversampling are not built on the renormalised state yet: refused. */
+static reissner_status renorm_plan(reissner_model *m, char *err)
+{
+    const reissner_scene *s = &m->scene;
+    if (s->order > 1)
+        return rs_error(err, REISSNER_EUNSUP,
+                        "synth.series = renormalised with synth.order = %d: not built yet "
+                        "(accepted: synth.order = 1, or synth.series = truncated)", s->order);
+    if (s->oversample > 1)
+        return rs_error(err, REISSNER_EUNSUP,
+                        "synth.series = renormalised with synth.oversample = %d: not built yet "
+                        "(accepted: synth.oversample = 0 or 1)", s->oversample);
+    const reissner_modal *mb = &m->modal;
+    m->rn_mode = calloc((size_t)(mb->n > 0 ? mb->n : 1), sizeof *m->rn_mode);
+    if (!m->rn_mode) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    m->rn_n = m->rn_linear = 0;
+    for (int j = 0; j < mb->n; j++) {
+        const reissner_mode *md = &mb->modes[j];
+        if (!md->dynamic || mb->set.first_order[md->family] != 1) continue;
+        if (md->omega > md->sigma) m->rn_mode[m->rn_n++] = j;
+        else m->rn_linear++;
+    }
+    const size_t nn = (size_t)(m->rn_n > 0 ? m->rn_n : 1);
+    m->rn_gamma = calloc(nn * nn, sizeof *m->rn_gamma);
+    if (!m->rn_gamma) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, err);
+}
+
 reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_model **out,
                                char *err)
 {
@@ -214,6 +247,7 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, reissner_
         if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
     }
     if ((st = model_arrays(m, err))) goto fail;
+    if (s->series == REISSNER_SERIES_RENORMALISED && (st = renorm_plan(m, err))) goto fail;
     m->feed_err_db = -INFINITY;
     feeding_share(m);
     *out = m;
@@ -270,6 +304,24 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
                     cnt - dyn, fmin, fmax, mb->set.first_order[fam]);
         }
     }
+    if (m->scene.series == REISSNER_SERIES_RENORMALISED) {
+        double gmin = INFINITY, gmax = -INFINITY;
+        for (int a = 0; a < m->rn_n; a++) {
+            const double g = m->rn_gamma[(size_t)a * m->rn_n + a];
+            if (g < gmin) gmin = g;
+            if (g > gmax) gmax = g;
+        }
+        fprintf(f, "series: renormalised, %d modes glide (Gamma_kk %.4g .. %.4g /s^2), %d stay "
+                   "linear (omega = 0 or over-damped)",
+                m->rn_n, m->rn_n ? gmin : 0.0, m->rn_n ? gmax : 0.0, m->rn_linear);
+        for (int j = 0, shown = 0; j < mb->n && m->rn_linear > 0; j++) {
+            const reissner_mode *md = &mb->modes[j];
+            if (!md->dynamic || mb->set.first_order[md->family] != 1 || md->omega > md->sigma)
+                continue;
+            fprintf(f, "%s %s k=%d", shown++ ? "," : ":", reissner_family_name(md->family), md->k);
+        }
+        fprintf(f, "\n");
+    }
     if (m->scene.order > 1) {
         if (m->scene.tolerance != 0)
             fprintf(f, "feeding: k <= %d, %d modes feed orders >= 2 (synth.tolerance = %g dB); "
@@ -298,3 +350,22 @@ int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_
 }
 
 int reissner_model_oversample(const reissner_model *m) { return m ? m->M : 0; }
+
+int reissner_model_renormalised(const reissner_model *m) { return m ? m->rn_n : 0; }
+
+int reissner_model_renormalised_mode(const reissner_model *m, int a)
+{
+    return m && a >= 0 && a < m->rn_n ? m->rn_mode[a] : -1;
+}
+
+/* Γ_kj of the plan (D12) by model indices. */
+double reissner_model_gamma(const reissner_model *m, int k, int j)
+{
+    if (!m) return NAN;
+    int a = -1, b = -1;
+    for (int i = 0; i < m->rn_n; i++) {
+        if (m->rn_mode[i] == k) a = i;
+        if (m->rn_mode[i] == j) b = i;
+    }
+    return a < 0 || b < 0 ? NAN : m->rn_gamma[(size_t)a * m->rn_n + b];
+}

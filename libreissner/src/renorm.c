@@ -1,5 +1,5 @@
 /* libreissner — the renormalised series (MATH §10): the resonant part of the cubic coupling,
- * Γ_kj (D40), by harmonic balance of the model's own sources. */
+ * Γ_kj (D12), by harmonic balance of the model's own sources. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -10,7 +10,7 @@
 #include "volterra.h"
 
 #define NT 5 /* torus points per phase: exact for the harmonics |n| ≤ 2 of g2 and for the
-                projection of the degree-3 g3 on harmonic 1 (no alias reaches it, D40) */
+                projection of the degree-3 g3 on harmonic 1 (no alias reaches it, D12) */
 
 typedef struct {
     rs_volterra *v;
@@ -23,7 +23,7 @@ typedef struct {
     int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
 } hb_work;
 
-/* The order-2 modal response per harmonic (D40): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
+/* The order-2 modal response per harmonic (D12): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
  * quasi-static mode (as the runtime holds it), 0 for a dropped mode or ω = 0. */
 static double complex hb_response(const hb_work *w, int m, double complex gh, double Om)
 {
@@ -116,7 +116,7 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
     return -1;
 }
 
-/* D40: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
+/* D12: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
  * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err)
@@ -124,6 +124,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     reissner_status st;
     reissner_scene s3 = *scene;
     s3.order = 3;
+    s3.series = REISSNER_SERIES_TRUNCATED;
     s3.tolerance = 0;    /* every mode feeds */
     s3.oversample = 1;   /* the rate does not enter the sources */
     reissner_model *m3 = NULL;
@@ -171,4 +172,170 @@ done:
     rs_volterra_free(w.v);
     reissner_model_free(m3);
     return st;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * The renormalised order-1 bank (D13, D14)
+ * ------------------------------------------------------------------------------------------- */
+
+struct rs_renorm {
+    rs_bank_view b;
+    int n;              /* renormalised modes */
+    int *bi;            /* their bank index */
+    int *mj;            /* their model index */
+    const double *G;    /* n × n: Γ (the model's) */
+    double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D14) */
+    double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
+    double h;
+    int foh;
+    int countdown;
+    unsigned long clamps;
+    double cents;
+};
+
+void rs_renorm_free(rs_renorm *r)
+{
+    if (!r) return;
+    free(r->bi), free(r->mj), free(r->K), free(r->w02);
+    free(r);
+}
+
+unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
+double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
+
+/* The exact coefficients of mode a at Ω² (D13): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
+ * c = cos ω_d h, S = sin(ω_d h)/ω_d; the hold weights (inputs = 1) when `inputs`. */
+static void coefs(rs_renorm *r, int a, double W2, int inputs)
+{
+    const rs_bank_view *b = &r->b;
+    const int i = r->bi[a], j = r->mj[a];
+    const double sg = r->sg[a], rr = r->r[a], h = r->h;
+    const double wd = sqrt(W2 - sg * sg), th = wd * h;
+    const double c = cos(th), S = sin(th) / wd;
+    const double f00 = rr * (c + sg * S), f01 = rr * S;
+    b->p00[i] = f00;
+    b->p01[i] = f01;
+    b->p10[i] = -W2 * rr * S;
+    b->p11[i] = rr * (c - sg * S);
+    if (inputs) {
+        /* ZOH: γ = A⁻¹(Φ − I)e2 = ((1 − Φ00)/Ω², Φ01); FOH: γ1 = A⁻¹(γ/h − e2), γ0 = γ − γ1.
+         * 1 − Φ00 loses (Ω h)² of relative precision (1e-4 at 82 Hz: 1e-12 relative). */
+        const double p = b->proj[j];
+        const double gx = (1.0 - f00) / W2, gv = f01;
+        if (r->foh) {
+            const double y0 = gx / h, y1 = gv / h - 1.0;
+            const double g1x = (-2.0 * sg * y0 - y1) / W2, g1v = y0;
+            b->a0x[i] = (gx - g1x) * p, b->a0v[i] = (gv - g1v) * p;
+            b->a1x[i] = g1x * p, b->a1v[i] = g1v * p;
+        } else {
+            b->a0x[i] = gx * p, b->a0v[i] = gv * p;
+        }
+    }
+    for (int o = 0; o < b->n_out; o++)
+        if (b->acc[o]) b->cx[(size_t)o * b->nd + i] = -W2 * b->outc[(size_t)o * b->n_model + j];
+}
+
+void rs_renorm_rebase(rs_renorm *r)
+{
+    const rs_bank_view *b = &r->b;
+    for (int a = 0; a < r->n; a++) {
+        const double sg = b->sig[r->mj[a]], w02 = r->w02[a];
+        r->sg[a] = sg;
+        r->r[a] = exp(-sg * r->h);
+        /* the stable range: ω_d at least 1/10 of its linear value and ω_d h ≤ 0.9π */
+        const double wd02 = w02 - sg * sg, wmax = 0.9 * RS_PI / r->h;
+        r->lo2[a] = sg * sg + 0.01 * (wd02 > 0 ? wd02 : 0);
+        r->hi2[a] = sg * sg + wmax * wmax;
+        if (r->om2[a] < r->lo2[a]) r->om2[a] = r->lo2[a];
+        if (r->om2[a] > r->hi2[a]) r->om2[a] = r->hi2[a];
+        coefs(r, a, r->om2[a], 1);
+    }
+}
+
+void rs_renorm_reset(rs_renorm *r)
+{
+    for (int a = 0; a < r->n; a++) {
+        r->om2[a] = r->w02[a];
+        coefs(r, a, r->w02[a], 1);
+    }
+    r->countdown = 0;
+    r->cents = 0;
+}
+
+void rs_renorm_tick(rs_renorm *r, double f0, double f1)
+{
+    const int active = f0 != 0.0 || f1 != 0.0;
+    if (!active && --r->countdown > 0) return;
+    r->countdown = RS_RENORM_INTERVAL;
+    const rs_bank_view *b = &r->b;
+    const int n = r->n;
+    double *w = r->w;
+    /* the weights of the coupling: q_j² (instantaneous, D14) or A_j² (D13) */
+    for (int a = 0; a < n; a++) {
+        const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
+        if (active) w[a] = x * x;
+        else {
+            const double y = v + r->sg[a] * x;
+            w[a] = x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a]);
+        }
+    }
+    const double *G = active ? r->K : r->G;
+    double cmax = 0;
+    for (int a = 0; a < n; a++) {
+        const double *g = G + (size_t)a * n;
+        double d = 0;
+        for (int c = 0; c < n; c++) d += g[c] * w[c];
+        double W2 = r->w02[a] + d;
+        if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
+        else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
+        r->om2[a] = W2;
+        coefs(r, a, W2, active);
+        const double ce = fabs(log2(W2 / r->w02[a]));
+        if (ce > cmax) cmax = ce;
+    }
+    r->cents = 600.0 * cmax;
+}
+
+reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
+                                 char *err)
+{
+    *out = NULL;
+    rs_renorm *r = calloc(1, sizeof *r);
+    if (!r) return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory");
+    const int n = m->rn_n;
+    const size_t nn = (size_t)(n > 0 ? n : 1);
+    r->b = *b;
+    r->n = n;
+    r->G = m->rn_gamma;
+    r->h = 1.0 / m->fs;
+    r->foh = m->scene.excite_hold == REISSNER_HOLD_FOH;
+    r->bi = calloc(nn, sizeof *r->bi);
+    r->mj = calloc(nn, sizeof *r->mj);
+    r->K = calloc(nn * nn, sizeof *r->K);
+    r->w02 = calloc(8 * nn, sizeof *r->w02);
+    if (!r->bi || !r->mj || !r->K || !r->w02) {
+        rs_renorm_free(r);
+        return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+    }
+    r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
+    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
+    for (int a = 0; a < n; a++) {
+        const int j = m->rn_mode[a];
+        r->mj[a] = j;
+        r->bi[a] = -1;
+        for (int i = 0; i < b->nd; i++)
+            if (b->idx[i] == j) r->bi[a] = i;
+        if (r->bi[a] < 0) {
+            rs_renorm_free(r);
+            return rs_error(err, REISSNER_EINVAL, "renormalised series: mode %d is not a resonator", j);
+        }
+        r->w02[a] = m->modal.modes[j].omega * m->modal.modes[j].omega;
+        r->om2[a] = r->w02[a];
+        for (int c = 0; c < n; c++)
+            r->K[(size_t)a * n + c] = (a == c ? 4.0 / 3.0 : 2.0) * m->rn_gamma[(size_t)a * n + c];
+    }
+    rs_renorm_rebase(r);
+    r->clamps = 0;
+    *out = r;
+    return REISSNER_OK;
 }

@@ -1,6 +1,6 @@
-/* libreissner — internal: the renormalised series (MATH §10, D40–D42), implemented by renorm.c.
+/* libreissner — internal: the renormalised series (MATH §10, D12–D14), implemented by renorm.c.
  *
- * Γ_kj (D40): the frequency shift of mode k per squared amplitude of mode j, Ω_k² = ω_k² +
+ * Γ_kj (D12): the frequency shift of mode k per squared amplitude of mode j, Ω_k² = ω_k² +
  * Σ_j Γ_kj A_j², computed at plan time by a harmonic-balance projection of the model's own
  * order-2 and order-3 sources (rs_volterra_source_at of an order-3 plan of the same scene). */
 #ifndef REISSNER_RENORM_INTERNAL_H
@@ -15,3 +15,42 @@
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err);
 #endif
+
+/* The runtime of the renormalised order-1 bank (D13, D14): it rewrites the Ω-dependent
+ * coefficients of the synth's bank in place.  The view holds the bank's arrays (per dynamic mode
+ * i of the bank: Φ, the hold weights times p_j, the state, and the output weights on x). */
+typedef struct {
+    int nd;                              /* dynamic modes of the bank */
+    const int *idx;                      /* model index of bank mode i */
+    double *p00, *p01, *p10, *p11;       /* Φ */
+    double *a0x, *a0v, *a1x, *a1v;       /* γ0 p_j, γ1 p_j */
+    const double *x, *v;                 /* state */
+    double *cx;                          /* n_out × nd output weights on x */
+    int n_out, n_model;                  /* output channels, the model's modes */
+    const unsigned char *acc;            /* n_out: 1 if channel o reads η̈ (its cx holds −Ω² c) */
+    const double *outc;                  /* n_out × (model modes) linear output coefficients */
+    const double *proj, *sig;            /* per model mode: p_j, σ_j (the light settings) */
+} rs_bank_view;
+
+typedef struct rs_renorm rs_renorm;
+
+/* The runtime of model m (planned with synth.series = renormalised) over the bank of view b
+ * (whose pointers must stay valid).  Allocates; the process routine does not. */
+reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
+                                 char *err);
+void rs_renorm_free(rs_renorm *r);
+/* Base values anew from the view's σ_j, p_j (after a retune); Ω back to ω.  No allocation. */
+void rs_renorm_rebase(rs_renorm *r);
+/* Back to rest: Ω = ω, coefficients of the linear bank, the countdown restarted. */
+void rs_renorm_reset(rs_renorm *r);
+/* Before the step from t_n to t_{n+1} with inputs f0 = F[n], f1 = F[n+1]: while the input is
+ * active (either nonzero) the instantaneous coupling every sample (D14), else the amplitude
+ * estimate every RS_RENORM_INTERVAL samples (D13), and the coefficients recomputed.  No
+ * allocation. */
+void rs_renorm_tick(rs_renorm *r, double f0, double f1);
+/* Counters: shifts clamped to the stable range since creation (or reset), and the largest
+ * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
+unsigned long rs_renorm_clamps(const rs_renorm *r);
+double rs_renorm_cents(const rs_renorm *r);
+/* The update interval after the input (samples). */
+#define RS_RENORM_INTERVAL 32

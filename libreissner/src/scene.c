@@ -227,6 +227,7 @@ enum {
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
+    K_SY_SERIES,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
     K_COUNT
 };
@@ -266,6 +267,7 @@ static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
 static const char *const nm_onoff[] = {"on", "off", NULL};
+static const char *const nm_series[] = {"truncated", "renormalised", NULL};
 
 #define OFF(f) offsetof(reissner_scene, f)
 #define AREA_MIN (RS_PI * REISSNER_RADIUS_MIN * REISSNER_RADIUS_MIN)
@@ -363,6 +365,8 @@ static const keydef keys[K_COUNT] = {
     {K_SY_TOLERANCE, S_SYNTH, "tolerance", T_REAL, OFF(tolerance), -200.0, -10.0, F_ZERO, NULL,
      "dB", "error budget of the modes feeding orders >= 2, re the output; 0 = every mode feeds",
      W_HEAVY},
+    {K_SY_SERIES, S_SYNTH, "series", T_ENUM, 0, 0, 0, 0, nm_series, "",
+     "renormalised: resonators that glide (MATH 10); order 1 only", W_HEAVY},
 
     {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL, W_LIGHT},
     {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default",
@@ -401,6 +405,7 @@ static int enum_get(const reissner_scene *s, int id)
     case K_SY_STRATEGY: return (int)s->strategy;
     case K_SY_FAMILIES: return s->all_families;
     case K_SY_QUASISTATIC: return s->no_quasistatic;
+    case K_SY_SERIES: return (int)s->series;
     }
     return -1;
 }
@@ -418,6 +423,7 @@ static void enum_set(reissner_scene *s, int id, int v)
     case K_SY_STRATEGY: s->strategy = (reissner_strategy)v; break;
     case K_SY_FAMILIES: s->all_families = v; break;
     case K_SY_QUASISTATIC: s->no_quasistatic = v; break;
+    case K_SY_SERIES: s->series = (reissner_series)v; break;
     }
 }
 
@@ -541,6 +547,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->all_families = 0;
     s->no_quasistatic = 0;
     s->tolerance = -60.0;
+    s->series = REISSNER_SERIES_TRUNCATED;
 
     s->ref_order = 3;
     s->ref_cap = 0;

@@ -7,6 +7,7 @@
 #include "reissner/resonator.h"
 #include "model.h"
 #include "reissner/synth.h"
+#include "renorm.h"
 #include "volterra.h"
 
 struct reissner_synth {
@@ -36,12 +37,15 @@ struct reissner_synth {
      * feeds the products (the feeding share of the status) */
     double *sw;
     unsigned char *feeds;
+    rs_renorm *rn;                   /* synth.series = renormalised: the gliding bank (MATH §10) */
+    unsigned char acc[REISSNER_MAX_OUTPUTS]; /* channel o reads η̈ (its weights hold −Ω² c) */
 };
 
 void reissner_synth_free(reissner_synth *s)
 {
     if (!s) return;
     rs_volterra_free(s->vol);
+    rs_renorm_free(s->rn);
     free(s->dl);
     free(s->sw);
     free(s->feeds);
@@ -193,6 +197,19 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
         s->feeds[i] = md->k <= m->modal.set.Kfeed;
     }
     s->status.feed_budget = m->feed_budget;
+    if (m->scene.series == REISSNER_SERIES_RENORMALISED) {
+        for (int o = 0; o < s->n_out; o++)
+            s->acc[o] = m->scene.outputs[o].kind != REISSNER_OUT_SUPPORT &&
+                        m->scene.outputs[o].deriv == 2;
+        const rs_bank_view bv = {s->nd, s->idx, s->p00, s->p01, s->p10, s->p11, s->a0x, s->a0v,
+                                 s->a1x, s->a1v, s->x, s->v, s->cx, s->n_out, m->modal.n, s->acc,
+                                 s->outc, s->proj, s->sig};
+        reissner_status st = rs_renorm_create(m, &bv, &s->rn, err);
+        if (st) {
+            reissner_synth_free(s);
+            return st;
+        }
+    }
     *out = s;
     return REISSNER_OK;
 }
@@ -215,7 +232,9 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.rho31 = s->status.rho31_max = 0;
     s->status.spin = s->status.spin_max = 0;
     s->status.feed_share = s->status.feed_share_max = 0;
+    s->status.renorm_cents = s->status.renorm_cents_max = 0;
     bank_rest(s);
+    if (s->rn) rs_renorm_reset(s->rn);
 }
 
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st)
@@ -287,7 +306,9 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
     s->kc_c = kc;
     s->light = t;
     if (s->vol && (st = rs_volterra_retune(s->vol, &t, s->proj, s->outc, s->sig, err))) return st;
-    return bank_fill(s, NULL, err); /* the fast bank: its resonators at fs, every coefficient */
+    st = bank_fill(s, NULL, err); /* the fast bank: its resonators at fs, every coefficient */
+    if (!st && s->rn) rs_renorm_rebase(s->rn); /* the gliding coefficients at the new loss */
+    return st;
 }
 
 const reissner_scene *reissner_synth_scene(const reissner_synth *s)
@@ -562,6 +583,7 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
             s->status.faults++;
             bad_input++;
         }
+        if (s->rn) rs_renorm_tick(s->rn, fprev, f);
         double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
         fprev = f;
         if (n_out > 0) out[0][t] = y0 + s->dfeed[0] * f;
@@ -595,5 +617,11 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
         return REISSNER_ENUM;
     }
     if (n > 0) update_kc(s);
+    if (s->rn) {
+        s->status.renorm_clamps = rs_renorm_clamps(s->rn);
+        s->status.renorm_cents = rs_renorm_cents(s->rn);
+        if (s->status.renorm_cents > s->status.renorm_cents_max)
+            s->status.renorm_cents_max = s->status.renorm_cents;
+    }
     return bad_input || vst != REISSNER_OK ? REISSNER_ENUM : REISSNER_OK;
 }

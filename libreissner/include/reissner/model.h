@@ -48,6 +48,15 @@ REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, dou
  * (MATH §6); 0 for a NULL model. */
 REISSNER_API int reissner_model_oversample(const reissner_model *m);
 
+/* synth.series = renormalised (MATH §10, D12): the number of modes whose frequency glides
+ * (0 for the truncated series or a NULL model); the model index of the a-th of them (-1 out of
+ * range); and Γ_kj over model indices k, j, the shift of Ω_k² per squared amplitude of mode j
+ * (1/(s²·η²), η the mass-normalised modal coordinate: Ω_k² = ω_k² + Σ_j Γ_kj A_j²), NaN unless
+ * both modes glide. */
+REISSNER_API int reissner_model_renormalised(const reissner_model *m);
+REISSNER_API int reissner_model_renormalised_mode(const reissner_model *m, int a);
+REISSNER_API double reissner_model_gamma(const reissner_model *m, int k, int j);
+
 /* Print what was kept (modes per family with frequency range, dynamic/quasi-static). */
 REISSNER_API void reissner_model_print_summary(const reissner_model *m, FILE *f);
 

@@ -25,6 +25,9 @@ typedef enum { REISSNER_LOAD_FORCE = 0, REISSNER_LOAD_TORQUE = 1 } reissner_load
 
 typedef enum { REISSNER_LOSS_SIGMA = 0, REISSNER_LOSS_T60 = 1 } reissner_loss_mode;
 typedef enum { REISSNER_ENGINE_VOLTERRA = 0, REISSNER_ENGINE_REFERENCE = 1 } reissner_engine;
+/* synth.series (MATH §10): the truncated Volterra series, or the renormalised one whose order-1
+ * resonators glide with the resonant part of the cubic coupling (Ω_k² = ω_k² + Σ_j Γ_kj A_j²). */
+typedef enum { REISSNER_SERIES_TRUNCATED = 0, REISSNER_SERIES_RENORMALISED = 1 } reissner_series;
 typedef enum {
     REISSNER_STRATEGY_AUTO = 0,
     REISSNER_STRATEGY_QUADRATURE = 1, /* Gauss–Legendre, any twist BC */
@@ -74,6 +77,7 @@ typedef struct {
     int no_quasistatic;   /* 1 (synth.quasistatic = off): drop the quasi-static modes (tests) */
     double tolerance;     /* synth.tolerance [dB re the output]: the error budget of the modes
                              that feed the products of orders >= 2 (MATH §6); 0 = every mode */
+    reissner_series series; /* synth.series: truncated (default) or renormalised (MATH §10) */
 
     /* [reference] */
     int ref_order;        /* families reached up to this order set the reference mode set */

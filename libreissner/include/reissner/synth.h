@@ -80,6 +80,14 @@ typedef struct {
     double spin;              /* |a1| of the rigid spin at the end of the last block [rad] */
     double spin_max;          /* largest since creation or reset */
     unsigned long spin_warnings; /* blocks that ended with spin > 1 rad */
+    /* synth.series = renormalised (MATH §10): the largest frequency shift of a gliding mode,
+     * max_k |1200 log2(Ω_k/ω_k)| in cents, at the last coefficient update of the block (and the
+     * largest since creation or reset); the updates whose Ω_k² fell outside the stable range
+     * (ω_d between 1/10 of its linear value and 0.45 of the sample rate) and were clamped to
+     * it, since creation.  All 0 for the truncated series. */
+    double renorm_cents;
+    double renorm_cents_max;
+    unsigned long renorm_clamps;
 } reissner_synth_status;
 
 /* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */

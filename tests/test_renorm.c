@@ -1,0 +1,249 @@
+/* Tests of the renormalised series (synth.series = renormalised, MATH §10, D12–D14), against
+ * independent truth: the Kirchhoff–Carrier coefficients (closed form), the library's exact
+ * resonator design (D8) at the renormalised frequency, the truncated order 1 in the linear limit,
+ * the exact reference solver, and boundedness. */
+#include <string.h>
+#include "testutil.h"
+#include "reissner/reference.h"
+#include "reissner/resonator.h"
+#include "reissner/synth.h"
+#include "model.h"
+#include "renorm.h"
+
+/* steel-e2, 8 modes, twist fixed, listening to x2 at 0.3; lossless unless `lossy` */
+static reissner_scene scene(const char *series, int lossy)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    tu_set(&s, "synth.modes", "8");
+    tu_set(&s, "string.twist", "fixed");
+    if (!lossy) {
+        tu_set(&s, "loss.sigma0", "0");
+        tu_set(&s, "loss.sigma1", "0");
+    }
+    tu_set(&s, "listen.quantity", "x2");
+    tu_set(&s, "listen.position", "0.3");
+    tu_set(&s, "synth.order", "1");
+    tu_set(&s, "synth.series", series);
+    return s;
+}
+
+/* The output of the synth of s for a strike of amplitude F over n samples (y: n) and its status */
+static void render(const reissner_scene *s0, double F, size_t n, double *y,
+                   reissner_synth_status *st)
+{
+    reissner_scene s = *s0;
+    char err[REISSNER_ERRLEN], v[32];
+    snprintf(v, sizeof v, "%.17g", F);
+    tu_set(&s, "excite.amplitude", v);
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    double *in = malloc(n * sizeof *in);
+    reissner_scene_excitation(&s, s.sample_rate, 0, n, in);
+    double *out[1] = {y};
+    ck_assert_int_eq(reissner_synth_process(sy, in, out, n), REISSNER_OK);
+    if (st) reissner_synth_get_status(sy, st);
+    free(in);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+/* D12 against Kirchhoff–Carrier (closed form, MATH §10): Γ_kj = q_k² q_j² (EA − N0)/(8ρA) c_j²
+ * (1 + ½δ_kj), c_j the b2 coefficient of mode j.  Tolerance 1 % (the issue's), for the self-terms
+ * of all 8 modes (measured ≤ 0.09 %: the dynamic axial response at 2ω_k is (2f_k/(2k·3884 Hz))²
+ * = 4.5e-4 away from quasi-static) and the pairs j, k ≤ 3 (measured ≤ 0.63 %; (3, 4) is 1.2 %); the pairs at
+ * |j − k| = 1 higher up depart as the axial mode 1 is driven closer to resonance (f_j + f_k
+ * against 3884 Hz): asserted to exceed 3 % at (7, 8) (measured 6.8 %), the physics the
+ * Kirchhoff–Carrier form leaves out, found by the harmonic balance. */
+START_TEST(renorm_gamma_kirchhoff)
+{
+    reissner_scene s = scene("renormalised", 0);
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_model_modal(m);
+    const reissner_beam *b = &mb->beam;
+    int idx[8], n = 0;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == REISSNER_FAM_PLANE2 &&
+            mb->modes[j].branch == REISSNER_BRANCH_MAIN)
+            idx[n++] = j;
+    ck_assert_int_eq(n, 8);
+    ck_assert_int_eq(reissner_model_renormalised(m), 8);
+    double worst = 0, far = 0;
+    for (int a = 0; a < n; a++)
+        for (int c = 0; c < n; c++) {
+            const reissner_mode *ma = &mb->modes[idx[a]], *mc = &mb->modes[idx[c]];
+            const double kc = ma->q * ma->q * mc->q * mc->q * (b->Sigma[3] - s.beam.tension) /
+                              (8.0 * b->J[3]) * mc->coef[4] * mc->coef[4] * (a == c ? 1.5 : 1.0);
+            const double g = reissner_model_gamma(m, idx[a], idx[c]);
+            const double d = fabs(g / kc - 1.0);
+            TU_REPORT("Gamma(%d,%d)/KC = %.5f\n", a + 1, c + 1, g / kc);
+            if (a == c || (a < 3 && c < 3)) {
+                ck_assert_msg(d < 0.01, "Gamma(%d,%d) = %g, Kirchhoff-Carrier %g (%.2f %%)", a + 1,
+                              c + 1, g, kc, 100 * d);
+                if (d > worst) worst = d;
+            }
+            if (a == 6 && c == 7) far = d;
+        }
+    TU_REPORT("Gamma against Kirchhoff-Carrier: worst %.3f %%, (7,8) %.2f %%\n", 100 * worst,
+              100 * far);
+    ck_assert_msg(far > 0.03, "(7,8): %.3f %%", 100 * far);
+    ck_assert(isnan(reissner_model_gamma(m, -1, 0)));
+    reissner_model_free(m);
+    /* the truncated series has none */
+    reissner_scene t = scene("truncated", 0);
+    ck_assert_msg(reissner_model_create(&t, &m, err) == 0, "%s", err);
+    ck_assert_int_eq(reissner_model_renormalised(m), 0);
+    ck_assert(isnan(reissner_model_gamma(m, idx[0], idx[0])));
+    reissner_model_free(m);
+}
+END_TEST
+
+/* D13: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
+ * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
+ * forms and series) at Ω = √(ω² + Γ_aa A²) and the mode's σ, to 1e-12 relative; during an active
+ * input (D14) at Ω² = ω² + (4/3)Γ_aa x², with the hold weights (first-order hold) times p. */
+START_TEST(renorm_coefficients_exact)
+{
+    for (int foh = 0; foh <= 1; foh++) {
+        reissner_scene s = scene("renormalised", 1);
+        tu_set(&s, "excite.hold", foh ? "foh" : "zoh");
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        const reissner_modal *mb = reissner_model_modal(m);
+        enum { NM = 64 };
+        int idx[NM], nd = 0;
+        for (int j = 0; j < mb->n; j++)
+            if (mb->modes[j].dynamic) idx[nd++] = j;
+        ck_assert_int_le(nd, NM);
+        static double arr[12][NM];
+        double sig[NM * 2], proj[NM * 2], outc[NM * 2];
+        for (int j = 0; j < mb->n; j++) {
+            sig[j] = mb->modes[j].sigma;
+            proj[j] = reissner_model_projection(m, j);
+            outc[j] = reissner_model_output_coef(m, 0, j);
+        }
+        const unsigned char acc[1] = {0};
+        const rs_bank_view bv = {nd,      idx,     arr[0], arr[1], arr[2], arr[3],
+                                 arr[4],  arr[5],  arr[6], arr[7], arr[8], arr[9],
+                                 arr[10], 1,       mb->n,  acc,    outc,   proj,
+                                 sig};
+        rs_renorm *r;
+        ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
+        const int ja = reissner_model_renormalised_mode(m, 2); /* the third gliding mode */
+        int ia = -1;
+        for (int i = 0; i < nd; i++)
+            if (idx[i] == ja) ia = i;
+        ck_assert_int_ge(ia, 0);
+        const reissner_mode *md = &mb->modes[ja];
+        const double A = 3e-5, ph = 0.7, wd0 = sqrt(md->omega * md->omega - sig[ja] * sig[ja]);
+        const double h = 1.0 / s.sample_rate, G = reissner_model_gamma(m, ja, ja);
+        for (int active = 0; active <= 1; active++) {
+            memset(arr[8], 0, sizeof arr[8]), memset(arr[9], 0, sizeof arr[9]);
+            arr[8][ia] = A * cos(ph);
+            arr[9][ia] = -A * (sig[ja] * cos(ph) + wd0 * sin(ph));
+            rs_renorm_reset(r);
+            rs_renorm_tick(r, active ? 1.0 : 0.0, 0.0);
+            const double x = arr[8][ia];
+            const double W2 = md->omega * md->omega + (active ? 4.0 / 3.0 * G * x * x : G * A * A);
+            reissner_resonator d;
+            ck_assert_int_eq(reissner_resonator_design(sqrt(W2), sig[ja], h,
+                                                       foh ? REISSNER_HOLD_FOH : REISSNER_HOLD_ZOH,
+                                                       &d, err),
+                             0);
+            const double got[4] = {arr[0][ia], arr[1][ia], arr[2][ia], arr[3][ia]};
+            for (int c = 0; c < 4; c++) ck_assert_rel(got[c], d.phi[c], 1e-12, 0);
+            if (active) {
+                ck_assert_rel(arr[4][ia], d.g0[0] * proj[ja], 1e-9, 0);
+                ck_assert_rel(arr[5][ia], d.g0[1] * proj[ja], 1e-9, 0);
+                ck_assert_rel(arr[6][ia], d.g1[0] * proj[ja], 1e-9, 1e-300);
+                ck_assert_rel(arr[7][ia], d.g1[1] * proj[ja], 1e-9, 1e-300);
+            }
+            TU_REPORT("renorm coefficients (%s, %s): shift %.3f cents\n", foh ? "foh" : "zoh",
+                      active ? "active" : "free", rs_renorm_cents(r));
+            ck_assert(rs_renorm_cents(r) > 0.5); /* the amplitude is large enough to glide */
+        }
+        rs_renorm_free(r);
+        reissner_model_free(m);
+    }
+}
+END_TEST
+
+/* The linear limit: the shift is ∝ F², so at 1 mN the renormalised bank is the truncated order
+ * 1 within (measured) 3e-7 relative; asserted 1e-5 (and not identical: 1e-12 < it). */
+START_TEST(renorm_linear_limit)
+{
+    enum { NS = 9600 };
+    static double a[NS], b[NS];
+    reissner_scene t = scene("truncated", 1), r = scene("renormalised", 1);
+    render(&t, 1e-3, NS, a, NULL);
+    render(&r, 1e-3, NS, b, NULL);
+    double e = 0, n = 0;
+    for (int i = 0; i < NS; i++) e += (a[i] - b[i]) * (a[i] - b[i]), n += a[i] * a[i];
+    TU_REPORT("renormalised against truncated order 1 at 1 mN: %.3g relative\n", sqrt(e / n));
+    ck_assert_msg(sqrt(e / n) < 1e-5 && sqrt(e / n) > 1e-12, "%g", sqrt(e / n));
+}
+END_TEST
+
+/* Bounded (the issue's criterion): lossless, strikes up to 1e3 N, 2 s: the RMS of the last
+ * 0.1 s at most 2× that of 0.05–0.15 s; finite; the clamps counted (a 1 kN strike of this
+ * string shifts beyond the stable range). */
+START_TEST(renorm_bounded)
+{
+    const size_t NS = 96000;
+    double *y = malloc(NS * sizeof *y);
+    const double forces[] = {1, 10, 100, 1000};
+    reissner_scene s = scene("renormalised", 0);
+    for (int f = 0; f < 4; f++) {
+        reissner_synth_status st;
+        render(&s, forces[f], NS, y, &st);
+        double e0 = 0, e1 = 0;
+        for (size_t i = 2400; i < 7200; i++) e0 += y[i] * y[i];
+        for (size_t i = NS - 4800; i < NS; i++) e1 += y[i] * y[i];
+        const double ratio = sqrt(e1 / 4800.0) / sqrt(e0 / 4800.0);
+        TU_REPORT("bounded: %g N: RMS ratio %.3f, glide %.1f cents (max %.1f), %lu clamps\n",
+                  forces[f], ratio, st.renorm_cents, st.renorm_cents_max, st.renorm_clamps);
+        ck_assert_msg(ratio <= 2.0 && isfinite(ratio), "%g N: RMS ratio %g", forces[f], ratio);
+        ck_assert_uint_eq(st.faults, 0);
+        ck_assert(st.renorm_cents_max > 0);
+    }
+    free(y);
+}
+END_TEST
+
+/* Orders 2-3 on the renormalised state are not built: refused, naming both keys. */
+START_TEST(renorm_refused_orders)
+{
+    reissner_scene s = scene("renormalised", 1);
+    tu_set(&s, "synth.order", "3");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m = NULL;
+    ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
+    ck_assert_ptr_null(m);
+    ck_assert_msg(strstr(err, "synth.series") && strstr(err, "synth.order = 3"), "%s", err);
+    s = scene("renormalised", 1);
+    tu_set(&s, "synth.oversample", "2");
+    ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
+    ck_assert_msg(strstr(err, "synth.oversample"), "%s", err);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.series", "renormalized", err), REISSNER_EINVAL);
+    ck_assert_msg(strstr(err, "truncated") && strstr(err, "renormalised"), "%s", err);
+}
+END_TEST
+
+Suite *renorm_suite(void)
+{
+    Suite *s = suite_create("renorm");
+    TCase *tc = tcase_create("renorm");
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, renorm_gamma_kirchhoff);
+    tcase_add_test(tc, renorm_coefficients_exact);
+    tcase_add_test(tc, renorm_linear_limit);
+    tcase_add_test(tc, renorm_bounded);
+    tcase_add_test(tc, renorm_refused_orders);
+    suite_add_tcase(s, tc);
+    return s;
+}
