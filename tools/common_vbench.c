@@ -46,13 +46,14 @@ static double vb_render(reissner_synth *sy, const reissner_scene *sc, int nout, 
 }
 
 static int vb_case(const reissner_scene *base, int order, const char *strategy, int modes,
-                   int reps, double dur, vb_row *r, char *err)
+                   int reps, double dur, const char *series, vb_row *r, char *err)
 {
     reissner_scene sc = *base;
     char v[32];
     snprintf(v, sizeof v, "%d", order);
     if (reissner_scene_set(&sc, "synth.order", v, err) ||
-        reissner_scene_set(&sc, "synth.strategy", strategy, err))
+        reissner_scene_set(&sc, "synth.strategy", strategy, err) ||
+        reissner_scene_set(&sc, "synth.series", series, err))
         return -1;
     snprintf(v, sizeof v, "%d", modes);
     if (reissner_scene_set(&sc, "synth.modes", v, err)) return -1;
@@ -87,7 +88,10 @@ static int vb_case(const reissner_scene *base, int order, const char *strategy, 
     r->feed = order > 1 ? reissner_model_feeding(m, NULL, NULL, NULL) : 0;
     r->dyn = mb->n_dynamic;
     r->latency = reissner_synth_latency(sy);
-    snprintf(r->strategy, sizeof r->strategy, "%s", order == 1 && sc.oversample <= 1 ? "bank" : strategy);
+    snprintf(r->strategy, sizeof r->strategy, "%s",
+             sc.series == REISSNER_SERIES_RENORMALISED ? "renorm"
+             : order == 1 && sc.oversample <= 1      ? "bank"
+                                                     : strategy);
     /* the split, from one more (profiled) run */
     reissner_synth_set_profiling(sy, 1);
     double cpu_prof;
@@ -132,19 +136,21 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
         fprintf(csv, "scene,order,strategy,modes_cap,modes,dynamic,ns_per_sample,rt_factor,"
                      "resonators_ns,fields_ns,sources_ns,outputs_ns,decimation_ns,ops_per_sample,"
                      "latency,cpu_ns_per_sample,feeding_modes\n");
+    /* order 1 twice: the bank (si 0) and the renormalised bank (si 1, synth.series, MATH §10) */
     for (int order = 1; order <= 3; order++)
         for (int si = 0; si < 2; si++) {
-            if (order == 1 && si == 1) continue;
             for (size_t ci = 0; ci < sizeof caps / sizeof caps[0]; ci++) {
                 vb_row r;
                 int rc = vb_case(&base, order, order == 1 ? "auto" : strategies[si], caps[ci],
-                                 reps, dur, &r, err);
+                                 reps, dur, order == 1 && si == 1 ? "renormalised" : "truncated",
+                                 &r, err);
                 if (rc < 0) {
                     fprintf(stderr, "reissner-bench: %s\n", err);
                     return 1;
                 }
                 if (rc > 0) {
-                    printf("%-5d %-10s %5d  (not available: %s)\n", order, strategies[si],
+                    printf("%-5d %-10s %5d  (not available: %s)\n", order,
+                           order == 1 ? (si ? "renorm" : "bank") : strategies[si],
                            caps[ci], err);
                     break;
                 }

@@ -337,13 +337,21 @@ int main(int argc, char **argv)
     if (syn) {
         reissner_synth_status ss;
         reissner_synth_get_status(syn, &ss);
-        if (ss.kc_ratio_max > 1.0) {
+        if (ss.kc_ratio_max > 1.0 && sc->series == REISSNER_SERIES_TRUNCATED) {
             fprintf(stderr,
                     "reissner-render: warning: the input leaves the Volterra series' domain: the "
-                    "Kirchhoff-Carrier pitch-glide ratio reached %.3g (> 1)%s; lower "
-                    "excite.amplitude, add loss, or check against synth.engine = reference\n",
+                    "Kirchhoff-Carrier pitch-glide ratio reached %.3g (> 1)%s; use "
+                    "synth.series = renormalised (at synth.order = 1: the resonators glide), "
+                    "lower excite.amplitude, add loss, or check against synth.engine = "
+                    "reference\n",
                     ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
         }
+        if (ss.renorm_clamps)
+            fprintf(stderr,
+                    "reissner-render: warning: the renormalised series clamped %lu frequency "
+                    "updates to the stable range (a shift of up to %.0f cents): the strike is "
+                    "beyond what the gliding resonators can hold; lower excite.amplitude\n",
+                    ss.renorm_clamps, ss.renorm_cents_max);
         if (ss.feed_warnings)
             fprintf(stderr,
                     "reissner-render: warning: the input put %.1f dB of the order-1 slope energy "
@@ -436,9 +444,15 @@ int main(int argc, char **argv)
         if (syn) {
             reissner_synth_status ss;
             reissner_synth_get_status(syn, &ss);
-            printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' domain "
-                   "ends near 1)",
-                   ss.kc_ratio_max);
+            if (sc->series == REISSNER_SERIES_RENORMALISED)
+                printf("convergence: renormalised series, largest frequency shift %.3g cents, %lu "
+                       "clamps; Kirchhoff-Carrier pitch-glide ratio max %.3g (the truncated "
+                       "series' domain, not this one's)",
+                       ss.renorm_cents_max, ss.renorm_clamps, ss.kc_ratio_max);
+            else
+                printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' "
+                       "domain ends near 1)",
+                       ss.kc_ratio_max);
             if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
             if (ss.spin_max > 0) printf("; rigid spin max %.3g rad", ss.spin_max);
             printf("\n");

@@ -21,6 +21,7 @@ typedef struct {
     double complex *e2;       /* NT² × nf: harmonics of η2 */
     double *g;                /* nf */
     int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
+    int *act;                 /* nf: the modes the order-2 source reaches (work) */
 } hb_work;
 
 /* The order-2 modal response per harmonic (D12): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
@@ -55,6 +56,16 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
                 w->x[ib] = cos(tb), w->xd[ib] = -wb * sin(tb), w->xa[ib] = -wb * wb * cos(tb);
             rs_volterra_source_at(w->v, 2, w->x, w->xd, w->xa, 0.0, w->g2 + (size_t)(p * P + q) * nf);
         }
+    /* the modes the order-2 source reaches (parity leaves the rest exactly zero) */
+    int na_act = 0;
+    for (int m = 0; m < nf; m++) {
+        int nz = 0;
+        for (int p = 0; p < np && !nz; p++) nz = w->g2[(size_t)p * nf + m] != 0.0;
+        if (nz) w->act[na_act++] = m;
+    }
+    /* e^{2πi k/NT}, k = 0..NT−1 */
+    double complex tab[NT];
+    for (int k = 0; k < NT; k++) tab[k] = cexp(I * dth * k);
     /* harmonics n = (na, nb), na, nb ∈ −2..2 (a full DFT of the NT × P grid), the order-2
      * response per harmonic */
     const int Hb = ib >= 0 ? NT : 1;
@@ -62,14 +73,18 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
         const int na = h / Hb - 2, nb = ib >= 0 ? h % Hb - 2 : 0;
         const double Om = na * wa + nb * wb;
         double complex *eh = w->e2 + (size_t)h * nf;
-        for (int m = 0; m < nf; m++) eh[m] = 0;
+        for (int q = 0; q < na_act; q++) eh[w->act[q]] = 0;
         for (int p = 0; p < NT; p++)
             for (int q = 0; q < P; q++) {
-                const double complex ph = cexp(-I * dth * (na * p + nb * q)) / np;
+                const int k = ((-(na * p + nb * q)) % NT + NT) % NT;
+                const double complex ph = tab[k] / np;
                 const double *gp = w->g2 + (size_t)(p * P + q) * nf;
-                for (int m = 0; m < nf; m++) eh[m] += gp[m] * ph;
+                for (int t = 0; t < na_act; t++) eh[w->act[t]] += gp[w->act[t]] * ph;
             }
-        for (int m = 0; m < nf; m++) eh[m] = hb_response(w, m, eh[m], Om);
+        for (int t = 0; t < na_act; t++) {
+            const int m = w->act[t];
+            eh[m] = hb_response(w, m, eh[m], Om);
+        }
     }
     /* order 3 on the grid, with order 2 rebuilt from its harmonics; project on cos θ */
     double sa = 0, sb = 0;
@@ -88,10 +103,10 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
             for (int h = 0; h < NT * Hb; h++) {
                 const int na = h / Hb - 2, nb = ib >= 0 ? h % Hb - 2 : 0;
                 const double Om = na * wa + nb * wb;
-                const double complex ph = cexp(I * (na * ta + nb * tb));
+                const double complex ph = tab[((na * p + nb * q) % NT + NT) % NT];
                 const double complex *eh = w->e2 + (size_t)h * nf;
-                for (int m = 0; m < nf; m++) {
-                    if (eh[m] == 0) continue;
+                for (int t = 0; t < na_act; t++) {
+                    const int m = w->act[t];
                     const double complex e = eh[m] * ph;
                     w->x[nf + m] += creal(e);
                     w->xd[nf + m] += creal(I * Om * e);
@@ -146,7 +161,8 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     w.g2 = calloc(NT * NT * nf, sizeof(double));
     w.e2 = calloc(NT * NT * nf, sizeof(double complex));
     idx = calloc((size_t)n, sizeof *idx);
-    if (!w.x || !w.xd || !w.xa || !w.g || !w.g2 || !w.e2 || !idx) {
+    w.act = calloc(nf, sizeof *w.act);
+    if (!w.act || !w.xd || !w.xa || !w.g || !w.g2 || !w.e2 || !idx) {
         st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
         goto done;
     }
@@ -168,7 +184,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
         }
 done:
     free(idx);
-    free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2);
+    free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2), free(w.act);
     rs_volterra_free(w.v);
     reissner_model_free(m3);
     return st;
@@ -186,9 +202,13 @@ struct rs_renorm {
     const double *G;    /* n × n: Γ (the model's) */
     double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D14) */
     double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
+    double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
+    double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
     double h;
     int foh;
     int countdown;
+    int interval;       /* updates after the input: every `interval` samples */
+    int cheap;          /* 1: cos/sin continued from the last exact pair (D13's cheap update) */
     unsigned long clamps;
     double cents;
 };
@@ -196,7 +216,7 @@ struct rs_renorm {
 void rs_renorm_free(rs_renorm *r)
 {
     if (!r) return;
-    free(r->bi), free(r->mj), free(r->K), free(r->w02);
+    free(r->bi), free(r->mj), free(r->K), free(r->w02), free(r->th_e);
     free(r);
 }
 
@@ -211,7 +231,21 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
     const int i = r->bi[a], j = r->mj[a];
     const double sg = r->sg[a], rr = r->r[a], h = r->h;
     const double wd = sqrt(W2 - sg * sg), th = wd * h;
-    const double c = cos(th), S = sin(th) / wd;
+    double c, sn;
+    const double d = th - r->th_e[a];
+    if (r->cheap && fabs(d) <= RS_RENORM_DTH) {
+        /* the cheap update (D13): rotate the last exact (cos, sin) by d with cos d ≈ 1 − d²/2,
+         * sin d ≈ d − d³/6 (angle error O(d⁵)), and renormalise to first order (|(c, s)| =
+         * 1 − O(d⁸) ≤ 1: never a growing step) */
+        const double C = 1.0 - 0.5 * d * d, Sd = d * (1.0 - d * d / 6.0);
+        const double cc = r->c_e[a] * C - r->s_e[a] * Sd, ss = r->s_e[a] * C + r->c_e[a] * Sd;
+        const double k = 1.5 - 0.5 * (cc * cc + ss * ss);
+        c = cc * k, sn = ss * k;
+    } else {
+        c = cos(th), sn = sin(th);
+        r->th_e[a] = th, r->c_e[a] = c, r->s_e[a] = sn;
+    }
+    const double S = sn / wd;
     const double f00 = rr * (c + sg * S), f01 = rr * S;
     b->p00[i] = f00;
     b->p01[i] = f01;
@@ -242,6 +276,7 @@ void rs_renorm_rebase(rs_renorm *r)
         const double sg = b->sig[r->mj[a]], w02 = r->w02[a];
         r->sg[a] = sg;
         r->r[a] = exp(-sg * r->h);
+        r->rmid[a] = exp(-sg * r->h * r->interval);
         /* the stable range: ω_d at least 1/10 of its linear value and ω_d h ≤ 0.9π */
         const double wd02 = w02 - sg * sg, wmax = 0.9 * RS_PI / r->h;
         r->lo2[a] = sg * sg + 0.01 * (wd02 > 0 ? wd02 : 0);
@@ -266,7 +301,7 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1)
 {
     const int active = f0 != 0.0 || f1 != 0.0;
     if (!active && --r->countdown > 0) return;
-    r->countdown = RS_RENORM_INTERVAL;
+    r->countdown = r->interval;
     const rs_bank_view *b = &r->b;
     const int n = r->n;
     double *w = r->w;
@@ -275,25 +310,35 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1)
         const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
         if (active) w[a] = x * x;
         else {
+            /* at the middle of the coming interval: a free mode's A² decays as e^{−2σt}, so
+             * e^{−σ I h} (the coefficients are held over I samples: no lag of I/2) */
             const double y = v + r->sg[a] * x;
-            w[a] = x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a]);
+            w[a] = (x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a])) * r->rmid[a];
         }
     }
     const double *G = active ? r->K : r->G;
-    double cmax = 0;
+    double rmax = 1.0, rmin = 1.0;
     for (int a = 0; a < n; a++) {
         const double *g = G + (size_t)a * n;
-        double d = 0;
-        for (int c = 0; c < n; c++) d += g[c] * w[c];
+        /* four partial sums, so that the row product vectorises */
+        double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+        int c = 0;
+        for (; c + 3 < n; c += 4) {
+            d0 += g[c] * w[c], d1 += g[c + 1] * w[c + 1];
+            d2 += g[c + 2] * w[c + 2], d3 += g[c + 3] * w[c + 3];
+        }
+        for (; c < n; c++) d0 += g[c] * w[c];
+        const double d = (d0 + d1) + (d2 + d3);
         double W2 = r->w02[a] + d;
         if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
         else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
         r->om2[a] = W2;
         coefs(r, a, W2, active);
-        const double ce = fabs(log2(W2 / r->w02[a]));
-        if (ce > cmax) cmax = ce;
+        const double q = W2 / r->w02[a];
+        if (q > rmax) rmax = q;
+        if (q < rmin) rmin = q;
     }
-    r->cents = 600.0 * cmax;
+    r->cents = 600.0 * fmax(log2(rmax), -log2(rmin));
 }
 
 reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
@@ -313,12 +358,17 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->mj = calloc(nn, sizeof *r->mj);
     r->K = calloc(nn * nn, sizeof *r->K);
     r->w02 = calloc(8 * nn, sizeof *r->w02);
-    if (!r->bi || !r->mj || !r->K || !r->w02) {
+    r->th_e = calloc(4 * nn, sizeof *r->th_e);
+    r->interval = RS_RENORM_INTERVAL;
+    r->cheap = 1;
+    if (!r->bi || !r->mj || !r->K || !r->w02 || !r->th_e) {
         rs_renorm_free(r);
         return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
     }
     r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
     r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
+    r->c_e = r->th_e + nn, r->s_e = r->c_e + nn, r->rmid = r->s_e + nn;
+    for (int a = 0; a < n; a++) r->th_e[a] = -1.0; /* no exact pair yet */
     for (int a = 0; a < n; a++) {
         const int j = m->rn_mode[a];
         r->mj[a] = j;
@@ -338,4 +388,12 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->clamps = 0;
     *out = r;
     return REISSNER_OK;
+}
+
+void rs_renorm_configure(rs_renorm *r, int interval, int cheap)
+{
+    if (!r) return;
+    r->interval = interval > 0 ? interval : 1;
+    r->cheap = cheap != 0;
+    for (int a = 0; a < r->n; a++) r->rmid[a] = exp(-r->sg[a] * r->h * r->interval);
 }

@@ -52,5 +52,13 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1);
  * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
 unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
-/* The update interval after the input (samples). */
+/* The update interval after the input (samples), and the largest angle step ω_d h the cheap
+ * update continues from the last exact cos/sin (beyond it: recomputed exactly, D13). */
 #define RS_RENORM_INTERVAL 32
+#define RS_RENORM_DTH 0.05
+/* For measurements (tests, bench): updates every `interval` samples after the input, and the
+ * cheap (1) or exact (0) coefficients; the defaults are RS_RENORM_INTERVAL and cheap. */
+void rs_renorm_configure(rs_renorm *r, int interval, int cheap);
+/* The renormalised runtime of a synth (NULL for the truncated series), for measurements; synth.c */
+struct reissner_synth;
+rs_renorm *rs_synth_renorm(struct reissner_synth *s);

@@ -318,6 +318,8 @@ const reissner_scene *reissner_synth_scene(const reissner_synth *s)
 
 const reissner_model *reissner_synth_model(const reissner_synth *s) { return s ? s->m : NULL; }
 
+rs_renorm *rs_synth_renorm(reissner_synth *s) { return s ? s->rn : NULL; }
+
 reissner_status reissner_synth_set_profiling(reissner_synth *s, int on)
 {
     if (!s || (on != 0 && on != 1)) return REISSNER_EINVAL;
