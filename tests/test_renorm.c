@@ -104,8 +104,10 @@ END_TEST
 
 /* D13: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
  * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
- * forms and series) at Ω = √(ω² + Γ_aa A²) and the mode's σ, to 1e-12 relative; during an active
- * input (D14) at Ω² = ω² + (4/3)Γ_aa x², with the hold weights (first-order hold) times p. */
+ * forms and series) at Ω = √(ω² + Γ_aa A² e^{−σIh}) (A² at the middle of the interval I) and the
+ * mode's σ, to 1e-12 relative; during an active input (D14) at Ω² = ω² + (4/3)Γ_aa x², with the
+ * hold weights times p (zero- and first-order hold).  The cheap update: its angle within the
+ * bound of its series. */
 START_TEST(renorm_coefficients_exact)
 {
     for (int foh = 0; foh <= 1; foh++) {
@@ -134,6 +136,8 @@ START_TEST(renorm_coefficients_exact)
                                  sig};
         rs_renorm *r;
         ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
+        for (int cheap = 0; cheap <= 1; cheap++) {
+        rs_renorm_configure(r, RS_RENORM_INTERVAL, cheap);
         const int ja = reissner_model_renormalised_mode(m, 2); /* the third gliding mode */
         int ia = -1;
         for (int i = 0; i < nd; i++)
@@ -149,13 +153,26 @@ START_TEST(renorm_coefficients_exact)
             rs_renorm_reset(r);
             rs_renorm_tick(r, active ? 1.0 : 0.0, 0.0);
             const double x = arr[8][ia];
-            const double W2 = md->omega * md->omega + (active ? 4.0 / 3.0 * G * x * x : G * A * A);
+            const double W2 =
+                md->omega * md->omega +
+                (active ? 4.0 / 3.0 * G * x * x
+                        : G * A * A * exp(-sig[ja] * h * RS_RENORM_INTERVAL));
             reissner_resonator d;
             ck_assert_int_eq(reissner_resonator_design(sqrt(W2), sig[ja], h,
                                                        foh ? REISSNER_HOLD_FOH : REISSNER_HOLD_ZOH,
                                                        &d, err),
                              0);
             const double got[4] = {arr[0][ia], arr[1][ia], arr[2][ia], arr[3][ia]};
+            if (cheap) {
+                /* the cheap update continues (cos, sin) from the last exact pair by d ≤ 0.05:
+                 * angle error d⁵/30 ≤ 1.1e-8 rad per step, never a growing step */
+                const double wd = sqrt(W2 - sig[ja] * sig[ja]), rr = exp(-sig[ja] * h);
+                const double c = 0.5 * (got[0] + got[3]) / rr, sn = got[1] * wd / rr;
+                ck_assert_close(atan2(sn, c), wd * h, 2e-8);
+                ck_assert(c * c + sn * sn <= 1.0 + 1e-14);
+                ck_assert_rel(got[2], -W2 * got[1], 1e-14, 0);
+                continue;
+            }
             for (int c = 0; c < 4; c++) ck_assert_rel(got[c], d.phi[c], 1e-12, 0);
             if (active) {
                 ck_assert_rel(arr[4][ia], d.g0[0] * proj[ja], 1e-9, 0);
@@ -166,6 +183,7 @@ START_TEST(renorm_coefficients_exact)
             TU_REPORT("renorm coefficients (%s, %s): shift %.3f cents\n", foh ? "foh" : "zoh",
                       active ? "active" : "free", rs_renorm_cents(r));
             ck_assert(rs_renorm_cents(r) > 0.5); /* the amplitude is large enough to glide */
+        }
         }
         rs_renorm_free(r);
         reissner_model_free(m);
@@ -215,6 +233,46 @@ START_TEST(renorm_bounded)
 }
 END_TEST
 
+/* Against the exact reference (MATH §10's measurement, shortened for make check): steel-e2,
+ * 8 modes, lossless, twist fixed, x2 at 0.3, a 1 N strike over 0.1 s, the reference with 4
+ * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −105 dB over
+ * 20 ms).  Measured: renormalised order 1 −66 dB, truncated order 1 −17 dB (over 0.3 s: −64.5 and
+ * −12 dB).  Asserted: the renormalised engine within −50 dB and at least 30 dB better than the
+ * truncated order 1. */
+START_TEST(renorm_against_reference)
+{
+    const size_t NS = tu_quick() ? 1200 : 4800;
+    reissner_scene s = scene("truncated", 0);
+    tu_set(&s, "excite.amplitude", "1");
+    tu_set(&s, "reference.substeps", "4");
+    double *ref = malloc(NS * sizeof *ref), *y1 = malloc(NS * sizeof *y1),
+           *yr = malloc(NS * sizeof *yr), *in = malloc(NS * sizeof *in);
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+    double *op[1] = {ref};
+    ck_assert_int_eq(reissner_reference_process(r, in, op, NS), REISSNER_OK);
+    reissner_reference_free(r);
+    render(&s, 1.0, NS, y1, NULL);
+    reissner_scene rs = scene("renormalised", 0);
+    reissner_synth_status st;
+    render(&rs, 1.0, NS, yr, &st);
+    double a = 0, e1 = 0, er = 0;
+    for (size_t i = 0; i < NS; i++) {
+        a += ref[i] * ref[i];
+        e1 += (y1[i] - ref[i]) * (y1[i] - ref[i]);
+        er += (yr[i] - ref[i]) * (yr[i] - ref[i]);
+    }
+    const double d1 = 10 * log10(e1 / a), dr = 10 * log10(er / a);
+    TU_REPORT("against the reference, 1 N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
+              "dB (shift %.2f cents)\n",
+              1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
+    ck_assert_msg(dr < -50 && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+    free(ref), free(y1), free(yr), free(in);
+}
+END_TEST
+
 /* Orders 2-3 on the renormalised state are not built: refused, naming both keys. */
 START_TEST(renorm_refused_orders)
 {
@@ -244,6 +302,7 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_linear_limit);
     tcase_add_test(tc, renorm_bounded);
     tcase_add_test(tc, renorm_refused_orders);
+    tcase_add_test(tc, renorm_against_reference);
     suite_add_tcase(s, tc);
     return s;
 }
