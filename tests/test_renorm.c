@@ -235,7 +235,7 @@ END_TEST
 
 /* Against the exact reference (MATH §10's measurement, shortened for make check): steel-e2,
  * 8 modes, lossless, twist fixed, x2 at 0.3, a 1 N strike over 0.1 s, the reference with 4
- * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −105 dB over
+ * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −132 dB over
  * 20 ms).  Measured: renormalised order 1 −66 dB, truncated order 1 −17 dB (over 0.3 s: −64.5 and
  * −12 dB).  Asserted: the renormalised engine within −50 dB and at least 30 dB better than the
  * truncated order 1. */
@@ -273,7 +273,8 @@ START_TEST(renorm_against_reference)
 }
 END_TEST
 
-/* Orders 2-3 on the renormalised state are not built: refused, naming both keys. */
+/* Orders 2-3 on the renormalised state are not built: refused, naming both keys; a misspelt
+ * value names the accepted ones. */
 START_TEST(renorm_refused_orders)
 {
     reissner_scene s = scene("renormalised", 1);
@@ -284,9 +285,9 @@ START_TEST(renorm_refused_orders)
     ck_assert_ptr_null(m);
     ck_assert_msg(strstr(err, "synth.series") && strstr(err, "synth.order = 3"), "%s", err);
     s = scene("renormalised", 1);
-    tu_set(&s, "synth.oversample", "2");
+    tu_set(&s, "synth.order", "2");
     ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
-    ck_assert_msg(strstr(err, "synth.oversample"), "%s", err);
+    ck_assert_msg(strstr(err, "synth.order = 2"), "%s", err);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.series", "renormalized", err), REISSNER_EINVAL);
     ck_assert_msg(strstr(err, "truncated") && strstr(err, "renormalised"), "%s", err);
 }

@@ -34,7 +34,7 @@ enum { AB_MAXNS = 4800, AB_MAXROWS = 512 };
 typedef struct {
     double amp;
     int order, modes, M, foh, fft;
-    double ns, rt, err, err1, err2, kc, rho;
+    double ns, rt, err, err1, err2, kc, rho, cents;
 } ab_row;
 
 static int ab_set(reissner_scene *s, const char *k, const char *v, char *err)
@@ -179,6 +179,7 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
     reissner_synth_get_status(sy, &st);
     row->kc = st.kc_ratio_max;
     row->rho = st.rho31_max;
+    row->cents = st.renorm_cents_max;
     reissner_synth_free(sy);
     reissner_model_free(m);
     return 0;
@@ -628,9 +629,11 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
     printf("Convergence domain: %s, modes 8, oversample 3, first %.0f ms; error of the "
            "transverse support.f2 per order\n\n",
            preset, 1e3 * T);
-    printf("%9s %12s %12s %12s %12s %12s\n", "amplitude", "order 1 [dB]", "order 3 [dB]",
-           "gain [dB]", "KC dw/sigma", "rho31");
-    if (csv) fprintf(csv, "amplitude,error1_db,error3_db,gain_db,kc_ratio,rho31\n");
+    printf("%9s %12s %12s %12s %12s %12s %14s %10s\n", "amplitude", "order 1 [dB]",
+           "order 3 [dB]", "gain [dB]", "KC dw/sigma", "rho31", "renorm 1 [dB]", "shift [c]");
+    if (csv)
+        fprintf(csv, "amplitude,error1_db,error3_db,gain_db,kc_ratio,rho31,renorm1_db,"
+                     "renorm_cents\n");
     double edge = 0, edge_kc = 0, edge_rho = 0, last_kc = 0, last_rho = 0;
     for (int ia = 0; ia < namp; ia++) {
         double amp = 0.25 * pow(2.0, ia);
@@ -641,28 +644,32 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
             printf("%9g  (the reference does not converge: %s)\n", amp, err);
             break;
         }
-        ab_row q1, q3;
+        ab_row q1, q3, qr;
         memset(&q1, 0, sizeof q1);
         memset(&q3, 0, sizeof q3);
-        reissner_scene v = s;
+        memset(&qr, 0, sizeof qr);
+        reissner_scene v = s, w = s;
+        /* the renormalised series at order 1 (MATH §10): its bank runs at fs, its outputs
+         * delayed by the same decimator latency as the truncated order 1's */
         if (ab_set(&v, "synth.order", "1", err) || ab_run(&v, ns, r0, r1, &q1, err) ||
-            ab_run(&s, ns, r0, r1, &q3, err)) {
+            ab_run(&s, ns, r0, r1, &q3, err) || ab_set(&w, "synth.order", "1", err) ||
+            ab_set(&w, "synth.series", "renormalised", err) || ab_run(&w, ns, r0, r1, &qr, err)) {
             fprintf(stderr, "reissner-bench: %s\n", err);
             return 1;
         }
         double gain = q1.err2 - q3.err2;
-        printf("%9g %12.1f %12.1f %12.1f %12.3g %12.3g\n", amp, q1.err2, q3.err2, gain, q3.kc,
-               q3.rho);
+        printf("%9g %12.1f %12.1f %12.1f %12.3g %12.3g %14.1f %10.3g\n", amp, q1.err2, q3.err2,
+               gain, q3.kc, q3.rho, qr.err2, qr.cents);
         if (csv)
-            fprintf(csv, "%g,%.4f,%.4f,%.4f,%.6g,%.6g\n", amp, q1.err2, q3.err2, gain, q3.kc,
-                    q3.rho);
+            fprintf(csv, "%g,%.4f,%.4f,%.4f,%.6g,%.6g,%.4f,%.6g\n", amp, q1.err2, q3.err2, gain,
+                    q3.kc, q3.rho, qr.err2, qr.cents);
         fflush(stdout);
         if (gain < 0 && edge == 0) {
-            /* the edge lies between the last amplitude where order 3 won and this one */
+            /* the edge lies between the last amplitude where order 3 won and this one; the
+             * amplitudes above it still measure the renormalised series */
             edge = amp, edge_kc = q3.kc, edge_rho = q3.rho;
-            break;
         }
-        last_kc = q3.kc, last_rho = q3.rho;
+        if (edge == 0) last_kc = q3.kc, last_rho = q3.rho;
     }
     if (edge > 0)
         printf("\norder 3 stops improving on order 1 between %g N and %g N; there the "

@@ -175,7 +175,7 @@ static reissner_status model_arrays(reissner_model *m, char *err)
 
 /* synth.series = renormalised (MATH §10): the order-1 resonators of the input families that can
  * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D12).  Orders ≥ 2
- * and oversampling are not built on the renormalised state yet: refused. */
+ * are not built on the renormalised state yet: refused. */
 static reissner_status renorm_plan(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
@@ -183,10 +183,8 @@ static reissner_status renorm_plan(reissner_model *m, char *err)
         return rs_error(err, REISSNER_EUNSUP,
                         "synth.series = renormalised with synth.order = %d: not built yet "
                         "(accepted: synth.order = 1, or synth.series = truncated)", s->order);
-    if (s->oversample > 1)
-        return rs_error(err, REISSNER_EUNSUP,
-                        "synth.series = renormalised with synth.oversample = %d: not built yet "
-                        "(accepted: synth.oversample = 0 or 1)", s->oversample);
+    /* (at order 1 an oversampled run only delays the bank's outputs by the decimator's latency,
+     * to compare with an oversampled reference: the renormalised bank itself runs at fs) */
     const reissner_modal *mb = &m->modal;
     m->rn_mode = calloc((size_t)(mb->n > 0 ? mb->n : 1), sizeof *m->rn_mode);
     if (!m->rn_mode) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
