@@ -7,6 +7,7 @@
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
 #include "reissner/synth.h"
+#include "internal.h"
 #include "model.h"
 #include "renorm.h"
 
@@ -273,6 +274,82 @@ START_TEST(renorm_against_reference)
 }
 END_TEST
 
+/* The tension-free bar's backbone (D12 against the reference): steel-bar, 2 modes per family,
+ * twist fixed, lossless; the reference started from a free oscillation of bending mode 1 alone
+ * (η_1 = A, at rest) and left to ring 50 ms (4 periods).  Its frequency, from the zero crossings
+ * of η_1 (linear interpolation, first to last: 8 half periods), against the backbone
+ * Ω² = ω² + Γ_11 A² at two amplitudes, shifts of about 1 % and 5 % (17 and 82 cents).
+ * Measured: 17.128 against 17.141 cents, 82.258 against 82.502 (0.08 % and 0.3 % of the shift).
+ * Tolerance: 1 % of the shift (the harmonic balance is first order in A²: its error grows as A⁴,
+ * and the oscillation hands some energy to the axial modes). */
+START_TEST(renorm_bar_backbone)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    ck_assert_int_eq(reissner_scene_preset(&s, "steel-bar", err), 0);
+    tu_set(&s, "synth.modes", "2");
+    tu_set(&s, "string.twist", "fixed");
+    tu_set(&s, "loss.sigma0", "0");
+    tu_set(&s, "loss.sigma1", "0");
+    tu_set(&s, "synth.series", "renormalised");
+    tu_set(&s, "reference.substeps", "4");
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    const int j1 = reissner_model_renormalised_mode(m, 0);
+    const double w = reissner_model_modal(m)->modes[j1].omega;
+    const double G = reissner_model_gamma(m, j1, j1);
+    ck_assert(G > 0); /* a pinned bar stiffens: its stretching */
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *rb = reissner_reference_modal(r);
+    int r1 = -1;
+    for (int j = 0; j < rb->n; j++)
+        if (rb->modes[j].family == REISSNER_FAM_PLANE2 && rb->modes[j].k == 1 &&
+            rb->modes[j].branch == REISSNER_BRANCH_MAIN)
+            r1 = j;
+    ck_assert_int_ge(r1, 0);
+    ck_assert_rel(rb->modes[r1].omega, w, 1e-12, 0);
+    enum { NS = 2400 };
+    double *eta = calloc((size_t)rb->n, sizeof *eta), *etad = calloc((size_t)rb->n, sizeof *etad);
+    static double x1[NS];
+    const double shifts[2] = {0.02, 0.1}; /* Γ A²/ω²: Ω/ω − 1 ≈ 1 %, 5 % */
+    for (int c = 0; c < 2; c++) {
+        const double A = sqrt(shifts[c] * w * w / G);
+        reissner_reference_reset(r);
+        memset(eta, 0, (size_t)rb->n * sizeof *eta);
+        memset(etad, 0, (size_t)rb->n * sizeof *etad);
+        eta[r1] = A;
+        reissner_reference_set_state(r, eta, etad);
+        double y[REISSNER_MAX_OUTPUTS], *op[REISSNER_MAX_OUTPUTS], zero[1] = {0.0};
+        for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++) op[o] = &y[o];
+        for (int t = 0; t < NS; t++) {
+            ck_assert_int_eq(reissner_reference_process(r, zero, op, 1), REISSNER_OK);
+            reissner_reference_get_state(r, eta, etad);
+            x1[t] = eta[r1];
+        }
+        double first = -1, last = -1;
+        int nz = 0;
+        for (int t = 1; t < NS; t++)
+            if ((x1[t - 1] > 0) != (x1[t] > 0)) {
+                const double tc = (t - 1 + x1[t - 1] / (x1[t - 1] - x1[t])) / s.sample_rate;
+                if (first < 0) first = tc;
+                last = tc, nz++;
+            }
+        ck_assert_int_ge(nz, 6);
+        const double Om = RS_PI * (nz - 1) / (last - first);
+        const double pred = sqrt(w * w + G * A * A);
+        TU_REPORT("bar backbone: A = %.3g, reference %.3f cents, Gamma %.3f cents\n", A,
+                  1200 * log2(Om / w), 1200 * log2(pred / w));
+        ck_assert_msg(fabs((Om - w) / (pred - w) - 1) < 0.01,
+                      "A = %g: reference shift %.4g rad/s, backbone %.4g rad/s", A, Om - w,
+                      pred - w);
+    }
+    free(eta), free(etad);
+    reissner_reference_free(r);
+    reissner_model_free(m);
+}
+END_TEST
+
 /* Orders 2-3 on the renormalised state are not built: refused, naming both keys; a misspelt
  * value names the accepted ones. */
 START_TEST(renorm_refused_orders)
@@ -304,6 +381,7 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_bounded);
     tcase_add_test(tc, renorm_refused_orders);
     tcase_add_test(tc, renorm_against_reference);
+    tcase_add_test(tc, renorm_bar_backbone);
     suite_add_tcase(s, tc);
     return s;
 }
