@@ -380,7 +380,10 @@ static t_int *reissner_perform(t_int *w)
             x->faults_total += st.faults - x->last_faults;
             x->last_faults = st.faults;
         }
-        int over = st.kc_ratio > 1.0;
+        /* the Kirchhoff-Carrier ratio is the truncated series' domain; the renormalised one
+         * (synth.series, MATH §10) glides instead */
+        int over = st.kc_ratio > 1.0 &&
+                   reissner_model_scene(cur->model)->series == REISSNER_SERIES_TRUNCATED;
         if (over && !x->kc_over) {
             x->ev_kc = 1;
             x->ev_kc_ratio = st.kc_ratio;
@@ -516,7 +519,8 @@ static void reissner_tick(t_reissner *x)
     if (x->ev_kc) {
         x->ev_kc = 0;
         post("reissner~: warning: convergence: Kirchhoff-Carrier pitch-glide ratio %g > 1: the "
-             "Volterra series is outside its domain (strike softer, or raise the loss)",
+             "Volterra series is outside its domain (set synth.series renormalised at order "
+             "1, strike softer, or raise the loss)",
              x->ev_kc_ratio);
         reissner_synth_status st;
         reissner_synth_get_status(x->cur->synth, &st);

@@ -350,6 +350,37 @@ START_TEST(renorm_bar_backbone)
 }
 END_TEST
 
+/* A light retune (the loss, at rest) of a renormalised synth renders what a new plan with that
+ * loss renders: the gliding coefficients are rebuilt from the new σ_j (same operations: equal to
+ * rounding, asserted 1e-12 of the peak). */
+START_TEST(renorm_retune_loss)
+{
+    enum { NS = 4800 };
+    static double a[NS], b[NS], in[NS];
+    reissner_scene s1 = scene("renormalised", 1), s2 = s1;
+    tu_set(&s1, "excite.amplitude", "3");
+    tu_set(&s2, "excite.amplitude", "3");
+    tu_set(&s2, "loss.t60_low", "2");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m1, *m2;
+    reissner_synth *y1, *y2;
+    ck_assert_msg(reissner_model_create(&s1, &m1, err) == 0, "%s", err);
+    ck_assert_msg(reissner_model_create(&s2, &m2, err) == 0, "%s", err);
+    ck_assert_int_eq(reissner_synth_create(m1, &y1, err), 0);
+    ck_assert_int_eq(reissner_synth_create(m2, &y2, err), 0);
+    ck_assert_msg(reissner_synth_retune(y1, &s2, err) == 0, "%s", err);
+    reissner_scene_excitation(&s2, s2.sample_rate, 0, NS, in);
+    double *o1[1] = {a}, *o2[1] = {b};
+    ck_assert_int_eq(reissner_synth_process(y1, in, o1, NS), 0);
+    ck_assert_int_eq(reissner_synth_process(y2, in, o2, NS), 0);
+    double pk = 0, e = 0;
+    for (int i = 0; i < NS; i++) pk = fmax(pk, fabs(b[i])), e = fmax(e, fabs(a[i] - b[i]));
+    ck_assert_msg(e <= 1e-12 * pk && pk > 0, "%g of %g", e, pk);
+    reissner_synth_free(y1), reissner_synth_free(y2);
+    reissner_model_free(m1), reissner_model_free(m2);
+}
+END_TEST
+
 /* Orders 2-3 on the renormalised state are not built: refused, naming both keys; a misspelt
  * value names the accepted ones. */
 START_TEST(renorm_refused_orders)
@@ -382,6 +413,7 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_refused_orders);
     tcase_add_test(tc, renorm_against_reference);
     tcase_add_test(tc, renorm_bar_backbone);
+    tcase_add_test(tc, renorm_retune_loss);
     suite_add_tcase(s, tc);
     return s;
 }
