@@ -100,8 +100,11 @@ typedef struct {
     /* events for the clock callback */
     t_clock *clk;
     int ev_swap, ev_fault, ev_kc, ev_load, ev_feed, load_warned;
+    int sync;                 /* -sync: plans on the message thread (submit) */
     double load;              /* perform time / block duration, smoothed over ~1 s */
     double load_last;
+    double win_t, win_n, load_win; /* perform time and samples of the current 1 s window; the
+                                      last full window's ratio (what the load warning reports) */
     rslot *errslot;
     reissner_transfer_info tinfo;
     int tinfo_valid;
@@ -276,6 +279,19 @@ static reissner_status make_request(t_reissner *x, const reissner_scene *sc, rre
 static void submit(t_reissner *x, rreq *r)
 {
     r->gen = ++x->gen;
+    if (x->sync) {
+        /* -sync: plan here, on the message thread, so that the plan is ready at the next block
+         * (reproducible renders in pd -batch; in real time the audio waits for the plan) */
+        rslot *s = slot_plan(x, &r->scene, r->gen);
+        free(r);
+        if (!s) return;
+        rslot *prev = atomic_exchange(&x->ready, s);
+        if (prev) {
+            slot_free(x, prev);
+            atomic_fetch_add(&x->n_coalesced, 1);
+        }
+        return;
+    }
     rreq *old = atomic_exchange(&x->req, r);
     if (old) {
         free(old);
@@ -310,6 +326,7 @@ static void take_ready(t_reissner *x)
      * heavier differences mean a newer request is on its way */
     if (x->pscene_ok) reissner_synth_retune(n->synth, &x->pscene, NULL);
     x->load_warned = 0;
+    x->win_t = x->win_n = 0;
     x->last_faults = 0;
     x->kc_over = 0;
     x->ev_swap = 1;
@@ -411,10 +428,18 @@ static t_int *reissner_perform(t_int *w)
     double r = dt * x->sr / n, a = fmin(1.0, (double)n / x->sr); /* ~1 s time constant */
     x->load_last = r;
     x->load += a * (r - x->load);
-    if (x->load > 1.0 && !x->load_warned) {
-        x->load_warned = 1;
-        x->ev_load = 1;
-        clock_delay(x->clk, 0);
+    /* the warning reports a measured figure: the ratio over a whole second of blocks (the
+     * smoothed value only just passes 1 when it crosses it) */
+    x->win_t += dt;
+    x->win_n += n;
+    if (x->win_n >= x->sr) {
+        x->load_win = x->win_t * x->sr / x->win_n;
+        x->win_t = x->win_n = 0;
+        if (x->load_win > 1.0 && !x->load_warned) {
+            x->load_warned = 1;
+            x->ev_load = 1;
+            clock_delay(x->clk, 0);
+        }
     }
     return w + 3;
 }
@@ -497,11 +522,12 @@ static void reissner_tick(t_reissner *x)
     }
     if (x->ev_load) {
         x->ev_load = 0;
-        post("reissner~: warning: the synth needs %.0f%% of real time (order %d, %d modes): "
-             "Pd's audio will drop out (lower order, synth.modes or cutoff)",
-             100 * x->load, x->cur ? reissner_model_scene(x->cur->model)->order : 0,
+        post("reissner~: warning: the synth needs %.0f%% of real time (measured over the last "
+             "second; order %d, %d modes): Pd's audio will drop out (lower the order, "
+             "synth.modes or cutoff, or raise synth.tolerance)",
+             100 * x->load_win, x->cur ? reissner_model_scene(x->cur->model)->order : 0,
              x->cur ? x->cur->n_dyn : 0);
-        double v[1] = {x->load};
+        double v[1] = {x->load_win};
         out_status(x, "load", 1, v);
     }
     if (x->ev_feed) {
@@ -686,7 +712,7 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
 {
     (void)sel;
     char err[REISSNER_ERRLEN];
-    int nouts = 0;
+    int nouts = 0, sync = 0;
     const char *name = NULL;
     for (int i = 0; i < argc; i++) {
         if (argv[i].a_type == A_SYMBOL && !strcmp(argv[i].a_w.w_symbol->s_name, "-outs")) {
@@ -698,13 +724,15 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
                 return NULL;
             }
             nouts = (int)argv[++i].a_w.w_float;
+        } else if (argv[i].a_type == A_SYMBOL && !strcmp(argv[i].a_w.w_symbol->s_name, "-sync")) {
+            sync = 1;
         } else if (argv[i].a_type == A_SYMBOL && !name) {
             name = argv[i].a_w.w_symbol->s_name;
         } else {
             char t[64];
             atom_string(&argv[i], t, sizeof t);
             pd_error(NULL, "reissner~: creation argument '%s' not understood (accepted: "
-                           "[-outs N] [PRESET | SCENE.ini])", t);
+                           "[-outs N] [-sync] [PRESET | SCENE.ini])", t);
             return NULL;
         }
     }
@@ -741,6 +769,7 @@ static void *reissner_new(t_symbol *sel, int argc, t_atom *argv)
     x->xf_len = (long)(XFADE_S * sr + 0.5);
     scene.sample_rate = sr;
     x->scene = scene;
+    x->sync = sync;
     x->nouts = nouts ? nouts : (scene.n_outputs >= 1 ? scene.n_outputs : 1);
     if (x->nouts > REISSNER_MAX_OUTPUTS) x->nouts = REISSNER_MAX_OUTPUTS;
     atomic_init(&x->req, NULL);

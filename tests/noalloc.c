@@ -96,11 +96,16 @@ END_TEST
 
 #define BLOCK 64
 
+/* synth.source_interval of the runs ("0": the plan's choice) */
+static const char *interval = "0";
+/* synth.series of the runs */
+static const char *series = "truncated";
+
 /* Heap calls of reissner_synth_process over `blocks` blocks of the scene's strike (and the
  * ring-out after it), for one preset, order, strategy and mode cap; -1 if the scene is refused
  * (a strategy the scene cannot take). */
 static long process_heap_calls(const char *preset, int order, const char *strategy, int modes,
-                               int blocks, const char *series, char *what, size_t nwhat)
+                               int blocks, char *what, size_t nwhat)
 {
     reissner_scene s;
     char err[REISSNER_ERRLEN], v[32];
@@ -110,11 +115,12 @@ static long process_heap_calls(const char *preset, int order, const char *strate
     snprintf(v, sizeof v, "%d", modes);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.modes", v, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.strategy", strategy, err), 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", interval, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.series", series, err), 0);
     reissner_model *m;
     reissner_synth *sy;
-    snprintf(what, nwhat, "%s order %d strategy %s modes %d series %s", preset, order, strategy,
-             modes, series);
+    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s series %s", preset,
+             order, strategy, modes, interval, series);
     if (reissner_model_create(&s, &m, err) != REISSNER_OK) return -1;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s: %s", what, err);
     const int no = reissner_model_n_outputs(m);
@@ -152,8 +158,7 @@ START_TEST(process_never_allocates)
                      * per block: its allocations are the same code path as at a cap of 16 */
                     if (full && order == 3 && si == 1) continue;
                     long c = process_heap_calls(presets[p], order, strategies[si],
-                                                full ? 0 : 16, full ? 3 : 6, "truncated", what,
-                                                sizeof what);
+                                                full ? 0 : 16, full ? 3 : 6, what, sizeof what);
                     if (c < 0) continue;
                     runs++;
                     if (c > 0) {
@@ -164,9 +169,9 @@ START_TEST(process_never_allocates)
     /* the renormalised series (order 1: MATH §10): the strike (coefficients every sample) and
      * the ring-out (every 32), 24 blocks of 64 samples; a cap of 16 modes keeps the plan's Γ
      * cheap (the process path is the same at any count) */
+    series = "renormalised";
     for (int p = 0; presets[p]; p++) {
-        long c = process_heap_calls(presets[p], 1, "auto", 16, 24, "renormalised", what,
-                                    sizeof what);
+        long c = process_heap_calls(presets[p], 1, "auto", 16, 24, what, sizeof what);
         ck_assert_msg(c >= 0, "%s: refused", what);
         runs++;
         if (c > 0) {
@@ -174,9 +179,37 @@ START_TEST(process_never_allocates)
             fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
         }
     }
+    series = "truncated";
     fprintf(stderr, "noalloc: %d configurations, %d with heap calls in process\n", runs,
             failures);
     ck_assert_int_gt(runs, 60);
+    ck_assert_int_eq(failures, 0);
+}
+END_TEST
+
+/* The cubic chunks at explicit intervals (D12): the strike's FOH replay, the switch and the
+ * cubic steps, every preset at orders 2 and 3 with the default strategy. */
+START_TEST(process_never_allocates_intervals)
+{
+    static const char *const intervals[] = {"1", "3", "16"};
+    const char *const *presets = reissner_preset_names();
+    int runs = 0, failures = 0;
+    char what[160];
+    for (int i = 0; i < 3; i++) {
+        interval = intervals[i];
+        for (int p = 0; presets[p]; p++)
+            for (int order = 2; order <= 3; order++) {
+                long c = process_heap_calls(presets[p], order, "auto", 16, 8, what, sizeof what);
+                if (c < 0) continue;
+                runs++;
+                if (c > 0) {
+                    failures++;
+                    fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
+                }
+            }
+    }
+    interval = "0";
+    ck_assert_int_gt(runs, 12);
     ck_assert_int_eq(failures, 0);
 }
 END_TEST
@@ -188,6 +221,7 @@ int main(void)
     tcase_set_timeout(tc, 600);
     tcase_add_test(tc, interposer_counts);
     tcase_add_test(tc, process_never_allocates);
+    tcase_add_test(tc, process_never_allocates_intervals);
     suite_add_tcase(s, tc);
     SRunner *sr = srunner_create(s);
     srunner_run_all(sr, CK_NORMAL);

@@ -179,6 +179,94 @@ START_TEST(tool_flags)
 END_TEST
 
 /* A force file with a NaN in it: the synth resets, render says so once, counts, exits 1. */
+/* The progress bar is drawn only on a terminal (isatty): a render of more than a second with its
+ * stderr in a file leaves no carriage return there.  The render's own `compute:` line shows it
+ * took more than a second (else the duration doubles, up to 4 tries): the bar would have been
+ * drawn on a terminal. */
+START_TEST(render_no_progress_in_files)
+{
+    static char err[16384], out[16384];
+    double dur = 2, secs = 0;
+    for (int tries = 0; tries < 4 && secs <= 1.2; tries++, dur *= 2) {
+        char args[256];
+        snprintf(args, sizeof args,
+                 "--set synth.order=3 --set synth.duration=%g -o progress.wav", dur);
+        ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+        const char *c = strstr(out, "render ");
+        ck_assert_msg(c && sscanf(c, "render %lf s", &secs) == 1, "no render time in:\n%s", out);
+        ck_assert_msg(strchr(err, '\r') == NULL, "a carriage return in stderr:\n%s", err);
+        ck_assert_msg(strchr(out, '\r') == NULL, "a carriage return in stdout");
+    }
+    ck_assert_msg(secs > 1.0, "the render took only %.2f s: the test shows nothing", secs);
+}
+END_TEST
+
+/* A diverged order-3 run (rho31 far above its domain) exits 3 with an error line naming what to
+ * do; --keep-diverged keeps exit 0; an ordinary order-3 run exits 0 (issue 17 item 7). */
+START_TEST(render_diverged_exit_status)
+{
+    static char err[16384], out[16384];
+    const char *base = "--set synth.order=3 --set synth.modes=8 --set synth.duration=0.1";
+    char args[512];
+    snprintf(args, sizeof args, "%s --set excite.amplitude=1e4 -o div.wav", base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 3);
+    ck_assert_ptr_nonnull(strstr(err, "error: the series diverged: rho31 reached"));
+    ck_assert_ptr_nonnull(strstr(err, "--keep-diverged"));
+    snprintf(args, sizeof args, "%s --set excite.amplitude=1e4 --keep-diverged --quiet -o div.wav",
+             base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+    snprintf(args, sizeof args, "%s -o ok.wav", base);
+    ck_assert_int_eq(run_tool("reissner-render", args, err, sizeof err, out, sizeof out), 0);
+    ck_assert_ptr_null(strstr(err, "diverged"));
+}
+END_TEST
+
+/* The README's Quick start shows what `make demo` prints: every line of that block but the
+ * timing (`compute:`) appears, as it is, in a fresh render's summary (issue 17: the README
+ * omitted the faults: line).  Read from README.md at the repository root (the tests' working
+ * directory); skipped with a note if it is not there. */
+START_TEST(readme_demo_output)
+{
+    FILE *f = fopen("README.md", "r");
+    if (!f) {
+        fprintf(stderr, "badinput: README.md not in the working directory: readme_demo_output "
+                        "skipped\n");
+        return;
+    }
+    static char readme[1 << 17], err[16384], out[16384];
+    size_t n = fread(readme, 1, sizeof readme - 1, f);
+    readme[n] = 0;
+    fclose(f);
+    const char *a = strstr(readme, "`make demo` ends with the summary");
+    ck_assert_ptr_nonnull(a);
+    a = strstr(a, "```\n");
+    ck_assert_ptr_nonnull(a);
+    a += 4;
+    const char *b = strstr(a, "```");
+    ck_assert_ptr_nonnull(b);
+    char cmd[256];
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/out", scratch());
+    ck_assert_int_eq(system(cmd), 0);
+    ck_assert_int_eq(run_tool("reissner-render", "--preset steel-e2 -o out/demo.wav", err,
+                              sizeof err, out, sizeof out), 0);
+    int lines = 0;
+    for (const char *l = a; l < b;) {
+        const char *e = strchr(l, '\n');
+        if (!e || e > b) break;
+        char line[512];
+        size_t len = (size_t)(e - l) < sizeof line - 1 ? (size_t)(e - l) : sizeof line - 1;
+        memcpy(line, l, len);
+        line[len] = 0;
+        l = e + 1;
+        if (!len || !strncmp(line, "compute:", 8) || !strncmp(line, "build/bin/", 10)) continue;
+        lines++;
+        ck_assert_msg(strstr(out, line) != NULL, "README line not in the render's summary:\n%s\n"
+                                                 "summary:\n%s", line, out);
+    }
+    ck_assert_int_ge(lines, 10);
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -200,7 +288,7 @@ START_TEST(render_nonfinite_input)
                       sizeof err, out, sizeof out);
     ck_assert_msg(rc == 1, "exit %d; stderr %s", rc, err);
     ck_assert_msg(strstr(err, "non-finite") && strstr(err, "2 non-finite") &&
-                      strstr(err, "t = 0.0480"),
+                      strstr(err, "t = 0.0500"), /* the NaN at sample 2400, exactly */
                   "stderr: %s", err);
     ck_assert_msg(strstr(out, "faults: 2"), "stdout: %s", out);
     /* the file written holds only finite values */
@@ -592,6 +680,9 @@ Suite *badinput_suite(void)
     tcase_set_timeout(tc, 60);
     tcase_add_loop_test(tc, tool_flags, 0, N_FLAGS);
     tcase_add_test(tc, render_nonfinite_input);
+    tcase_add_test(tc, render_no_progress_in_files);
+    tcase_add_test(tc, render_diverged_exit_status);
+    tcase_add_test(tc, readme_demo_output);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);

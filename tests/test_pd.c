@@ -240,7 +240,7 @@ START_TEST(pd_bad_messages)
         "error: reissner~: set synth.engine reference: the exact reference solver",
         "error: reissner~: set: no key and no value (accepted: set section.key value...",
         "error: reissner~: unknown message 'bogus' (accepted: strike set preset order",
-        "error: reissner~: string.tension = 70 N is out of range (accepted: 0 to 0.628319 N",
+        "error: reissner~: string.tension = 70 N exceeds the yield stress times the area of the section",
         "error: reissner~: listen.quantity = 'b2 b3 b1",
         /* a NaN force before the strike: reset to silence, counted, reported */
         "error: reissner~: a non-finite input or state was met: reset to silence (",
@@ -404,6 +404,102 @@ START_TEST(pd_cost)
 }
 END_TEST
 
+
+/* Polyphony: six [reissner~] voices at order 2 in one Pd, inside [clone] (tests/pd/poly.pd with
+ * pd_external/reissner-voice.pd: the
+ * default string, synth.tolerance = -40, struck in turn every 100 ms), keep up in batch mode with
+ * margin: at least 1.5 audio seconds per wall second.  A functional bound (the six voices play
+ * live), not a benchmark: the library measures 1.9 µs of CPU per sample and voice at 48 kHz
+ * (docs/PERFORMANCE.md), 6 × 1.9 = 11 µs of the 22.7 µs a sample lasts at 44.1 kHz. */
+START_TEST(pd_polyphony)
+{
+    if (pd_skip("pd_polyphony")) return;
+    static const char *const files[] = {"poly.pd", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    const double sec = tu_quick() ? 4 : 10;
+    char extra[64];
+    double t0 = pd_run(&r, "poly.pd", 1, "-send \"bench-seconds 0\""); /* start-up, 6 plans */
+    snprintf(extra, sizeof extra, "-send \"bench-seconds %g\"", sec);
+    double t = pd_run(&r, "poly.pd", 1, extra);
+    double rate = sec / fmax(t - t0, 1e-6);
+    char *log = slurp(r.log);
+    ck_assert_msg(strstr(log, "error") == NULL, "pd reported an error:\n%s", log);
+    free(log);
+    fprintf(stderr, "test_pd: polyphony: 6 voices of steel-e2 at order 2 (tolerance -40) in "
+                    "[clone], %d Hz, batch mode: %g s of sound in %.3f s (start-up %.3f s): %.2f "
+                    "audio seconds per wall second\n", PD_SR, sec, t - t0, t0, rate);
+    ck_assert_msg(rate >= 1.5, "six voices keep up only %.2f audio s per wall s", rate);
+}
+END_TEST
+
+
+/* The load warning reports the measured figure (issue: it said 100 % while info said 128 %): a
+ * scene far beyond real time on any machine (tests/pd/heavy.ini: nylon-g3 at order 3, every mode
+ * feeding) warns once with the ratio over a whole second, and info's smoothed figure at the end
+ * agrees with it within 35 % (both measure the same perform routine; the warning's second is an
+ * earlier one). */
+START_TEST(pd_load_warning)
+{
+    if (pd_skip("pd_load_warning")) return;
+    static const char *const files[] = {"heavy.pd", "heavy.ini", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "heavy.pd", 1, "-send \"bench-seconds 3\"");
+    char *log = slurp(r.log);
+    const char *w = strstr(log, "the synth needs "), *c = strstr(log, "reissner~: cost: ");
+    double need = -1, cost = -1;
+    ck_assert_msg(w && sscanf(w, "the synth needs %lf%%", &need) == 1, "no load warning:\n%s", log);
+    ck_assert_msg(c && sscanf(c, "reissner~: cost: %lf%%", &cost) == 1, "no cost line:\n%s", log);
+    ck_assert_ptr_null(strstr(w + 1, "the synth needs ")); /* once */
+    free(log);
+    fprintf(stderr, "test_pd: load warning %.0f %%, info %.0f %%\n", need, cost);
+    ck_assert(need > 100 && cost > 100);
+    ck_assert_msg(fabs(need - cost) <= 0.35 * cost, "warning %.0f %% against info %.0f %%", need,
+                  cost);
+}
+END_TEST
+
+
+/* Reproducible in batch mode (issue: "order 2, strike" at loadbang started the order-2 sound
+ * 0.33–0.73 s late, differently on every run, the plan arriving from the worker whenever it was
+ * done): with -sync the plan is made on the message thread, so tests/pd/sync.pd played twice
+ * gives the same samples bit for bit, and the axial force (order 2 only: 0 at order 1) reaches
+ * reissner-render's peak at Pd's rate within 5 % from the first block on. */
+START_TEST(pd_sync_deterministic)
+{
+    if (pd_skip("pd_sync_deterministic")) return;
+    bin_abs();
+    static const char *const files[] = {"sync.pd", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "sync.pd", 1, NULL);
+    wav a = wav_read(r.dir, "pd_sync.wav");
+    char from[PATH_MAX + 32], to[PATH_MAX + 32];
+    snprintf(from, sizeof from, "%s/pd_sync.wav", r.dir);
+    snprintf(to, sizeof to, "%s/pd_sync1.wav", r.dir);
+    ck_assert_int_eq(rename(from, to), 0);
+    pd_run(&r, "sync.pd", 1, NULL);
+    wav b = wav_read(r.dir, "pd_sync.wav");
+    ck_assert_int_eq(a.ch, 2);
+    ck_assert_int_eq(b.ch, 2);
+    ck_assert_int_eq((int)a.n, (int)b.n);
+    ck_assert_int_gt((int)a.n, PD_SR / 4);
+    ck_assert(memcmp(a.x, b.x, (size_t)a.n * 2 * sizeof(double)) == 0);
+    render(&r, "--preset steel-e2 --set synth.order=2", "ref_sync.wav");
+    wav c = wav_read(r.dir, "ref_sync.wav");
+    double pa = 0, pc = 0;
+    for (sf_count_t i = 0; i < a.n; i++) pa = fmax(pa, fabs(a.x[2 * i + 1]));
+    for (sf_count_t i = 0; i < c.n && i < a.n; i++) pc = fmax(pc, fabs(c.x[2 * i + 1]));
+    fprintf(stderr, "test_pd: -sync: support.f1 peak %.6g in Pd, %.6g from reissner-render; two "
+                    "runs bit-identical\n", pa, pc);
+    ck_assert_msg(fabs(pa - pc) <= 0.05 * pc, "support.f1 peak %g against %g", pa, pc);
+    free(a.x);
+    free(b.x);
+    free(c.x);
+}
+END_TEST
+
 Suite *pd_suite(void)
 {
     Suite *s = suite_create("pd");
@@ -414,6 +510,9 @@ Suite *pd_suite(void)
     tcase_add_test(tc, pd_storm);
     tcase_add_test(tc, pd_messages);
     tcase_add_test(tc, pd_cost);
+    tcase_add_test(tc, pd_polyphony);
+    tcase_add_test(tc, pd_load_warning);
+    tcase_add_test(tc, pd_sync_deterministic);
     suite_add_tcase(s, tc);
     return s;
 }

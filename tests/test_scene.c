@@ -128,7 +128,8 @@ START_TEST(test_presets_validate)
     ck_assert(s.order >= 1 && s.order <= 3);
     ck_assert(s.cutoff == 0 && s.modes == 0 && s.sample_rate == 48000 && s.duration == 3);
     ck_assert_int_eq(s.oversample, 0);
-    ck_assert_int_eq(s.synth_hold, REISSNER_HOLD_FOH);
+    ck_assert_int_eq(s.synth_hold, REISSNER_HOLD_CUBIC);
+    ck_assert_int_eq(s.source_interval, 0);
     ck_assert_int_eq(s.engine, REISSNER_ENGINE_VOLTERRA);
     ck_assert_int_eq(s.strategy, REISSNER_STRATEGY_AUTO);
     ck_assert_int_eq(s.all_families, 0);
@@ -394,7 +395,6 @@ static const bad_case bad[] = {
     {"[listen]\nquantity = a1,,a2\n", REISSNER_EINVAL, 2, 0, {"listen.quantity", "empty"}},
     {"[listen]\nposition = 0.1, 0.2\nquantity = x1, x2, x3\n", REISSNER_EINVAL, 3, 0,
      {"listen.position", "listen.quantity", "2", "3"}},
-    {"[listen]\nquantity = x2\n", REISSNER_EINVAL, 2, 0, {"listen.position", "listen.quantity"}},
     {"[loss]\nt60_low = 0.5\n", REISSNER_EINVAL, 2, 0, {"loss.t60_low", "negative"}},
     {"[loss]\nf_low = 100\nt60_low = 1000\n", REISSNER_EINVAL, 3, 0, {"loss.t60_low", "sigma0"}},
     {"[loss]\nf_high = 50\n", REISSNER_EINVAL, 2, 0, {"loss.f_high"}},
@@ -684,11 +684,33 @@ START_TEST(test_listen_pairing)
     s = load("[listen]\nquantity = a2, a3\n");
     ck_assert(s.outputs[0].position == 0 && s.outputs[1].position == 0);
 
-    /* through set: pending until both are given, mismatch found by validation */
+    /* through set: one key alone works when the result is unambiguous — every current position
+     * equal (the preset's two support forces at 0), or only support forces (the README's
+     * `--set listen.quantity=support.f1`) */
     reissner_scene_default(&s);
+    ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "support.f1", err), REISSNER_OK);
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert_int_eq(s.n_outputs, 1);
+    reissner_scene_default(&s);
+    ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "x1 x2 x3", err), REISSNER_OK);
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert(s.outputs[2].position == 0);
+    tu_set(&s, "listen.position", "0.2, 0.4, 0.6");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK); /* paired */
+    tu_set(&s, "listen.quantity", "support.f1 support.f2");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+    ck_assert(s.outputs[0].position == 0.2 && s.outputs[1].position == 0.2);
+    /* ambiguous (different positions, a quantity that reads them): pending until both are
+     * given, the mismatch found by validation, the message names the values to give */
+    reissner_scene_default(&s);
+    tu_set(&s, "listen.quantity", "x1 x2");
+    tu_set(&s, "listen.position", "0.1 0.3");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK); /* paired */
     ck_assert_int_eq(reissner_scene_set(&s, "listen.quantity", "x1 x2 x3", err), REISSNER_OK);
     ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
     ck_assert_ptr_nonnull(strstr(err, "listen.position"));
+    ck_assert_ptr_nonnull(strstr(err, "(0.1, 0.3)"));
+    ck_assert_ptr_nonnull(strstr(err, "1 or 3 values"));
     ck_assert_int_eq(reissner_scene_set(&s, "listen.position", "0.2, 0.4, 0.6", err),
                      REISSNER_OK);
     ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
@@ -790,6 +812,42 @@ START_TEST(test_validate_fields)
 }
 END_TEST
 
+/* A thinner section makes the preset's tension too high: the error names every key of the
+ * conflict (the one just set among them) and what each accepts (issue: it blamed only the
+ * tension).  The accepted radius is checked: at it, the scene validates. */
+START_TEST(test_conflict_names_keys)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    reissner_scene_default(&s);
+    tu_set(&s, "string.radius", "1e-5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "string.tension = 70 N"));
+    ck_assert_ptr_nonnull(strstr(err, "string.radius = 1e-05 m"));
+    ck_assert_ptr_nonnull(strstr(err, "string.yield"));
+    const char *r = strstr(err, "string.radius >= ");
+    ck_assert_ptr_nonnull(r);
+    double rmin = 0;
+    ck_assert_int_eq(sscanf(r, "string.radius >= %lf", &rmin), 1);
+    char v[32];
+    snprintf(v, sizeof v, "%.17g", rmin * 1.001);
+    tu_set(&s, "string.radius", v);
+    ck_assert_msg(reissner_scene_validate(&s, err) == REISSNER_OK, "%s", err);
+    reissner_scene_default(&s);
+    tu_set(&s, "string.young", "1e5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "string.young = 100000 Pa"));
+    ck_assert_ptr_nonnull(strstr(err, "string.young >= "));
+    /* a fractional sample rate is refused, not written as another (issue 17 item 8) */
+    reissner_scene_default(&s);
+    tu_set(&s, "synth.sample_rate", "44100.5");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_EINVAL);
+    ck_assert_ptr_nonnull(strstr(err, "synth.sample_rate = 44100.5 Hz"));
+    tu_set(&s, "synth.sample_rate", "44100");
+    ck_assert_int_eq(reissner_scene_validate(&s, err), REISSNER_OK);
+}
+END_TEST
+
 Suite *scene_suite(void)
 {
     Suite *s = suite_create("scene");
@@ -818,6 +876,7 @@ Suite *scene_suite(void)
     tc = tcase_create("keys");
     tcase_add_test(tc, test_loss_modes);
     tcase_add_test(tc, test_listen_pairing);
+    tcase_add_test(tc, test_conflict_names_keys);
     tcase_add_test(tc, test_output_names);
     suite_add_tcase(s, tc);
     return s;

@@ -148,7 +148,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     int *idx = NULL;
     memset(gamma, 0, (size_t)n * (size_t)n * sizeof *gamma);
     if (n <= 0) return REISSNER_OK;
-    if ((st = rs_model_build(&s3, 0, &m3, err))) return st;
+    if ((st = rs_model_build(&s3, 0, 1, &m3, err))) return st;
     if ((st = rs_volterra_create(m3, &w.v, err))) goto done;
     w.mb = reissner_model_modal(m3);
     w.nf = w.mb->n;

@@ -225,7 +225,7 @@ enum {
     K_EX_KIND, K_EX_TYPE, K_EX_FRAME, K_EX_POSITION, K_EX_DIRECTION, K_EX_AMPLITUDE,
     K_EX_DURATION, K_EX_WIDTH, K_EX_TIME, K_EX_HOLD, K_EX_FILE,
     K_LI_POSITION, K_LI_QUANTITY,
-    K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_HOLD,
+    K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_INTERVAL, K_SY_HOLD,
     K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
     K_SY_SERIES,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS,
@@ -263,6 +263,7 @@ static const char *const nm_kind[] = {"strike", "signal", NULL};
 static const char *const nm_type[] = {"force", "torque", NULL};
 static const char *const nm_frame[] = {"dead", "follower", NULL};
 static const char *const nm_hold[] = {"zoh", "foh", NULL};
+static const char *const nm_shold[] = {"zoh", "foh", "cubic", NULL};
 static const char *const nm_engine[] = {"volterra", "reference", NULL};
 static const char *const nm_strategy[] = {"auto", "quadrature", "fft", "tensor", NULL};
 static const char *const nm_families[] = {"auto", "all", NULL};
@@ -356,7 +357,10 @@ static const keydef keys[K_COUNT] = {
      NULL, W_LIGHT},
     {K_SY_OVERSAMPLE, S_SYNTH, "oversample", T_INT, OFF(oversample), 0, 16, 0, NULL, "",
      "0 = auto", W_HEAVY},
-    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_hold, "", NULL, W_HEAVY},
+    {K_SY_INTERVAL, S_SYNTH, "source_interval", T_INT, OFF(source_interval), 0, 16, 0, NULL, "",
+     "0 = auto (measured against every step, within synth.tolerance); above 1 needs synth.hold = "
+     "cubic", W_HEAVY},
+    {K_SY_HOLD, S_SYNTH, "hold", T_ENUM, 0, 0, 0, 0, nm_shold, "", NULL, W_HEAVY},
     {K_SY_ENGINE, S_SYNTH, "engine", T_ENUM, 0, 0, 0, 0, nm_engine, "", NULL, W_HEAVY},
     {K_SY_STRATEGY, S_SYNTH, "strategy", T_ENUM, 0, 0, 0, 0, nm_strategy, "", NULL, W_HEAVY},
     {K_SY_FAMILIES, S_SYNTH, "families", T_ENUM, 0, 0, 0, 0, nm_families, "", NULL, W_HEAVY},
@@ -541,7 +545,7 @@ static void fill_preset(reissner_scene *s, const preset_def *p)
     s->sample_rate = 48000.0;
     s->duration = 3.0;
     s->oversample = 0;
-    s->synth_hold = REISSNER_HOLD_FOH;
+    s->synth_hold = REISSNER_HOLD_CUBIC;
     s->engine = REISSNER_ENGINE_VOLTERRA;
     s->strategy = REISSNER_STRATEGY_AUTO;
     s->all_families = 0;
@@ -714,11 +718,22 @@ static int listen_settle(reissner_scene *s)
 
 static reissner_status listen_mismatch(const reissner_scene *s, char *err)
 {
+    char list[160] = "";
+    size_t len = 0;
+    for (int i = 0; i < s->n_listen_positions && i < REISSNER_MAX_OUTPUTS && len < 120; i++) {
+        int w = snprintf(list + len, sizeof list - len, "%s%g", i ? ", " : "",
+                         s->listen_positions[i]);
+        if (w > 0) len += (size_t)w;
+    }
+    char give[48];
+    if (s->n_outputs == 1) snprintf(give, sizeof give, "1 value");
+    else snprintf(give, sizeof give, "1 or %d values", s->n_outputs);
     return rs_error(err, REISSNER_EINVAL,
-                    "listen.position has %d value%s but listen.quantity has %d entr%s (accepted: "
-                    "one position per quantity, or a single position for all; set both keys)",
-                    s->n_listen_positions, s->n_listen_positions == 1 ? "" : "s", s->n_outputs,
-                    s->n_outputs == 1 ? "y" : "ies");
+                    "listen.position has %d value%s (%s) but listen.quantity has %d entr%s "
+                    "(accepted: one position per quantity, or a single position for all: give "
+                    "listen.position with %s)",
+                    s->n_listen_positions, s->n_listen_positions == 1 ? "" : "s", list,
+                    s->n_outputs, s->n_outputs == 1 ? "y" : "ies", give);
 }
 
 /* ---------------------------------------------------------------------------------------------
@@ -864,10 +879,21 @@ static reissner_status set_key(reissner_scene *s, const keydef *k, const char *t
             o[i].position = (i < old && i < REISSNER_MAX_OUTPUTS) ? s->outputs[i].position : 0.0;
         }
         if (s->n_listen_positions == 0 && L.n != old && old >= 1 && old <= REISSNER_MAX_OUTPUTS) {
-            /* the current positions become the pending list: a count mismatch is reported by
-             * load/validate unless listen.position is set as well */
-            s->n_listen_positions = old;
-            for (i = 0; i < old; i++) s->listen_positions[i] = s->outputs[i].position;
+            /* A new count with no position given: unambiguous when every current position is
+             * the same, or when every new quantity is a support force (its position is not
+             * read) — then that one position serves all.  Otherwise the current positions
+             * become the pending list, and a count mismatch is reported by load/validate (with
+             * the values to give) unless listen.position is set as well. */
+            int same = 1, support = 1;
+            for (i = 1; i < old; i++) same &= s->outputs[i].position == s->outputs[0].position;
+            for (i = 0; i < L.n; i++) support &= o[i].kind == REISSNER_OUT_SUPPORT;
+            if (same || support) {
+                s->n_listen_positions = 1;
+                s->listen_positions[0] = s->outputs[0].position;
+            } else {
+                s->n_listen_positions = old;
+                for (i = 0; i < old; i++) s->listen_positions[i] = s->outputs[i].position;
+            }
         }
         for (i = 0; i < L.n; i++) s->outputs[i] = o[i];
         for (; i < REISSNER_MAX_OUTPUTS; i++) memset(&s->outputs[i], 0, sizeof s->outputs[i]);
@@ -1497,6 +1523,17 @@ reissner_status reissner_scene_validate(reissner_scene *s, char *err)
     }
 
     if ((st = rs_strategy_check_bc(&t, err))) return st;
+    if (t.sample_rate != floor(t.sample_rate))
+        return rs_error(err, REISSNER_EINVAL,
+                        "synth.sample_rate = %.10g Hz is not a whole number of Hz (accepted: an "
+                        "integer from 1000 to 1e6 Hz: sound files store whole rates, so a "
+                        "fractional one would be written as another)",
+                        t.sample_rate);
+    if (t.source_interval > 1 && t.synth_hold != REISSNER_HOLD_CUBIC)
+        return rs_error(err, REISSNER_EINVAL,
+                        "synth.source_interval = %d needs synth.hold = cubic (synth.hold = %s "
+                        "evaluates the sources at every internal step: accepted there 0 or 1)",
+                        t.source_interval, nm_shold[t.synth_hold]);
 
     /* normalise the direction (scaled first, so that huge or tiny components do not overflow).
      * A direction already of unit length to rounding is kept as it is, so that validation is
