@@ -1,4 +1,4 @@
-/* Tests of the renormalised series (synth.series = renormalised, MATH §10, D12–D14), against
+/* Tests of the renormalised series (synth.series = renormalised, MATH §10, D20–D22), against
  * independent truth: the Kirchhoff–Carrier coefficients (closed form), the library's exact
  * resonator design (D8) at the renormalised frequency, the truncated order 1 in the linear limit,
  * the exact reference solver, and boundedness. */
@@ -51,7 +51,7 @@ static void render(const reissner_scene *s0, double F, size_t n, double *y,
     reissner_model_free(m);
 }
 
-/* D12 against Kirchhoff–Carrier (closed form, MATH §10): Γ_kj = q_k² q_j² (EA − N0)/(8ρA) c_j²
+/* D20 against Kirchhoff–Carrier (closed form, MATH §10): Γ_kj = q_k² q_j² (EA − N0)/(8ρA) c_j²
  * (1 + ½δ_kj), c_j the b2 coefficient of mode j.  Tolerance 1 % (the issue's), for the self-terms
  * of all 8 modes (measured ≤ 0.09 %: the dynamic axial response at 2ω_k is (2f_k/(2k·3884 Hz))²
  * = 4.5e-4 away from quasi-static) and the pairs j, k ≤ 3 (measured ≤ 0.63 %; (3, 4) is 1.2 %); the pairs at
@@ -103,10 +103,10 @@ START_TEST(renorm_gamma_kirchhoff)
 }
 END_TEST
 
-/* D13: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
+/* D21: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
  * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
  * forms and series) at Ω = √(ω² + Γ_aa A² e^{−σIh}) (A² at the middle of the interval I) and the
- * mode's σ, to 1e-12 relative; during an active input (D14) at Ω² = ω² + (4/3)Γ_aa x², with the
+ * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x², with the
  * hold weights times p (zero- and first-order hold).  The cheap update: its angle within the
  * bound of its series. */
 START_TEST(renorm_coefficients_exact)
@@ -274,7 +274,7 @@ START_TEST(renorm_against_reference)
 }
 END_TEST
 
-/* The tension-free bar's backbone (D12 against the reference): steel-bar, 2 modes per family,
+/* The tension-free bar's backbone (D20 against the reference): steel-bar, 2 modes per family,
  * twist fixed, lossless; the reference started from a free oscillation of bending mode 1 alone
  * (η_1 = A, at rest) and left to ring 50 ms (4 periods).  Its frequency, from the zero crossings
  * of η_1 (linear interpolation, first to last: 8 half periods), against the backbone

@@ -174,7 +174,7 @@ static reissner_status model_arrays(reissner_model *m, char *err)
 }
 
 /* synth.series = renormalised (MATH §10): the order-1 resonators of the input families that can
- * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D12).  Orders ≥ 2
+ * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D20).  Orders ≥ 2
  * are not built on the renormalised state yet: refused. */
 static reissner_status renorm_plan(reissner_model *m, char *err)
 {
@@ -374,7 +374,7 @@ int reissner_model_renormalised_mode(const reissner_model *m, int a)
     return m && a >= 0 && a < m->rn_n ? m->rn_mode[a] : -1;
 }
 
-/* Γ_kj of the plan (D12) by model indices. */
+/* Γ_kj of the plan (D20) by model indices. */
 double reissner_model_gamma(const reissner_model *m, int k, int j)
 {
     if (!m) return NAN;

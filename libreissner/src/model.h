@@ -24,7 +24,7 @@ struct reissner_model {
     double feed_err_db; /* the feeding set's error measured at plan time, dB re the output */
     int M;         /* internal steps per output sample (synth.oversample, or auto: MATH §6) */
     /* synth.series = renormalised (MATH §10): the rn_n modes that glide (model indices) and
-     * Γ (rn_n × rn_n, D12); rn_linear the order-1 resonators that stay linear (ω = 0, or
+     * Γ (rn_n × rn_n, D20); rn_linear the order-1 resonators that stay linear (ω = 0, or
      * over-damped: ω ≤ σ) */
     int rn_n, rn_linear;
     int *rn_mode;

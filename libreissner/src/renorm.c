@@ -1,5 +1,5 @@
 /* libreissner — the renormalised series (MATH §10): the resonant part of the cubic coupling,
- * Γ_kj (D12), by harmonic balance of the model's own sources. */
+ * Γ_kj (D20), by harmonic balance of the model's own sources. */
 #include <complex.h>
 #include <math.h>
 #include <stdlib.h>
@@ -10,7 +10,7 @@
 #include "volterra.h"
 
 #define NT 5 /* torus points per phase: exact for the harmonics |n| ≤ 2 of g2 and for the
-                projection of the degree-3 g3 on harmonic 1 (no alias reaches it, D12) */
+                projection of the degree-3 g3 on harmonic 1 (no alias reaches it, D20) */
 
 typedef struct {
     rs_volterra *v;
@@ -24,7 +24,7 @@ typedef struct {
     int *act;                 /* nf: the modes the order-2 source reaches (work) */
 } hb_work;
 
-/* The order-2 modal response per harmonic (D12): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
+/* The order-2 modal response per harmonic (D20): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
  * quasi-static mode (as the runtime holds it), 0 for a dropped mode or ω = 0. */
 static double complex hb_response(const hb_work *w, int m, double complex gh, double Om)
 {
@@ -131,7 +131,7 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
     return -1;
 }
 
-/* D12: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
+/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
  * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err)
@@ -191,7 +191,7 @@ done:
 }
 
 /* ---------------------------------------------------------------------------------------------
- * The renormalised order-1 bank (D13, D14)
+ * The renormalised order-1 bank (D21, D22)
  * ------------------------------------------------------------------------------------------- */
 
 struct rs_renorm {
@@ -200,7 +200,7 @@ struct rs_renorm {
     int *bi;            /* their bank index */
     int *mj;            /* their model index */
     const double *G;    /* n × n: Γ (the model's) */
-    double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D14) */
+    double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D22) */
     double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
     double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
     double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
@@ -208,7 +208,7 @@ struct rs_renorm {
     int foh;
     int countdown;
     int interval;       /* updates after the input: every `interval` samples */
-    int cheap;          /* 1: cos/sin continued from the last exact pair (D13's cheap update) */
+    int cheap;          /* 1: cos/sin continued from the last exact pair (D21's cheap update) */
     unsigned long clamps;
     double cents;
 };
@@ -223,7 +223,7 @@ void rs_renorm_free(rs_renorm *r)
 unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
 double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
 
-/* The exact coefficients of mode a at Ω² (D13): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
+/* The exact coefficients of mode a at Ω² (D21): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
  * c = cos ω_d h, S = sin(ω_d h)/ω_d; the hold weights (inputs = 1) when `inputs`. */
 static void coefs(rs_renorm *r, int a, double W2, int inputs)
 {
@@ -234,7 +234,7 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
     double c, sn;
     const double d = th - r->th_e[a];
     if (r->cheap && fabs(d) <= RS_RENORM_DTH) {
-        /* the cheap update (D13): rotate the last exact (cos, sin) by d with cos d ≈ 1 − d²/2,
+        /* the cheap update (D21): rotate the last exact (cos, sin) by d with cos d ≈ 1 − d²/2,
          * sin d ≈ d − d³/6 (angle error O(d⁵)), and renormalise to first order (|(c, s)| =
          * 1 − O(d⁸) ≤ 1: never a growing step) */
         const double C = 1.0 - 0.5 * d * d, Sd = d * (1.0 - d * d / 6.0);
@@ -305,7 +305,7 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1)
     const rs_bank_view *b = &r->b;
     const int n = r->n;
     double *w = r->w;
-    /* the weights of the coupling: q_j² (instantaneous, D14) or A_j² (D13) */
+    /* the weights of the coupling: q_j² (instantaneous, D22) or A_j² (D21) */
     for (int a = 0; a < n; a++) {
         const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
         if (active) w[a] = x * x;

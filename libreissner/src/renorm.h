@@ -1,6 +1,6 @@
-/* libreissner — internal: the renormalised series (MATH §10, D12–D14), implemented by renorm.c.
+/* libreissner — internal: the renormalised series (MATH §10, D20–D22), implemented by renorm.c.
  *
- * Γ_kj (D12): the frequency shift of mode k per squared amplitude of mode j, Ω_k² = ω_k² +
+ * Γ_kj (D20): the frequency shift of mode k per squared amplitude of mode j, Ω_k² = ω_k² +
  * Σ_j Γ_kj A_j², computed at plan time by a harmonic-balance projection of the model's own
  * order-2 and order-3 sources (rs_volterra_source_at of an order-3 plan of the same scene). */
 #ifndef REISSNER_RENORM_INTERNAL_H
@@ -16,7 +16,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
                                 const int *modes, double *gamma, char *err);
 #endif
 
-/* The runtime of the renormalised order-1 bank (D13, D14): it rewrites the Ω-dependent
+/* The runtime of the renormalised order-1 bank (D21, D22): it rewrites the Ω-dependent
  * coefficients of the synth's bank in place.  The view holds the bank's arrays (per dynamic mode
  * i of the bank: Φ, the hold weights times p_j, the state, and the output weights on x). */
 typedef struct {
@@ -44,8 +44,8 @@ void rs_renorm_rebase(rs_renorm *r);
 /* Back to rest: Ω = ω, coefficients of the linear bank, the countdown restarted. */
 void rs_renorm_reset(rs_renorm *r);
 /* Before the step from t_n to t_{n+1} with inputs f0 = F[n], f1 = F[n+1]: while the input is
- * active (either nonzero) the instantaneous coupling every sample (D14), else the amplitude
- * estimate every RS_RENORM_INTERVAL samples (D13), and the coefficients recomputed.  No
+ * active (either nonzero) the instantaneous coupling every sample (D22), else the amplitude
+ * estimate every RS_RENORM_INTERVAL samples (D21), and the coefficients recomputed.  No
  * allocation. */
 void rs_renorm_tick(rs_renorm *r, double f0, double f1);
 /* Counters: shifts clamped to the stable range since creation (or reset), and the largest
@@ -53,7 +53,7 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1);
 unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
 /* The update interval after the input (samples), and the largest angle step ω_d h the cheap
- * update continues from the last exact cos/sin (beyond it: recomputed exactly, D13). */
+ * update continues from the last exact cos/sin (beyond it: recomputed exactly, D21). */
 #define RS_RENORM_INTERVAL 32
 #define RS_RENORM_DTH 0.05
 /* For measurements (tests, bench): updates every `interval` samples after the input, and the

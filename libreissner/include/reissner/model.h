@@ -54,7 +54,7 @@ REISSNER_API int reissner_model_oversample(const reissner_model *m);
  * synth.tolerance − 20 dB; −inf when not measured). */
 REISSNER_API int reissner_model_source_interval(const reissner_model *m, double *err_db);
 
-/* synth.series = renormalised (MATH §10, D12): the number of modes whose frequency glides
+/* synth.series = renormalised (MATH §10, D20): the number of modes whose frequency glides
  * (0 for the truncated series or a NULL model); the model index of the a-th of them (-1 out of
  * range); and Γ_kj over model indices k, j, the shift of Ω_k² per squared amplitude of mode j
  * (1/(s²·η²), η the mass-normalised modal coordinate: Ω_k² = ω_k² + Σ_j Γ_kj A_j²), NaN unless
