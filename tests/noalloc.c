@@ -98,6 +98,8 @@ END_TEST
 
 /* synth.source_interval of the runs ("0": the plan's choice) */
 static const char *interval = "0";
+/* synth.series of the runs */
+static const char *series = "truncated";
 
 /* Heap calls of reissner_synth_process over `blocks` blocks of the scene's strike (and the
  * ring-out after it), for one preset, order, strategy and mode cap; -1 if the scene is refused
@@ -114,10 +116,11 @@ static long process_heap_calls(const char *preset, int order, const char *strate
     ck_assert_int_eq(reissner_scene_set(&s, "synth.modes", v, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.strategy", strategy, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", interval, err), 0);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.series", series, err), 0);
     reissner_model *m;
     reissner_synth *sy;
-    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s", preset, order,
-             strategy, modes, interval);
+    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s series %s", preset,
+             order, strategy, modes, interval, series);
     if (reissner_model_create(&s, &m, err) != REISSNER_OK) return -1;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s: %s", what, err);
     const int no = reissner_model_n_outputs(m);
@@ -163,6 +166,20 @@ START_TEST(process_never_allocates)
                         fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
                     }
                 }
+    /* the renormalised series (order 1: MATH §10): the strike (coefficients every sample) and
+     * the ring-out (every 32), 24 blocks of 64 samples; a cap of 16 modes keeps the plan's Γ
+     * cheap (the process path is the same at any count) */
+    series = "renormalised";
+    for (int p = 0; presets[p]; p++) {
+        long c = process_heap_calls(presets[p], 1, "auto", 16, 24, what, sizeof what);
+        ck_assert_msg(c >= 0, "%s: refused", what);
+        runs++;
+        if (c > 0) {
+            failures++;
+            fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
+        }
+    }
+    series = "truncated";
     fprintf(stderr, "noalloc: %d configurations, %d with heap calls in process\n", runs,
             failures);
     ck_assert_int_gt(runs, 60);

@@ -1,0 +1,399 @@
+/* libreissner — the renormalised series (MATH §10): the resonant part of the cubic coupling,
+ * Γ_kj (D20), by harmonic balance of the model's own sources. */
+#include <complex.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include "internal.h"
+#include "model.h"
+#include "renorm.h"
+#include "volterra.h"
+
+#define NT 5 /* torus points per phase: exact for the harmonics |n| ≤ 2 of g2 and for the
+                projection of the degree-3 g3 on harmonic 1 (no alias reaches it, D20) */
+
+typedef struct {
+    rs_volterra *v;
+    const reissner_modal *mb; /* the order-3 plan's basis */
+    int nf;
+    double *x, *xd, *xa;      /* 3 × nf states (orders 1, 2) */
+    double *g2;               /* NT² × nf: order-2 source on the torus */
+    double complex *e2;       /* NT² × nf: harmonics of η2 */
+    double *g;                /* nf */
+    int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
+    int *act;                 /* nf: the modes the order-2 source reaches (work) */
+} hb_work;
+
+/* The order-2 modal response per harmonic (D20): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
+ * quasi-static mode (as the runtime holds it), 0 for a dropped mode or ω = 0. */
+static double complex hb_response(const hb_work *w, int m, double complex gh, double Om)
+{
+    const reissner_mode *md = &w->mb->modes[m];
+    const double w2 = md->omega * md->omega;
+    if (!(md->omega > 0)) return 0;
+    if (!md->dynamic) return w->noqs ? 0 : gh / w2;
+    double D = w2 - Om * Om;
+    const double lim = 1e-6 * w2; /* an exact 1:2 internal resonance: held at 1e-6 */
+    if (fabs(D) < lim) D = D < 0 ? -lim : lim;
+    return gh / D;
+}
+
+/* Harmonic balance on the torus of the modes ia (and ib ≥ 0), unit amplitudes, phases θ_a, θ_b:
+ * returns the cos θ_a (ca) and cos θ_b (cb) coefficients of the order-3 source of those modes. */
+static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *ca, double *cb)
+{
+    const int nf = w->nf, P = ib >= 0 ? NT : 1, np = NT * P;
+    const double dth = 2.0 * RS_PI / NT;
+    /* order 1 on the grid and the order-2 source */
+    for (int p = 0; p < NT; p++)
+        for (int q = 0; q < P; q++) {
+            memset(w->x, 0, 3 * (size_t)nf * sizeof(double));
+            memset(w->xd, 0, 3 * (size_t)nf * sizeof(double));
+            memset(w->xa, 0, 3 * (size_t)nf * sizeof(double));
+            const double ta = p * dth, tb = q * dth;
+            w->x[ia] = cos(ta), w->xd[ia] = -wa * sin(ta), w->xa[ia] = -wa * wa * cos(ta);
+            if (ib >= 0)
+                w->x[ib] = cos(tb), w->xd[ib] = -wb * sin(tb), w->xa[ib] = -wb * wb * cos(tb);
+            rs_volterra_source_at(w->v, 2, w->x, w->xd, w->xa, 0.0, w->g2 + (size_t)(p * P + q) * nf);
+        }
+    /* the modes the order-2 source reaches (parity leaves the rest exactly zero) */
+    int na_act = 0;
+    for (int m = 0; m < nf; m++) {
+        int nz = 0;
+        for (int p = 0; p < np && !nz; p++) nz = w->g2[(size_t)p * nf + m] != 0.0;
+        if (nz) w->act[na_act++] = m;
+    }
+    /* e^{2πi k/NT}, k = 0..NT−1 */
+    double complex tab[NT];
+    for (int k = 0; k < NT; k++) tab[k] = cexp(I * dth * k);
+    /* harmonics n = (na, nb), na, nb ∈ −2..2 (a full DFT of the NT × P grid), the order-2
+     * response per harmonic */
+    const int Hb = ib >= 0 ? NT : 1;
+    for (int h = 0; h < NT * Hb; h++) {
+        const int na = h / Hb - 2, nb = ib >= 0 ? h % Hb - 2 : 0;
+        const double Om = na * wa + nb * wb;
+        double complex *eh = w->e2 + (size_t)h * nf;
+        for (int q = 0; q < na_act; q++) eh[w->act[q]] = 0;
+        for (int p = 0; p < NT; p++)
+            for (int q = 0; q < P; q++) {
+                const int k = ((-(na * p + nb * q)) % NT + NT) % NT;
+                const double complex ph = tab[k] / np;
+                const double *gp = w->g2 + (size_t)(p * P + q) * nf;
+                for (int t = 0; t < na_act; t++) eh[w->act[t]] += gp[w->act[t]] * ph;
+            }
+        for (int t = 0; t < na_act; t++) {
+            const int m = w->act[t];
+            eh[m] = hb_response(w, m, eh[m], Om);
+        }
+    }
+    /* order 3 on the grid, with order 2 rebuilt from its harmonics; project on cos θ */
+    double sa = 0, sb = 0;
+    for (int p = 0; p < NT; p++)
+        for (int q = 0; q < P; q++) {
+            memset(w->x + nf, 0, (size_t)nf * sizeof(double));
+            memset(w->xd + nf, 0, (size_t)nf * sizeof(double));
+            memset(w->xa + nf, 0, (size_t)nf * sizeof(double));
+            memset(w->x, 0, (size_t)nf * sizeof(double));
+            memset(w->xd, 0, (size_t)nf * sizeof(double));
+            memset(w->xa, 0, (size_t)nf * sizeof(double));
+            const double ta = p * dth, tb = q * dth;
+            w->x[ia] = cos(ta), w->xd[ia] = -wa * sin(ta), w->xa[ia] = -wa * wa * cos(ta);
+            if (ib >= 0)
+                w->x[ib] = cos(tb), w->xd[ib] = -wb * sin(tb), w->xa[ib] = -wb * wb * cos(tb);
+            for (int h = 0; h < NT * Hb; h++) {
+                const int na = h / Hb - 2, nb = ib >= 0 ? h % Hb - 2 : 0;
+                const double Om = na * wa + nb * wb;
+                const double complex ph = tab[((na * p + nb * q) % NT + NT) % NT];
+                const double complex *eh = w->e2 + (size_t)h * nf;
+                for (int t = 0; t < na_act; t++) {
+                    const int m = w->act[t];
+                    const double complex e = eh[m] * ph;
+                    w->x[nf + m] += creal(e);
+                    w->xd[nf + m] += creal(I * Om * e);
+                    w->xa[nf + m] += -Om * Om * creal(e);
+                }
+            }
+            rs_volterra_source_at(w->v, 3, w->x, w->xd, w->xa, 0.0, w->g);
+            sa += w->g[ia] * cos(ta);
+            if (ib >= 0) sb += w->g[ib] * cos(tb);
+        }
+    *ca = 2.0 * sa / np;
+    if (cb) *cb = ib >= 0 ? 2.0 * sb / np : 0.0;
+}
+
+/* The index in mb of the mode of (family, branch, k), -1 if absent. */
+static int find_mode(const reissner_modal *mb, const reissner_mode *md)
+{
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == md->family && mb->modes[j].branch == md->branch &&
+            mb->modes[j].k == md->k)
+            return j;
+    return -1;
+}
+
+/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
+ * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
+reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
+                                const int *modes, double *gamma, char *err)
+{
+    reissner_status st;
+    reissner_scene s3 = *scene;
+    s3.order = 3;
+    s3.series = REISSNER_SERIES_TRUNCATED;
+    s3.tolerance = 0;    /* every mode feeds */
+    s3.oversample = 1;   /* the rate does not enter the sources */
+    reissner_model *m3 = NULL;
+    hb_work w;
+    memset(&w, 0, sizeof w);
+    int *idx = NULL;
+    memset(gamma, 0, (size_t)n * (size_t)n * sizeof *gamma);
+    if (n <= 0) return REISSNER_OK;
+    if ((st = rs_model_build(&s3, 0, 1, &m3, err))) return st;
+    if ((st = rs_volterra_create(m3, &w.v, err))) goto done;
+    w.mb = reissner_model_modal(m3);
+    w.nf = w.mb->n;
+    w.noqs = s3.no_quasistatic;
+    const size_t nf = (size_t)w.nf;
+    w.x = calloc(3 * nf, sizeof(double));
+    w.xd = calloc(3 * nf, sizeof(double));
+    w.xa = calloc(3 * nf, sizeof(double));
+    w.g = calloc(nf, sizeof(double));
+    w.g2 = calloc(NT * NT * nf, sizeof(double));
+    w.e2 = calloc(NT * NT * nf, sizeof(double complex));
+    idx = calloc((size_t)n, sizeof *idx);
+    w.act = calloc(nf, sizeof *w.act);
+    if (!w.act || !w.xd || !w.xa || !w.g || !w.g2 || !w.e2 || !idx) {
+        st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+        goto done;
+    }
+    for (int a = 0; a < n; a++) idx[a] = find_mode(w.mb, &mb->modes[modes[a]]);
+    for (int a = 0; a < n; a++) {
+        if (idx[a] < 0) continue;
+        double c;
+        hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, -1, 0, &c, NULL);
+        gamma[(size_t)a * n + a] = -c;
+    }
+    for (int a = 0; a < n; a++)
+        for (int b = a + 1; b < n; b++) {
+            if (idx[a] < 0 || idx[b] < 0) continue;
+            double ca, cb;
+            hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, idx[b], w.mb->modes[idx[b]].omega,
+                     &ca, &cb);
+            gamma[(size_t)a * n + b] = -ca - gamma[(size_t)a * n + a];
+            gamma[(size_t)b * n + a] = -cb - gamma[(size_t)b * n + b];
+        }
+done:
+    free(idx);
+    free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2), free(w.act);
+    rs_volterra_free(w.v);
+    reissner_model_free(m3);
+    return st;
+}
+
+/* ---------------------------------------------------------------------------------------------
+ * The renormalised order-1 bank (D21, D22)
+ * ------------------------------------------------------------------------------------------- */
+
+struct rs_renorm {
+    rs_bank_view b;
+    int n;              /* renormalised modes */
+    int *bi;            /* their bank index */
+    int *mj;            /* their model index */
+    const double *G;    /* n × n: Γ (the model's) */
+    double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D22) */
+    double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
+    double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
+    double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
+    double h;
+    int foh;
+    int countdown;
+    int interval;       /* updates after the input: every `interval` samples */
+    int cheap;          /* 1: cos/sin continued from the last exact pair (D21's cheap update) */
+    unsigned long clamps;
+    double cents;
+};
+
+void rs_renorm_free(rs_renorm *r)
+{
+    if (!r) return;
+    free(r->bi), free(r->mj), free(r->K), free(r->w02), free(r->th_e);
+    free(r);
+}
+
+unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
+double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
+
+/* The exact coefficients of mode a at Ω² (D21): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
+ * c = cos ω_d h, S = sin(ω_d h)/ω_d; the hold weights (inputs = 1) when `inputs`. */
+static void coefs(rs_renorm *r, int a, double W2, int inputs)
+{
+    const rs_bank_view *b = &r->b;
+    const int i = r->bi[a], j = r->mj[a];
+    const double sg = r->sg[a], rr = r->r[a], h = r->h;
+    const double wd = sqrt(W2 - sg * sg), th = wd * h;
+    double c, sn;
+    const double d = th - r->th_e[a];
+    if (r->cheap && fabs(d) <= RS_RENORM_DTH) {
+        /* the cheap update (D21): rotate the last exact (cos, sin) by d with cos d ≈ 1 − d²/2,
+         * sin d ≈ d − d³/6 (angle error O(d⁵)), and renormalise to first order (|(c, s)| =
+         * 1 − O(d⁸) ≤ 1: never a growing step) */
+        const double C = 1.0 - 0.5 * d * d, Sd = d * (1.0 - d * d / 6.0);
+        const double cc = r->c_e[a] * C - r->s_e[a] * Sd, ss = r->s_e[a] * C + r->c_e[a] * Sd;
+        const double k = 1.5 - 0.5 * (cc * cc + ss * ss);
+        c = cc * k, sn = ss * k;
+    } else {
+        c = cos(th), sn = sin(th);
+        r->th_e[a] = th, r->c_e[a] = c, r->s_e[a] = sn;
+    }
+    const double S = sn / wd;
+    const double f00 = rr * (c + sg * S), f01 = rr * S;
+    b->p00[i] = f00;
+    b->p01[i] = f01;
+    b->p10[i] = -W2 * rr * S;
+    b->p11[i] = rr * (c - sg * S);
+    if (inputs) {
+        /* ZOH: γ = A⁻¹(Φ − I)e2 = ((1 − Φ00)/Ω², Φ01); FOH: γ1 = A⁻¹(γ/h − e2), γ0 = γ − γ1.
+         * 1 − Φ00 loses (Ω h)² of relative precision (1e-4 at 82 Hz: 1e-12 relative). */
+        const double p = b->proj[j];
+        const double gx = (1.0 - f00) / W2, gv = f01;
+        if (r->foh) {
+            const double y0 = gx / h, y1 = gv / h - 1.0;
+            const double g1x = (-2.0 * sg * y0 - y1) / W2, g1v = y0;
+            b->a0x[i] = (gx - g1x) * p, b->a0v[i] = (gv - g1v) * p;
+            b->a1x[i] = g1x * p, b->a1v[i] = g1v * p;
+        } else {
+            b->a0x[i] = gx * p, b->a0v[i] = gv * p;
+        }
+    }
+    for (int o = 0; o < b->n_out; o++)
+        if (b->acc[o]) b->cx[(size_t)o * b->nd + i] = -W2 * b->outc[(size_t)o * b->n_model + j];
+}
+
+void rs_renorm_rebase(rs_renorm *r)
+{
+    const rs_bank_view *b = &r->b;
+    for (int a = 0; a < r->n; a++) {
+        const double sg = b->sig[r->mj[a]], w02 = r->w02[a];
+        r->sg[a] = sg;
+        r->r[a] = exp(-sg * r->h);
+        r->rmid[a] = exp(-sg * r->h * r->interval);
+        /* the stable range: ω_d at least 1/10 of its linear value and ω_d h ≤ 0.9π */
+        const double wd02 = w02 - sg * sg, wmax = 0.9 * RS_PI / r->h;
+        r->lo2[a] = sg * sg + 0.01 * (wd02 > 0 ? wd02 : 0);
+        r->hi2[a] = sg * sg + wmax * wmax;
+        if (r->om2[a] < r->lo2[a]) r->om2[a] = r->lo2[a];
+        if (r->om2[a] > r->hi2[a]) r->om2[a] = r->hi2[a];
+        coefs(r, a, r->om2[a], 1);
+    }
+}
+
+void rs_renorm_reset(rs_renorm *r)
+{
+    for (int a = 0; a < r->n; a++) {
+        r->om2[a] = r->w02[a];
+        coefs(r, a, r->w02[a], 1);
+    }
+    r->countdown = 0;
+    r->cents = 0;
+}
+
+void rs_renorm_tick(rs_renorm *r, double f0, double f1)
+{
+    const int active = f0 != 0.0 || f1 != 0.0;
+    if (!active && --r->countdown > 0) return;
+    r->countdown = r->interval;
+    const rs_bank_view *b = &r->b;
+    const int n = r->n;
+    double *w = r->w;
+    /* the weights of the coupling: q_j² (instantaneous, D22) or A_j² (D21) */
+    for (int a = 0; a < n; a++) {
+        const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
+        if (active) w[a] = x * x;
+        else {
+            /* at the middle of the coming interval: a free mode's A² decays as e^{−2σt}, so
+             * e^{−σ I h} (the coefficients are held over I samples: no lag of I/2) */
+            const double y = v + r->sg[a] * x;
+            w[a] = (x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a])) * r->rmid[a];
+        }
+    }
+    const double *G = active ? r->K : r->G;
+    double rmax = 1.0, rmin = 1.0;
+    for (int a = 0; a < n; a++) {
+        const double *g = G + (size_t)a * n;
+        /* four partial sums, so that the row product vectorises */
+        double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+        int c = 0;
+        for (; c + 3 < n; c += 4) {
+            d0 += g[c] * w[c], d1 += g[c + 1] * w[c + 1];
+            d2 += g[c + 2] * w[c + 2], d3 += g[c + 3] * w[c + 3];
+        }
+        for (; c < n; c++) d0 += g[c] * w[c];
+        const double d = (d0 + d1) + (d2 + d3);
+        double W2 = r->w02[a] + d;
+        if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
+        else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
+        r->om2[a] = W2;
+        coefs(r, a, W2, active);
+        const double q = W2 / r->w02[a];
+        if (q > rmax) rmax = q;
+        if (q < rmin) rmin = q;
+    }
+    r->cents = 600.0 * fmax(log2(rmax), -log2(rmin));
+}
+
+reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
+                                 char *err)
+{
+    *out = NULL;
+    rs_renorm *r = calloc(1, sizeof *r);
+    if (!r) return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory");
+    const int n = m->rn_n;
+    const size_t nn = (size_t)(n > 0 ? n : 1);
+    r->b = *b;
+    r->n = n;
+    r->G = m->rn_gamma;
+    r->h = 1.0 / m->fs;
+    r->foh = m->scene.excite_hold == REISSNER_HOLD_FOH;
+    r->bi = calloc(nn, sizeof *r->bi);
+    r->mj = calloc(nn, sizeof *r->mj);
+    r->K = calloc(nn * nn, sizeof *r->K);
+    r->w02 = calloc(8 * nn, sizeof *r->w02);
+    r->th_e = calloc(4 * nn, sizeof *r->th_e);
+    r->interval = RS_RENORM_INTERVAL;
+    r->cheap = 1;
+    if (!r->bi || !r->mj || !r->K || !r->w02 || !r->th_e) {
+        rs_renorm_free(r);
+        return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+    }
+    r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
+    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
+    r->c_e = r->th_e + nn, r->s_e = r->c_e + nn, r->rmid = r->s_e + nn;
+    for (int a = 0; a < n; a++) r->th_e[a] = -1.0; /* no exact pair yet */
+    for (int a = 0; a < n; a++) {
+        const int j = m->rn_mode[a];
+        r->mj[a] = j;
+        r->bi[a] = -1;
+        for (int i = 0; i < b->nd; i++)
+            if (b->idx[i] == j) r->bi[a] = i;
+        if (r->bi[a] < 0) {
+            rs_renorm_free(r);
+            return rs_error(err, REISSNER_EINVAL, "renormalised series: mode %d is not a resonator", j);
+        }
+        r->w02[a] = m->modal.modes[j].omega * m->modal.modes[j].omega;
+        r->om2[a] = r->w02[a];
+        for (int c = 0; c < n; c++)
+            r->K[(size_t)a * n + c] = (a == c ? 4.0 / 3.0 : 2.0) * m->rn_gamma[(size_t)a * n + c];
+    }
+    rs_renorm_rebase(r);
+    r->clamps = 0;
+    *out = r;
+    return REISSNER_OK;
+}
+
+void rs_renorm_configure(rs_renorm *r, int interval, int cheap)
+{
+    if (!r) return;
+    r->interval = interval > 0 ? interval : 1;
+    r->cheap = cheap != 0;
+    for (int a = 0; a < r->n; a++) r->rmid[a] = exp(-r->sg[a] * r->h * r->interval);
+}

@@ -1,0 +1,64 @@
+/* libreissner — internal: the renormalised series (MATH §10, D20–D22), implemented by renorm.c.
+ *
+ * Γ_kj (D20): the frequency shift of mode k per squared amplitude of mode j, Ω_k² = ω_k² +
+ * Σ_j Γ_kj A_j², computed at plan time by a harmonic-balance projection of the model's own
+ * order-2 and order-3 sources (rs_volterra_source_at of an order-3 plan of the same scene). */
+#ifndef REISSNER_RENORM_INTERNAL_H
+#define REISSNER_RENORM_INTERNAL_H
+#include "reissner/model.h"
+
+/* Γ over n modes of the basis mb (their indices modes[0..n-1] in mb, matched in the order-3 plan
+ * by family, branch and wavenumber): gamma[a * n + b] = Γ_{modes[a], modes[b]}, in 1/(s²·η²)
+ * (η the mass-normalised modal coordinate).  A mode that cannot be found in the order-3 plan, or
+ * whose harmonic balance is singular, gets a zero row and column.  Plans and frees its own
+ * order-3 model (FFTW plans, rule): O(n² · 50) source evaluations. */
+reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
+                                const int *modes, double *gamma, char *err);
+#endif
+
+/* The runtime of the renormalised order-1 bank (D21, D22): it rewrites the Ω-dependent
+ * coefficients of the synth's bank in place.  The view holds the bank's arrays (per dynamic mode
+ * i of the bank: Φ, the hold weights times p_j, the state, and the output weights on x). */
+typedef struct {
+    int nd;                              /* dynamic modes of the bank */
+    const int *idx;                      /* model index of bank mode i */
+    double *p00, *p01, *p10, *p11;       /* Φ */
+    double *a0x, *a0v, *a1x, *a1v;       /* γ0 p_j, γ1 p_j */
+    const double *x, *v;                 /* state */
+    double *cx;                          /* n_out × nd output weights on x */
+    int n_out, n_model;                  /* output channels, the model's modes */
+    const unsigned char *acc;            /* n_out: 1 if channel o reads η̈ (its cx holds −Ω² c) */
+    const double *outc;                  /* n_out × (model modes) linear output coefficients */
+    const double *proj, *sig;            /* per model mode: p_j, σ_j (the light settings) */
+} rs_bank_view;
+
+typedef struct rs_renorm rs_renorm;
+
+/* The runtime of model m (planned with synth.series = renormalised) over the bank of view b
+ * (whose pointers must stay valid).  Allocates; the process routine does not. */
+reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
+                                 char *err);
+void rs_renorm_free(rs_renorm *r);
+/* Base values anew from the view's σ_j, p_j (after a retune); Ω back to ω.  No allocation. */
+void rs_renorm_rebase(rs_renorm *r);
+/* Back to rest: Ω = ω, coefficients of the linear bank, the countdown restarted. */
+void rs_renorm_reset(rs_renorm *r);
+/* Before the step from t_n to t_{n+1} with inputs f0 = F[n], f1 = F[n+1]: while the input is
+ * active (either nonzero) the instantaneous coupling every sample (D22), else the amplitude
+ * estimate every RS_RENORM_INTERVAL samples (D21), and the coefficients recomputed.  No
+ * allocation. */
+void rs_renorm_tick(rs_renorm *r, double f0, double f1);
+/* Counters: shifts clamped to the stable range since creation (or reset), and the largest
+ * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
+unsigned long rs_renorm_clamps(const rs_renorm *r);
+double rs_renorm_cents(const rs_renorm *r);
+/* The update interval after the input (samples), and the largest angle step ω_d h the cheap
+ * update continues from the last exact cos/sin (beyond it: recomputed exactly, D21). */
+#define RS_RENORM_INTERVAL 32
+#define RS_RENORM_DTH 0.05
+/* For measurements (tests, bench): updates every `interval` samples after the input, and the
+ * cheap (1) or exact (0) coefficients; the defaults are RS_RENORM_INTERVAL and cheap. */
+void rs_renorm_configure(rs_renorm *r, int interval, int cheap);
+/* The renormalised runtime of a synth (NULL for the truncated series), for measurements; synth.c */
+struct reissner_synth;
+rs_renorm *rs_synth_renorm(struct reissner_synth *s);

@@ -1,0 +1,419 @@
+/* Tests of the renormalised series (synth.series = renormalised, MATH §10, D20–D22), against
+ * independent truth: the Kirchhoff–Carrier coefficients (closed form), the library's exact
+ * resonator design (D8) at the renormalised frequency, the truncated order 1 in the linear limit,
+ * the exact reference solver, and boundedness. */
+#include <string.h>
+#include "testutil.h"
+#include "reissner/reference.h"
+#include "reissner/resonator.h"
+#include "reissner/synth.h"
+#include "internal.h"
+#include "model.h"
+#include "renorm.h"
+
+/* steel-e2, 8 modes, twist fixed, listening to x2 at 0.3; lossless unless `lossy` */
+static reissner_scene scene(const char *series, int lossy)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    tu_set(&s, "synth.modes", "8");
+    tu_set(&s, "string.twist", "fixed");
+    if (!lossy) {
+        tu_set(&s, "loss.sigma0", "0");
+        tu_set(&s, "loss.sigma1", "0");
+    }
+    tu_set(&s, "listen.quantity", "x2");
+    tu_set(&s, "listen.position", "0.3");
+    tu_set(&s, "synth.order", "1");
+    tu_set(&s, "synth.series", series);
+    return s;
+}
+
+/* The output of the synth of s for a strike of amplitude F over n samples (y: n) and its status */
+static void render(const reissner_scene *s0, double F, size_t n, double *y,
+                   reissner_synth_status *st)
+{
+    reissner_scene s = *s0;
+    char err[REISSNER_ERRLEN], v[32];
+    snprintf(v, sizeof v, "%.17g", F);
+    tu_set(&s, "excite.amplitude", v);
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    double *in = malloc(n * sizeof *in);
+    reissner_scene_excitation(&s, s.sample_rate, 0, n, in);
+    double *out[1] = {y};
+    ck_assert_int_eq(reissner_synth_process(sy, in, out, n), REISSNER_OK);
+    if (st) reissner_synth_get_status(sy, st);
+    free(in);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+/* D20 against Kirchhoff–Carrier (closed form, MATH §10): Γ_kj = q_k² q_j² (EA − N0)/(8ρA) c_j²
+ * (1 + ½δ_kj), c_j the b2 coefficient of mode j.  Tolerance 1 % (the issue's), for the self-terms
+ * of all 8 modes (measured ≤ 0.09 %: the dynamic axial response at 2ω_k is (2f_k/(2k·3884 Hz))²
+ * = 4.5e-4 away from quasi-static) and the pairs j, k ≤ 3 (measured ≤ 0.63 %; (3, 4) is 1.2 %); the pairs at
+ * |j − k| = 1 higher up depart as the axial mode 1 is driven closer to resonance (f_j + f_k
+ * against 3884 Hz): asserted to exceed 3 % at (7, 8) (measured 6.8 %), the physics the
+ * Kirchhoff–Carrier form leaves out, found by the harmonic balance. */
+START_TEST(renorm_gamma_kirchhoff)
+{
+    reissner_scene s = scene("renormalised", 0);
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_model_modal(m);
+    const reissner_beam *b = &mb->beam;
+    int idx[8], n = 0;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == REISSNER_FAM_PLANE2 &&
+            mb->modes[j].branch == REISSNER_BRANCH_MAIN)
+            idx[n++] = j;
+    ck_assert_int_eq(n, 8);
+    ck_assert_int_eq(reissner_model_renormalised(m), 8);
+    double worst = 0, far = 0;
+    for (int a = 0; a < n; a++)
+        for (int c = 0; c < n; c++) {
+            const reissner_mode *ma = &mb->modes[idx[a]], *mc = &mb->modes[idx[c]];
+            const double kc = ma->q * ma->q * mc->q * mc->q * (b->Sigma[3] - s.beam.tension) /
+                              (8.0 * b->J[3]) * mc->coef[4] * mc->coef[4] * (a == c ? 1.5 : 1.0);
+            const double g = reissner_model_gamma(m, idx[a], idx[c]);
+            const double d = fabs(g / kc - 1.0);
+            TU_REPORT("Gamma(%d,%d)/KC = %.5f\n", a + 1, c + 1, g / kc);
+            if (a == c || (a < 3 && c < 3)) {
+                ck_assert_msg(d < 0.01, "Gamma(%d,%d) = %g, Kirchhoff-Carrier %g (%.2f %%)", a + 1,
+                              c + 1, g, kc, 100 * d);
+                if (d > worst) worst = d;
+            }
+            if (a == 6 && c == 7) far = d;
+        }
+    TU_REPORT("Gamma against Kirchhoff-Carrier: worst %.3f %%, (7,8) %.2f %%\n", 100 * worst,
+              100 * far);
+    ck_assert_msg(far > 0.03, "(7,8): %.3f %%", 100 * far);
+    ck_assert(isnan(reissner_model_gamma(m, -1, 0)));
+    reissner_model_free(m);
+    /* the truncated series has none */
+    reissner_scene t = scene("truncated", 0);
+    ck_assert_msg(reissner_model_create(&t, &m, err) == 0, "%s", err);
+    ck_assert_int_eq(reissner_model_renormalised(m), 0);
+    ck_assert(isnan(reissner_model_gamma(m, idx[0], idx[0])));
+    reissner_model_free(m);
+}
+END_TEST
+
+/* D21: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
+ * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
+ * forms and series) at Ω = √(ω² + Γ_aa A² e^{−σIh}) (A² at the middle of the interval I) and the
+ * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x², with the
+ * hold weights times p (zero- and first-order hold).  The cheap update: its angle within the
+ * bound of its series. */
+START_TEST(renorm_coefficients_exact)
+{
+    for (int foh = 0; foh <= 1; foh++) {
+        reissner_scene s = scene("renormalised", 1);
+        tu_set(&s, "excite.hold", foh ? "foh" : "zoh");
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        const reissner_modal *mb = reissner_model_modal(m);
+        enum { NM = 64 };
+        int idx[NM], nd = 0;
+        for (int j = 0; j < mb->n; j++)
+            if (mb->modes[j].dynamic) idx[nd++] = j;
+        ck_assert_int_le(nd, NM);
+        static double arr[12][NM];
+        double sig[NM * 2], proj[NM * 2], outc[NM * 2];
+        for (int j = 0; j < mb->n; j++) {
+            sig[j] = mb->modes[j].sigma;
+            proj[j] = reissner_model_projection(m, j);
+            outc[j] = reissner_model_output_coef(m, 0, j);
+        }
+        const unsigned char acc[1] = {0};
+        const rs_bank_view bv = {nd,      idx,     arr[0], arr[1], arr[2], arr[3],
+                                 arr[4],  arr[5],  arr[6], arr[7], arr[8], arr[9],
+                                 arr[10], 1,       mb->n,  acc,    outc,   proj,
+                                 sig};
+        rs_renorm *r;
+        ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
+        for (int cheap = 0; cheap <= 1; cheap++) {
+        rs_renorm_configure(r, RS_RENORM_INTERVAL, cheap);
+        const int ja = reissner_model_renormalised_mode(m, 2); /* the third gliding mode */
+        int ia = -1;
+        for (int i = 0; i < nd; i++)
+            if (idx[i] == ja) ia = i;
+        ck_assert_int_ge(ia, 0);
+        const reissner_mode *md = &mb->modes[ja];
+        const double A = 3e-5, ph = 0.7, wd0 = sqrt(md->omega * md->omega - sig[ja] * sig[ja]);
+        const double h = 1.0 / s.sample_rate, G = reissner_model_gamma(m, ja, ja);
+        for (int active = 0; active <= 1; active++) {
+            memset(arr[8], 0, sizeof arr[8]), memset(arr[9], 0, sizeof arr[9]);
+            arr[8][ia] = A * cos(ph);
+            arr[9][ia] = -A * (sig[ja] * cos(ph) + wd0 * sin(ph));
+            rs_renorm_reset(r);
+            rs_renorm_tick(r, active ? 1.0 : 0.0, 0.0);
+            const double x = arr[8][ia];
+            const double W2 =
+                md->omega * md->omega +
+                (active ? 4.0 / 3.0 * G * x * x
+                        : G * A * A * exp(-sig[ja] * h * RS_RENORM_INTERVAL));
+            reissner_resonator d;
+            ck_assert_int_eq(reissner_resonator_design(sqrt(W2), sig[ja], h,
+                                                       foh ? REISSNER_HOLD_FOH : REISSNER_HOLD_ZOH,
+                                                       &d, err),
+                             0);
+            const double got[4] = {arr[0][ia], arr[1][ia], arr[2][ia], arr[3][ia]};
+            if (cheap) {
+                /* the cheap update continues (cos, sin) from the last exact pair by d ≤ 0.05:
+                 * angle error d⁵/30 ≤ 1.1e-8 rad per step, never a growing step */
+                const double wd = sqrt(W2 - sig[ja] * sig[ja]), rr = exp(-sig[ja] * h);
+                const double c = 0.5 * (got[0] + got[3]) / rr, sn = got[1] * wd / rr;
+                ck_assert_close(atan2(sn, c), wd * h, 2e-8);
+                ck_assert(c * c + sn * sn <= 1.0 + 1e-14);
+                ck_assert_rel(got[2], -W2 * got[1], 1e-14, 0);
+                continue;
+            }
+            for (int c = 0; c < 4; c++) ck_assert_rel(got[c], d.phi[c], 1e-12, 0);
+            if (active) {
+                ck_assert_rel(arr[4][ia], d.g0[0] * proj[ja], 1e-9, 0);
+                ck_assert_rel(arr[5][ia], d.g0[1] * proj[ja], 1e-9, 0);
+                ck_assert_rel(arr[6][ia], d.g1[0] * proj[ja], 1e-9, 1e-300);
+                ck_assert_rel(arr[7][ia], d.g1[1] * proj[ja], 1e-9, 1e-300);
+            }
+            TU_REPORT("renorm coefficients (%s, %s): shift %.3f cents\n", foh ? "foh" : "zoh",
+                      active ? "active" : "free", rs_renorm_cents(r));
+            ck_assert(rs_renorm_cents(r) > 0.5); /* the amplitude is large enough to glide */
+        }
+        }
+        rs_renorm_free(r);
+        reissner_model_free(m);
+    }
+}
+END_TEST
+
+/* The linear limit: the shift is ∝ F², so at 1 mN the renormalised bank is the truncated order
+ * 1 within (measured) 3e-7 relative; asserted 1e-5 (and not identical: 1e-12 < it). */
+START_TEST(renorm_linear_limit)
+{
+    enum { NS = 9600 };
+    static double a[NS], b[NS];
+    reissner_scene t = scene("truncated", 1), r = scene("renormalised", 1);
+    render(&t, 1e-3, NS, a, NULL);
+    render(&r, 1e-3, NS, b, NULL);
+    double e = 0, n = 0;
+    for (int i = 0; i < NS; i++) e += (a[i] - b[i]) * (a[i] - b[i]), n += a[i] * a[i];
+    TU_REPORT("renormalised against truncated order 1 at 1 mN: %.3g relative\n", sqrt(e / n));
+    ck_assert_msg(sqrt(e / n) < 1e-5 && sqrt(e / n) > 1e-12, "%g", sqrt(e / n));
+}
+END_TEST
+
+/* Bounded (the issue's criterion): lossless, strikes up to 1e3 N, 2 s: the RMS of the last
+ * 0.1 s at most 2× that of 0.05–0.15 s; finite; the clamps counted (a 1 kN strike of this
+ * string shifts beyond the stable range). */
+START_TEST(renorm_bounded)
+{
+    const size_t NS = 96000;
+    double *y = malloc(NS * sizeof *y);
+    const double forces[] = {1, 10, 100, 1000};
+    reissner_scene s = scene("renormalised", 0);
+    for (int f = 0; f < 4; f++) {
+        reissner_synth_status st;
+        render(&s, forces[f], NS, y, &st);
+        double e0 = 0, e1 = 0;
+        for (size_t i = 2400; i < 7200; i++) e0 += y[i] * y[i];
+        for (size_t i = NS - 4800; i < NS; i++) e1 += y[i] * y[i];
+        const double ratio = sqrt(e1 / 4800.0) / sqrt(e0 / 4800.0);
+        TU_REPORT("bounded: %g N: RMS ratio %.3f, glide %.1f cents (max %.1f), %lu clamps\n",
+                  forces[f], ratio, st.renorm_cents, st.renorm_cents_max, st.renorm_clamps);
+        ck_assert_msg(ratio <= 2.0 && isfinite(ratio), "%g N: RMS ratio %g", forces[f], ratio);
+        ck_assert_uint_eq(st.faults, 0);
+        ck_assert(st.renorm_cents_max > 0);
+    }
+    free(y);
+}
+END_TEST
+
+/* Against the exact reference (MATH §10's measurement, shortened for make check): steel-e2,
+ * 8 modes, lossless, twist fixed, x2 at 0.3, a 1 N strike over 0.1 s, the reference with 4
+ * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −132 dB over
+ * 20 ms).  Measured: renormalised order 1 −66 dB, truncated order 1 −17 dB (over 0.3 s: −64.5 and
+ * −12 dB).  Asserted: the renormalised engine within −50 dB and at least 30 dB better than the
+ * truncated order 1. */
+START_TEST(renorm_against_reference)
+{
+    const size_t NS = tu_quick() ? 1200 : 4800;
+    reissner_scene s = scene("truncated", 0);
+    tu_set(&s, "excite.amplitude", "1");
+    tu_set(&s, "reference.substeps", "4");
+    double *ref = malloc(NS * sizeof *ref), *y1 = malloc(NS * sizeof *y1),
+           *yr = malloc(NS * sizeof *yr), *in = malloc(NS * sizeof *in);
+    char err[REISSNER_ERRLEN];
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+    double *op[1] = {ref};
+    ck_assert_int_eq(reissner_reference_process(r, in, op, NS), REISSNER_OK);
+    reissner_reference_free(r);
+    render(&s, 1.0, NS, y1, NULL);
+    reissner_scene rs = scene("renormalised", 0);
+    reissner_synth_status st;
+    render(&rs, 1.0, NS, yr, &st);
+    double a = 0, e1 = 0, er = 0;
+    for (size_t i = 0; i < NS; i++) {
+        a += ref[i] * ref[i];
+        e1 += (y1[i] - ref[i]) * (y1[i] - ref[i]);
+        er += (yr[i] - ref[i]) * (yr[i] - ref[i]);
+    }
+    const double d1 = 10 * log10(e1 / a), dr = 10 * log10(er / a);
+    TU_REPORT("against the reference, 1 N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
+              "dB (shift %.2f cents)\n",
+              1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
+    ck_assert_msg(dr < -50 && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+    free(ref), free(y1), free(yr), free(in);
+}
+END_TEST
+
+/* The tension-free bar's backbone (D20 against the reference): steel-bar, 2 modes per family,
+ * twist fixed, lossless; the reference started from a free oscillation of bending mode 1 alone
+ * (η_1 = A, at rest) and left to ring 50 ms (4 periods).  Its frequency, from the zero crossings
+ * of η_1 (linear interpolation, first to last: 8 half periods), against the backbone
+ * Ω² = ω² + Γ_11 A² at two amplitudes, shifts of about 1 % and 5 % (17 and 82 cents).
+ * Measured: 17.128 against 17.141 cents, 82.258 against 82.502 (0.08 % and 0.3 % of the shift).
+ * Tolerance: 1 % of the shift (the harmonic balance is first order in A²: its error grows as A⁴,
+ * and the oscillation hands some energy to the axial modes). */
+START_TEST(renorm_bar_backbone)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    ck_assert_int_eq(reissner_scene_preset(&s, "steel-bar", err), 0);
+    tu_set(&s, "synth.modes", "2");
+    tu_set(&s, "string.twist", "fixed");
+    tu_set(&s, "loss.sigma0", "0");
+    tu_set(&s, "loss.sigma1", "0");
+    tu_set(&s, "synth.series", "renormalised");
+    tu_set(&s, "reference.substeps", "4");
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    const int j1 = reissner_model_renormalised_mode(m, 0);
+    const double w = reissner_model_modal(m)->modes[j1].omega;
+    const double G = reissner_model_gamma(m, j1, j1);
+    ck_assert(G > 0); /* a pinned bar stiffens: its stretching */
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *rb = reissner_reference_modal(r);
+    int r1 = -1;
+    for (int j = 0; j < rb->n; j++)
+        if (rb->modes[j].family == REISSNER_FAM_PLANE2 && rb->modes[j].k == 1 &&
+            rb->modes[j].branch == REISSNER_BRANCH_MAIN)
+            r1 = j;
+    ck_assert_int_ge(r1, 0);
+    ck_assert_rel(rb->modes[r1].omega, w, 1e-12, 0);
+    enum { NS = 2400 };
+    double *eta = calloc((size_t)rb->n, sizeof *eta), *etad = calloc((size_t)rb->n, sizeof *etad);
+    static double x1[NS];
+    const double shifts[2] = {0.02, 0.1}; /* Γ A²/ω²: Ω/ω − 1 ≈ 1 %, 5 % */
+    for (int c = 0; c < 2; c++) {
+        const double A = sqrt(shifts[c] * w * w / G);
+        reissner_reference_reset(r);
+        memset(eta, 0, (size_t)rb->n * sizeof *eta);
+        memset(etad, 0, (size_t)rb->n * sizeof *etad);
+        eta[r1] = A;
+        reissner_reference_set_state(r, eta, etad);
+        double y[REISSNER_MAX_OUTPUTS], *op[REISSNER_MAX_OUTPUTS], zero[1] = {0.0};
+        for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++) op[o] = &y[o];
+        for (int t = 0; t < NS; t++) {
+            ck_assert_int_eq(reissner_reference_process(r, zero, op, 1), REISSNER_OK);
+            reissner_reference_get_state(r, eta, etad);
+            x1[t] = eta[r1];
+        }
+        double first = -1, last = -1;
+        int nz = 0;
+        for (int t = 1; t < NS; t++)
+            if ((x1[t - 1] > 0) != (x1[t] > 0)) {
+                const double tc = (t - 1 + x1[t - 1] / (x1[t - 1] - x1[t])) / s.sample_rate;
+                if (first < 0) first = tc;
+                last = tc, nz++;
+            }
+        ck_assert_int_ge(nz, 6);
+        const double Om = RS_PI * (nz - 1) / (last - first);
+        const double pred = sqrt(w * w + G * A * A);
+        TU_REPORT("bar backbone: A = %.3g, reference %.3f cents, Gamma %.3f cents\n", A,
+                  1200 * log2(Om / w), 1200 * log2(pred / w));
+        ck_assert_msg(fabs((Om - w) / (pred - w) - 1) < 0.01,
+                      "A = %g: reference shift %.4g rad/s, backbone %.4g rad/s", A, Om - w,
+                      pred - w);
+    }
+    free(eta), free(etad);
+    reissner_reference_free(r);
+    reissner_model_free(m);
+}
+END_TEST
+
+/* A light retune (the loss, at rest) of a renormalised synth renders what a new plan with that
+ * loss renders: the gliding coefficients are rebuilt from the new σ_j (same operations: equal to
+ * rounding, asserted 1e-12 of the peak). */
+START_TEST(renorm_retune_loss)
+{
+    enum { NS = 4800 };
+    static double a[NS], b[NS], in[NS];
+    reissner_scene s1 = scene("renormalised", 1), s2 = s1;
+    tu_set(&s1, "excite.amplitude", "3");
+    tu_set(&s2, "excite.amplitude", "3");
+    tu_set(&s2, "loss.t60_low", "2");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m1, *m2;
+    reissner_synth *y1, *y2;
+    ck_assert_msg(reissner_model_create(&s1, &m1, err) == 0, "%s", err);
+    ck_assert_msg(reissner_model_create(&s2, &m2, err) == 0, "%s", err);
+    ck_assert_int_eq(reissner_synth_create(m1, &y1, err), 0);
+    ck_assert_int_eq(reissner_synth_create(m2, &y2, err), 0);
+    ck_assert_msg(reissner_synth_retune(y1, &s2, err) == 0, "%s", err);
+    reissner_scene_excitation(&s2, s2.sample_rate, 0, NS, in);
+    double *o1[1] = {a}, *o2[1] = {b};
+    ck_assert_int_eq(reissner_synth_process(y1, in, o1, NS), 0);
+    ck_assert_int_eq(reissner_synth_process(y2, in, o2, NS), 0);
+    double pk = 0, e = 0;
+    for (int i = 0; i < NS; i++) pk = fmax(pk, fabs(b[i])), e = fmax(e, fabs(a[i] - b[i]));
+    ck_assert_msg(e <= 1e-12 * pk && pk > 0, "%g of %g", e, pk);
+    reissner_synth_free(y1), reissner_synth_free(y2);
+    reissner_model_free(m1), reissner_model_free(m2);
+}
+END_TEST
+
+/* Orders 2-3 on the renormalised state are not built: refused, naming both keys; a misspelt
+ * value names the accepted ones. */
+START_TEST(renorm_refused_orders)
+{
+    reissner_scene s = scene("renormalised", 1);
+    tu_set(&s, "synth.order", "3");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m = NULL;
+    ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
+    ck_assert_ptr_null(m);
+    ck_assert_msg(strstr(err, "synth.series") && strstr(err, "synth.order = 3"), "%s", err);
+    s = scene("renormalised", 1);
+    tu_set(&s, "synth.order", "2");
+    ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
+    ck_assert_msg(strstr(err, "synth.order = 2"), "%s", err);
+    ck_assert_int_eq(reissner_scene_set(&s, "synth.series", "renormalized", err), REISSNER_EINVAL);
+    ck_assert_msg(strstr(err, "truncated") && strstr(err, "renormalised"), "%s", err);
+}
+END_TEST
+
+Suite *renorm_suite(void)
+{
+    Suite *s = suite_create("renorm");
+    TCase *tc = tcase_create("renorm");
+    tcase_set_timeout(tc, 600);
+    tcase_add_test(tc, renorm_gamma_kirchhoff);
+    tcase_add_test(tc, renorm_coefficients_exact);
+    tcase_add_test(tc, renorm_linear_limit);
+    tcase_add_test(tc, renorm_bounded);
+    tcase_add_test(tc, renorm_refused_orders);
+    tcase_add_test(tc, renorm_against_reference);
+    tcase_add_test(tc, renorm_bar_backbone);
+    tcase_add_test(tc, renorm_retune_loss);
+    suite_add_tcase(s, tc);
+    return s;
+}
