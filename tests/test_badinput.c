@@ -282,6 +282,46 @@ START_TEST(readme_demo_output)
 }
 END_TEST
 
+/* A scene's relative excite.file is found from the scene file's directory, not the current one,
+ * and its errors name excite.file, not --input (issue 17 item 8). */
+START_TEST(render_excite_file_relative)
+{
+    char path[512], cmd[600];
+    snprintf(cmd, sizeof cmd, "mkdir -p %s/scenes", scratch());
+    ck_assert_int_eq(system(cmd), 0);
+    snprintf(path, sizeof path, "%s/scenes/force.wav", scratch());
+    SF_INFO info = {0};
+    info.samplerate = 48000;
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+    SNDFILE *f = sf_open(path, SFM_WRITE, &info);
+    ck_assert_ptr_nonnull(f);
+    float x[480];
+    for (int i = 0; i < 480; i++) x[i] = i < 48 ? 0.5f : 0.0f;
+    ck_assert_int_eq((int)sf_writef_float(f, x, 480), 480);
+    sf_close(f);
+    snprintf(path, sizeof path, "%s/scenes/s.ini", scratch());
+    FILE *g = fopen(path, "w");
+    ck_assert_ptr_nonnull(g);
+    fprintf(g, "[excite]\nkind = signal\nfile = force.wav\n[synth]\nduration = 0.01\n");
+    fclose(g);
+    snprintf(path, sizeof path, "%s/scenes/t.ini", scratch());
+    g = fopen(path, "w");
+    ck_assert_ptr_nonnull(g);
+    fprintf(g, "[excite]\nkind = signal\nfile = missing.wav\n");
+    fclose(g);
+    static char err[8192], out[8192];
+    ck_assert_msg(run_tool("reissner-render", "scenes/s.ini -o ef.wav", err, sizeof err, out,
+                           sizeof out) == 0,
+                  "stderr: %s", err);
+    ck_assert_int_eq(run_tool("reissner-render", "scenes/t.ini -o ef.wav", err, sizeof err, out,
+                              sizeof out),
+                     2);
+    ck_assert_ptr_nonnull(strstr(err, "excite.file 'scenes/missing.wav'"));
+    ck_assert_ptr_null(strstr(err, "--input"));
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -698,6 +738,7 @@ Suite *badinput_suite(void)
     tcase_add_test(tc, render_no_progress_in_files);
     tcase_add_test(tc, render_diverged_exit_status);
     tcase_add_test(tc, readme_demo_output);
+    tcase_add_test(tc, render_excite_file_relative);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);

@@ -101,6 +101,7 @@ int main(int argc, char **argv)
     const char *outpath = NULL, *input = NULL, *format = "float";
     const char *scenefile = NULL, *preset = NULL;
     int normalize = 0, quiet = 0, format_given = 0, per_order = 0, keep_diverged = 0;
+    int file_from_set = 0; /* excite.file given by --set (found from the current directory) */
     /* pass 1: where the scene starts (a file or a preset), so --set applies on top of it */
     for (int i = 1; i < argc; i++) {
         const char *a = argv[i];
@@ -144,6 +145,7 @@ int main(int argc, char **argv)
             if (kl >= sizeof key) return fail("--set: key too long");
             memcpy(key, kv, kl);
             key[kl] = 0;
+            if (!strcmp(key, "excite.file")) file_from_set = 1;
             if (reissner_scene_set(&scene, key, eq + 1, err)) {
                 char msg[REISSNER_ERRLEN + 16];
                 snprintf(msg, sizeof msg, "--set: %s", err);
@@ -183,9 +185,21 @@ int main(int argc, char **argv)
         subtype = SF_FORMAT_PCM_24; /* FLAC's default */
     }
 
-    /* the force signal: --input, or the scene's excite.file for kind = signal */
-    if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL && scene.excite_file[0])
+    /* the force signal: --input, or the scene's excite.file for kind = signal — a relative
+     * excite.file from a scene file is found from that file's directory (from the current one
+     * when --set gave it), and the messages name the key it came from */
+    const char *input_key = "--input";
+    static char input_path[4096];
+    if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL && scene.excite_file[0]) {
+        input_key = "excite.file";
         input = scene.excite_file;
+        const char *slash = scenefile ? strrchr(scenefile, '/') : NULL;
+        if (scene.excite_file[0] != '/' && slash && !file_from_set) {
+            snprintf(input_path, sizeof input_path, "%.*s/%s", (int)(slash - scenefile),
+                     scenefile, scene.excite_file);
+            input = input_path;
+        }
+    }
     if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL)
         return fail("excite.kind = signal needs a force signal: give --input FILE or set "
                     "excite.file");
@@ -195,14 +209,14 @@ int main(int argc, char **argv)
         memset(&ii, 0, sizeof ii);
         SNDFILE *in = sf_open(input, SFM_READ, &ii);
         if (!in) {
-            snprintf(err, sizeof err, "--input '%s': %s", input, sf_strerror(NULL));
+            snprintf(err, sizeof err, "%s '%.300s': %s", input_key, input, sf_strerror(NULL));
             return fail(err);
         }
         if (fabs(ii.samplerate - scene.sample_rate) > 0) {
             snprintf(err, sizeof err,
-                     "--input '%s' has sample rate %d Hz but synth.sample_rate = %g Hz (set "
+                     "%s '%.300s' has sample rate %d Hz but synth.sample_rate = %g Hz (set "
                      "--set synth.sample_rate=%d or resample the file)",
-                     input, ii.samplerate, scene.sample_rate, ii.samplerate);
+                     input_key, input, ii.samplerate, scene.sample_rate, ii.samplerate);
             sf_close(in);
             return fail(err);
         }
@@ -211,7 +225,7 @@ int main(int argc, char **argv)
         if (!buf || !force_file) {
             free(buf);
             sf_close(in);
-            return fail("out of memory reading --input");
+            return fail("out of memory reading the force signal");
         }
         force_frames = sf_readf_double(in, buf, ii.frames);
         for (sf_count_t t = 0; t < force_frames; t++) force_file[t] = buf[t * ii.channels];
