@@ -322,6 +322,28 @@ START_TEST(render_excite_file_relative)
 }
 END_TEST
 
+/* The rendered file says what each channel holds (the comment reissner-analyze names its
+ * pictures' quantity and unit from, issue 17 item 8). */
+START_TEST(render_channel_comment)
+{
+    static char err[8192], out[8192];
+    ck_assert_int_eq(run_tool("reissner-render",
+                              "--set synth.duration=0.01 --set listen.quantity=support.f2,b2.vel "
+                              "--set listen.position=0.3 -o cc.wav",
+                              err, sizeof err, out, sizeof out),
+                     0);
+    char path[512];
+    snprintf(path, sizeof path, "%s/cc.wav", scratch());
+    SF_INFO info = {0};
+    SNDFILE *f = sf_open(path, SFM_READ, &info);
+    ck_assert_ptr_nonnull(f);
+    const char *c = sf_get_string(f, SF_STR_COMMENT);
+    ck_assert_ptr_nonnull(c);
+    ck_assert_msg(!strcmp(c, "reissner channels: support.f2 [N]; b2.vel [m/s]"), "comment: %s", c);
+    sf_close(f);
+}
+END_TEST
+
 START_TEST(render_nonfinite_input)
 {
     char path[512];
@@ -739,6 +761,7 @@ Suite *badinput_suite(void)
     tcase_add_test(tc, render_diverged_exit_status);
     tcase_add_test(tc, readme_demo_output);
     tcase_add_test(tc, render_excite_file_relative);
+    tcase_add_test(tc, render_channel_comment);
     tcase_add_test(tc, render_rigid_spin);
     tcase_add_unchecked_fixture(tc, NULL, scratch_remove); /* in this process, after the tests */
     suite_add_tcase(s, tc);

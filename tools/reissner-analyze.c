@@ -323,6 +323,10 @@ static int pic_spectrogram(const char *path, int W, int H, const double *x, size
     return finish_picture(sf, cr, path);
 }
 
+/* The analysed channel's quantity and unit, from reissner-render's comment "reissner channels:
+ * NAME [UNIT]; ..." (empty for other files): the pictures' titles and axes name them. */
+static char ch_quantity[96], ch_unit[32] = "unit";
+
 static int pic_spectrum(const char *path, int W, int H, const double *mag, size_t N, double fs,
                         double fhi, const reissner_partial *p, int np, const modef *mf, int nmf,
                         const char *name)
@@ -339,7 +343,9 @@ static int pic_spectrum(const char *path, int W, int H, const double *mag, size_
     char title[400];
     snprintf(title, sizeof title, "Spectrum of %s (Blackman-Harris %zu)%s", name, N,
              silent ? ": silent" : "");
-    draw_axes(&a, title, "frequency [Hz]", "amplitude [dB re 1 unit]", 1);
+    char ylab[64];
+    snprintf(ylab, sizeof ylab, "amplitude [dB re 1 %s]", ch_unit);
+    draw_axes(&a, title, "frequency [Hz]", ylab, 1);
     if (silent) { /* say so on the picture, not an empty frame */
         cairo_set_source_rgb(cr, 0.2, 0.2, 0.2);
         cairo_set_font_size(cr, 16);
@@ -438,7 +444,9 @@ static int pic_decay(const char *path, int W, int H, const reissner_track *tr, i
     axes a = {cr, 80, H - 60.0, W - 210.0, 40, 0, dur, top - 90, top};
     char title[400];
     snprintf(title, sizeof title, "Partial decay of %s (tracked peaks, fitted lines)", name);
-    draw_axes(&a, title, "time [s]", "peak amplitude [dB re 1 unit]", 1);
+    char ylab[64];
+    snprintf(ylab, sizeof ylab, "peak amplitude [dB re 1 %s]", ch_unit);
+    draw_axes(&a, title, "time [s]", ylab, 1);
     clip_axes(&a);
     for (int s = 0; s < ns; s++) {
         const reissner_track *t = &tr[sel[s]];
@@ -924,6 +932,30 @@ int main(int argc, char **argv)
         sf_close(sfh);
         return fail(err);
     }
+    {
+        const char *com = sf_get_string(sfh, SF_STR_COMMENT);
+        const char *tag = "reissner channels:";
+        if (com && !strncmp(com, tag, strlen(tag))) {
+            const char *p = com + strlen(tag);
+            for (int c = 1; c < (int)channel && p; c++) p = strchr(p, ';') ? strchr(p, ';') + 1 : NULL;
+            if (p) {
+                while (*p == ' ') p++;
+                const char *b = strchr(p, '['), *e = b ? strchr(b, ']') : NULL, *sc = strchr(p, ';');
+                if (b && e && (!sc || e < sc)) {
+                    /* NAME[k] may carry an order index before the unit's bracket */
+                    const char *ub = b;
+                    const char *b2 = strchr(b + 1, '[');
+                    if (b2 && (!sc || b2 < sc) && b[1] >= '0' && b[1] <= '9') ub = b2, e = strchr(b2, ']');
+                    if (e) {
+                        snprintf(ch_quantity, sizeof ch_quantity, "%.*s", (int)(ub - p), p);
+                        size_t ql = strlen(ch_quantity);
+                        while (ql && ch_quantity[ql - 1] == ' ') ch_quantity[--ql] = 0;
+                        snprintf(ch_unit, sizeof ch_unit, "%.*s", (int)(e - ub - 1), ub + 1);
+                    }
+                }
+            }
+        }
+    }
     size_t n = (size_t)info.frames;
     double *buf = malloc(n * (size_t)info.channels * sizeof(double) + 1), *x = malloc(n * sizeof(double) + 1);
     if (!buf || !x) return fail("out of memory reading the file");
@@ -1154,7 +1186,10 @@ int main(int argc, char **argv)
     /* --- pictures of the file --- */
     const char *base = strrchr(file, '/') ? strrchr(file, '/') + 1 : file;
     char name[300];
-    snprintf(name, sizeof name, "%s, ch %d", base, (int)channel);
+    if (ch_quantity[0])
+        snprintf(name, sizeof name, "%s [%s] (%s, ch %d)", ch_quantity, ch_unit, base, (int)channel);
+    else
+        snprintf(name, sizeof name, "%s, ch %d", base, (int)channel);
     double pf = plot_fmax > 0 ? fmin(plot_fmax, fs / 2) : fmin(fs / 2, 5000);
     if (p_spec && (status = pic_spectrogram(p_spec, W, H, x, n, fs, pf, name))) return status;
     if (p_spectrum) {

@@ -279,6 +279,30 @@ int main(int argc, char **argv)
         return fail(err);
     }
     out_path = outpath;
+    {
+        /* what each channel holds, for reissner-analyze's pictures: the WAV/FLAC/AIFF comment
+         * "reissner channels: NAME [UNIT]; ..." (NAME[k] for order k with --per-order) */
+        static char com[2048];
+        size_t cl = (size_t)snprintf(com, sizeof com, "reissner channels:");
+        for (int o = 0; o < nch && cl < sizeof com - 80; o++) {
+            const reissner_output *ou = &scene.outputs[o / nord];
+            char nm[64];
+            reissner_output_name(ou, nm, sizeof nm);
+            const char *u = ou->kind == REISSNER_OUT_SUPPORT ? (ou->index < 3 ? "N" : "N m")
+                            : ou->kind == REISSNER_OUT_U && ou->index < 3 ? "rad"
+                                                                          : "m";
+            const char *d = ou->kind == REISSNER_OUT_SUPPORT ? ""
+                            : ou->deriv == 1                 ? "/s"
+                            : ou->deriv == 2                 ? "/s^2"
+                                                             : "";
+            char ord[16] = "";
+            if (per_order) snprintf(ord, sizeof ord, "[%d]", o % nord + 1);
+            cl += (size_t)snprintf(com + cl, sizeof com - cl, "%s %s%s [%s%s%s]", o ? ";" : "", nm,
+                                   ord, normalize ? "normalised " : "", u, d);
+        }
+        sf_set_string(out, SF_STR_COMMENT, com);
+        sf_set_string(out, SF_STR_SOFTWARE, "libreissner reissner-render");
+    }
     interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
     data = malloc(total * (size_t)nch * sizeof(double) + 1);
     enum { BLOCK = 256 };
