@@ -170,6 +170,7 @@ endif
 run-check: check-boundaries $(TEST_BIN) $(TOOLS) $(PD_FOR_TESTS) $(NOALLOC_RUN)
 	REISSNER_BIN=$(BUILD)/bin REISSNER_PD_EXTERNAL=pd_external REISSNER_PD_TESTS=tests/pd $(TEST_BIN)
 	$(if $(NOALLOC_RUN),$(NOALLOC_BIN))
+	bash scripts/check-readme.sh $(BUILD)/bin $(if $(filter 1,$(SAN)),--no-pd)
 
 # The boundaries (scripts/check-boundaries.sh): every tools/*.c and fuzz/fuzz_*.c compiles without
 # -Ilibreissner/src and includes nothing from it; libreissner.so and libreissner-analysis.so
