@@ -306,9 +306,10 @@ START_TEST(interval_within_budget)
     static double a[2 * NS], b[2 * NS];
     const int np = tu_quick() ? 1 : 3;
     int chosen_above_1 = 0;
+    const int top = tu_quick() ? 2 : 3, na = tu_quick() ? 1 : 2; /* valgrind: the core case */
     for (int p = 0; p < np; p++)
-        for (int order = 2; order <= 3; order++)
-            for (int ia = 0; ia < 2; ia++) {
+        for (int order = 2; order <= top; order++)
+            for (int ia = 0; ia < na; ia++) {
                 const double amp = ia ? 0.9 : 0.3;
                 int la, lb, D;
                 double pred;
