@@ -825,6 +825,44 @@ static inline void mode_state(const reissner_reference *r, int j, int t, double 
  * lightly regularised), x_{k+1} = g(x_k) − ΔG γ.  The plain iteration is not a contraction when
  * the stiff shear modes couple to bending through the nonlinear mass (normalised coupling
  * ~ |b|/R), while AA converges in a few iterations (measured). */
+/* The mixing step both Anderson accelerations share (D9, D13): the Gram matrix A (m × m, row
+ * stride ld, symmetric) regularised by 1e-12 of its trace, A γ = b solved by Cholesky, and
+ * N = f − Σ_a γ_a G[idx[a]].  Returns 0 (N untouched) when A is not positive definite. */
+static int anderson_mix(reissner_reference *r, double *A, int ld, const double *bvec, int m,
+                        const int *idx, const double *f)
+{
+    const int nn = r->nn;
+    double Lc[AA_MS * AA_MS], gam[AA_MS];
+    double tr = 0;
+    for (int a = 0; a < m; a++) tr += A[a * ld + a];
+    for (int a = 0; a < m; a++) A[a * ld + a] += 1e-12 * tr + 1e-300;
+    for (int a = 0; a < m; a++)
+        for (int c = 0; c <= a; c++) {
+            double sum = A[a * ld + c];
+            for (int k = 0; k < c; k++) sum -= Lc[a * ld + k] * Lc[c * ld + k];
+            if (a == c) {
+                if (!(sum > 0)) return 0;
+                Lc[a * ld + a] = sqrt(sum);
+            } else Lc[a * ld + c] = sum / Lc[c * ld + c];
+        }
+    for (int a = 0; a < m; a++) {
+        double sum = bvec[a];
+        for (int k = 0; k < a; k++) sum -= Lc[a * ld + k] * gam[k];
+        gam[a] = sum / Lc[a * ld + a];
+    }
+    for (int a = m - 1; a >= 0; a--) {
+        double sum = gam[a];
+        for (int k = a + 1; k < m; k++) sum -= Lc[k * ld + a] * gam[k];
+        gam[a] = sum / Lc[a * ld + a];
+    }
+    for (int k = 0; k < nn; k++) {
+        double x = f[k];
+        for (int a = 0; a < m; a++) x -= r->aaG[(size_t)idx[a] * nn + k] * gam[a];
+        r->N[k] = x;
+    }
+    return 1;
+}
+
 static void anderson_update(reissner_reference *r, int it)
 {
     const int nn = r->nn;
@@ -847,7 +885,7 @@ static void anderson_update(reissner_reference *r, int it)
         return;
     }
     /* slots holding valid differences: the last m written (it-m+1 .. it) mod AA_M */
-    double A[AA_M * AA_M], bvec[AA_M], gam[AA_M];
+    double A[AA_M * AA_M], bvec[AA_M];
     int idx[AA_M];
     for (int a = 0; a < m; a++) idx[a] = (it - a) % AA_M;
     for (int a = 0; a < m; a++) {
@@ -862,41 +900,7 @@ static void anderson_update(reissner_reference *r, int it)
             A[a * AA_M + c] = A[c * AA_M + a] = sa;
         }
     }
-    double tr = 0;
-    for (int a = 0; a < m; a++) tr += A[a * AA_M + a];
-    for (int a = 0; a < m; a++) A[a * AA_M + a] += 1e-12 * tr + 1e-300;
-    /* Cholesky solve */
-    double Lc[AA_M * AA_M];
-    int okc = 1;
-    for (int a = 0; a < m && okc; a++) {
-        for (int c = 0; c <= a; c++) {
-            double sum = A[a * AA_M + c];
-            for (int k = 0; k < c; k++) sum -= Lc[a * AA_M + k] * Lc[c * AA_M + k];
-            if (a == c) {
-                if (!(sum > 0)) { okc = 0; break; }
-                Lc[a * AA_M + a] = sqrt(sum);
-            } else Lc[a * AA_M + c] = sum / Lc[c * AA_M + c];
-        }
-    }
-    if (!okc) {
-        memcpy(r->N, f, (size_t)nn * sizeof(double));
-        return;
-    }
-    for (int a = 0; a < m; a++) {
-        double sum = bvec[a];
-        for (int k = 0; k < a; k++) sum -= Lc[a * AA_M + k] * gam[k];
-        gam[a] = sum / Lc[a * AA_M + a];
-    }
-    for (int a = m - 1; a >= 0; a--) {
-        double sum = gam[a];
-        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_M + a] * gam[k];
-        gam[a] = sum / Lc[a * AA_M + a];
-    }
-    for (int k = 0; k < nn; k++) {
-        double x = f[k];
-        for (int a = 0; a < m; a++) x -= r->aaG[(size_t)idx[a] * nn + k] * gam[a];
-        r->N[k] = x;
-    }
+    if (!anderson_mix(r, A, AA_M, bvec, m, idx, f)) memcpy(r->N, f, (size_t)nn * sizeof(double));
 }
 
 /* One internal step; input force linear over the step: F(τ) = Fa + Fs τ. */
@@ -1015,7 +1019,7 @@ static void anderson_carry(reissner_reference *r, int first)
         memcpy(r->N, f, (size_t)nn * sizeof(double));
         return;
     }
-    double A[AA_MS * AA_MS], bvec[AA_MS], gam[AA_MS], Lc[AA_MS * AA_MS];
+    double A[AA_MS * AA_MS], bvec[AA_MS];
     int idx[AA_MS];
     for (int a = 0; a < m; a++) idx[a] = (r->aa_slot - 1 - a + 2 * AA_MS) % AA_MS;
     for (int a = 0; a < m; a++) {
@@ -1026,38 +1030,9 @@ static void anderson_carry(reissner_reference *r, int first)
         for (int c = 0; c <= a; c++)
             A[a * AA_MS + c] = A[c * AA_MS + a] = r->aa_gram[idx[a] * AA_MS + idx[c]];
     }
-    double tr = 0;
-    for (int a = 0; a < m; a++) tr += A[a * AA_MS + a];
-    for (int a = 0; a < m; a++) A[a * AA_MS + a] += 1e-12 * tr + 1e-300;
-    int okc = 1;
-    for (int a = 0; a < m && okc; a++)
-        for (int c = 0; c <= a; c++) {
-            double sum = A[a * AA_MS + c];
-            for (int k = 0; k < c; k++) sum -= Lc[a * AA_MS + k] * Lc[c * AA_MS + k];
-            if (a == c) {
-                if (!(sum > 0)) { okc = 0; break; }
-                Lc[a * AA_MS + a] = sqrt(sum);
-            } else Lc[a * AA_MS + c] = sum / Lc[c * AA_MS + c];
-        }
-    if (!okc) {
+    if (!anderson_mix(r, A, AA_MS, bvec, m, idx, f)) {
         memcpy(r->N, f, (size_t)nn * sizeof(double));
         r->aa_have = 0; /* a degenerate history: start it again */
-        return;
-    }
-    for (int a = 0; a < m; a++) {
-        double sum = bvec[a];
-        for (int k = 0; k < a; k++) sum -= Lc[a * AA_MS + k] * gam[k];
-        gam[a] = sum / Lc[a * AA_MS + a];
-    }
-    for (int a = m - 1; a >= 0; a--) {
-        double sum = gam[a];
-        for (int k = a + 1; k < m; k++) sum -= Lc[k * AA_MS + a] * gam[k];
-        gam[a] = sum / Lc[a * AA_MS + a];
-    }
-    for (int k = 0; k < nn; k++) {
-        double x = f[k];
-        for (int a = 0; a < m; a++) x -= r->aaG[(size_t)idx[a] * nn + k] * gam[a];
-        r->N[k] = x;
     }
 }
 
