@@ -282,6 +282,19 @@ START_TEST(readme_demo_output)
 }
 END_TEST
 
+/* A mono 48 kHz float WAV of n samples at path. */
+static void write_mono_wav(const char *path, const float *x, int n)
+{
+    SF_INFO info = {0};
+    info.samplerate = 48000;
+    info.channels = 1;
+    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
+    SNDFILE *f = sf_open(path, SFM_WRITE, &info);
+    ck_assert_ptr_nonnull(f);
+    ck_assert_int_eq((int)sf_writef_float(f, x, n), n);
+    sf_close(f);
+}
+
 /* A scene's relative excite.file is found from the scene file's directory, not the current one,
  * and its errors name excite.file, not --input (issue 17 item 8). */
 START_TEST(render_excite_file_relative)
@@ -290,16 +303,9 @@ START_TEST(render_excite_file_relative)
     snprintf(cmd, sizeof cmd, "mkdir -p %s/scenes", scratch());
     ck_assert_int_eq(system(cmd), 0);
     snprintf(path, sizeof path, "%s/scenes/force.wav", scratch());
-    SF_INFO info = {0};
-    info.samplerate = 48000;
-    info.channels = 1;
-    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-    SNDFILE *f = sf_open(path, SFM_WRITE, &info);
-    ck_assert_ptr_nonnull(f);
     float x[480];
     for (int i = 0; i < 480; i++) x[i] = i < 48 ? 0.5f : 0.0f;
-    ck_assert_int_eq((int)sf_writef_float(f, x, 480), 480);
-    sf_close(f);
+    write_mono_wav(path, x, 480);
     snprintf(path, sizeof path, "%s/scenes/s.ini", scratch());
     FILE *g = fopen(path, "w");
     ck_assert_ptr_nonnull(g);
@@ -348,18 +354,13 @@ START_TEST(render_nonfinite_input)
 {
     char path[512];
     snprintf(path, sizeof path, "%s/nan.wav", scratch());
-    SF_INFO info = {0};
-    info.samplerate = 48000;
-    info.channels = 1;
-    info.format = SF_FORMAT_WAV | SF_FORMAT_FLOAT;
-    SNDFILE *f = sf_open(path, SFM_WRITE, &info);
-    ck_assert_ptr_nonnull(f);
     float x[4800];
     for (int i = 0; i < 4800; i++) x[i] = i < 48 ? 1.0f : 0.0f;
     x[2400] = NAN;
     x[3000] = INFINITY;
-    ck_assert_int_eq((int)sf_writef_float(f, x, 4800), 4800);
-    sf_close(f);
+    write_mono_wav(path, x, 4800);
+    SF_INFO info;
+    SNDFILE *f;
     char err[8192], out[8192];
     int rc = run_tool("reissner-render", "--input nan.wav --set synth.duration=0.1 -o y.wav", err,
                       sizeof err, out, sizeof out);
