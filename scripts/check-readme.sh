@@ -21,6 +21,11 @@ ROOT=$(pwd)
 tmp=$(mktemp -d) || exit 2
 trap 'rm -rf "$tmp"' EXIT
 mkdir -p "$tmp/out"
+# under make sanitize the tools are ASan builds: fontconfig (behind cairo's text) keeps its caches
+# to the end of the process, which LeakSanitizer reports; that library alone is suppressed (as in
+# tests/test_analyze.c)
+echo 'leak:libfontconfig' > "$tmp/lsan.supp"
+export LSAN_OPTIONS="suppressions=$tmp/lsan.supp:print_suppressions=0${LSAN_OPTIONS:+:$LSAN_OPTIONS}"
 printf '[excite]\nposition = 0.2\n' > "$tmp/scene.ini"
 "$BIN/reissner-render" --set listen.quantity=b2 --set listen.position=0.2 --set synth.duration=0.2 \
     --quiet -o "$tmp/force.wav" || { echo "check-readme: could not make force.wav"; exit 1; }
