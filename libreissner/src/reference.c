@@ -825,6 +825,27 @@ static inline void mode_state(const reissner_reference *r, int j, int t, double 
  * lightly regularised), x_{k+1} = g(x_k) − ΔG γ.  The plain iteration is not a contraction when
  * the stiff shear modes couple to bending through the nonlinear mass (normalised coupling
  * ~ |b|/R), while AA converges in a few iterations (measured). */
+/* One fixed-point sweep's nonlinear forcing at the step's nodes (both integrators, D9, D13):
+ * Nnew at node i from the node states, the input force Fa + Fs c_i h; *lmax the largest linear
+ * term seen, *dmax and *nmax the largest weighted change and value (the convergence test). */
+static void node_residual(reissner_reference *r, int nodes, const double *c, double Fa, double Fs,
+                          double h, double *lmax, double *dmax, double *nmax)
+{
+    const int n = r->n;
+    for (int i = 0; i < nodes; i++) {
+        double lin;
+        nonlinear(r, &r->nodeeta[i * n], &r->nodeetad[i * n], &r->nodeacc[i * n],
+                  Fa + Fs * c[i] * h, &r->Nnew[i * n], &lin);
+        if (lin > *lmax) *lmax = lin;
+    }
+    for (int k = 0; k < nodes * n; k++) {
+        double w = r->wscale[k % n];
+        double d = w * fabs(r->Nnew[k] - r->N[k]);
+        if (d > *dmax) *dmax = d;
+        if (w * fabs(r->Nnew[k]) > *nmax) *nmax = w * fabs(r->Nnew[k]);
+    }
+}
+
 /* The mixing step both Anderson accelerations share (D9, D13): the Gram matrix A (m × m, row
  * stride ld, symmetric) regularised by 1e-12 of its trace, A γ = b solved by Cholesky, and
  * N = f − Σ_a γ_a G[idx[a]].  Returns 0 (N untouched) when A is not positive definite. */
@@ -930,18 +951,7 @@ static int ref_step(reissner_reference *r, double Fa, double Fs)
                 r->nodeacc[i * n + j] = g - 2.0 * m->sigma * vv - m->omega * m->omega * xx;
             }
         }
-        for (int i = 0; i < NODES; i++) {
-            double lin;
-            nonlinear(r, &r->nodeeta[i * n], &r->nodeetad[i * n], &r->nodeacc[i * n],
-                      Fa + Fs * gl_c[i] * h, &r->Nnew[i * n], &lin);
-            if (lin > lmax) lmax = lin;
-        }
-        for (int k = 0; k < NODES * n; k++) {
-            double w = r->wscale[k % n];
-            double d = w * fabs(r->Nnew[k] - r->N[k]);
-            if (d > dmax) dmax = d;
-            if (w * fabs(r->Nnew[k]) > nmax) nmax = w * fabs(r->Nnew[k]);
-        }
+        node_residual(r, NODES, gl_c, Fa, Fs, h, &lmax, &dmax, &nmax);
         resid = dmax;
 #ifdef REF_TRACE
         fprintf(stderr, "step %lu it %d dmax/nmax %.3e dmax/lmax %.3e\n", r->stats.steps, it,
@@ -1082,18 +1092,7 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
                 r->nodeacc[i * n + j] = g[i] - 2.0 * m->sigma * vv - m->omega * m->omega * xx;
             }
         }
-        for (int i = 0; i < S; i++) {
-            double lin;
-            nonlinear(r, &r->nodeeta[i * n], &r->nodeetad[i * n], &r->nodeacc[i * n],
-                      Fa + Fs * r->c[i] * h, &r->Nnew[i * n], &lin);
-            if (lin > lmax) lmax = lin;
-        }
-        for (int k = 0; k < S * n; k++) {
-            double w = r->wscale[k % n];
-            double d = w * fabs(r->Nnew[k] - r->N[k]);
-            if (d > dmax) dmax = d;
-            if (w * fabs(r->Nnew[k]) > nmax) nmax = w * fabs(r->Nnew[k]);
-        }
+        node_residual(r, S, r->c, Fa, Fs, h, &lmax, &dmax, &nmax);
         resid = dmax;
 #ifdef REF_TRACE
         {
