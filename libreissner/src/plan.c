@@ -59,6 +59,22 @@ static reissner_status feeding_trial(reissner_model *m, int kf, const double *in
     return REISSNER_OK;
 }
 
+/* The plan's design window (MATH §6): the scene's strike and the 20 ms after it, ns samples at
+ * fs into *in, and *buf for two n_out × ns records (a trial's orders >= 2 and totals); what names
+ * the measurement in the out-of-memory message.  Both freed by the caller (free(NULL) too). */
+static reissner_status design_window(const reissner_model *m, size_t *ns, double **in, double **buf,
+                                     const char *what, char *err)
+{
+    const reissner_scene *s = &m->scene;
+    *ns = (size_t)ceil(s->excite_duration * m->fs) + (size_t)ceil(0.02 * m->fs);
+    *in = malloc(*ns * sizeof **in);
+    *buf = malloc(2 * (size_t)m->n_out * *ns * sizeof **buf);
+    if (!*in || !*buf) return rs_error(err, REISSNER_ENOMEM, "model: out of memory (%s)", what);
+    for (size_t i = 0; i < *ns; i++)
+        (*in)[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
+    return REISSNER_OK;
+}
+
 /* Choose the feeding set from synth.tolerance by measurement (MATH §6): the smallest Kfeed whose
  * error on the outputs, against every mode feeding, is within 10^(tolerance/20) over the design
  * strike (the scene's: its amplitude, duration, position) and the 20 ms after it; bisection on
@@ -70,15 +86,10 @@ static reissner_status feeding_measure(reissner_model *m, int *kf, char *err)
 {
     const reissner_scene *s = &m->scene;
     const int K = m->modal.set.K, no = m->n_out;
-    const size_t ns = (size_t)ceil(s->excite_duration * m->fs) + (size_t)ceil(0.02 * m->fs);
-    double *in = malloc(ns * sizeof *in), *buf = malloc(2 * (size_t)no * ns * sizeof *buf);
-    reissner_status st = REISSNER_OK;
-    if (!in || !buf) {
-        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (feeding set)");
-        goto done;
-    }
-    for (size_t i = 0; i < ns; i++)
-        in[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
+    size_t ns;
+    double *in, *buf;
+    reissner_status st = design_window(m, &ns, &in, &buf, "feeding set", err);
+    if (st) goto done;
     double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
     int lat = 0;
     if ((st = feeding_trial(m, K, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
@@ -110,16 +121,11 @@ static reissner_status interval_measure(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
     const int no = m->n_out, kf = m->modal.set.Kfeed;
-    const size_t ns = (size_t)ceil(s->excite_duration * m->fs) + (size_t)ceil(0.02 * m->fs);
-    double *in = malloc(ns * sizeof *in), *buf = malloc(2 * (size_t)no * ns * sizeof *buf);
-    reissner_status st = REISSNER_OK;
+    size_t ns;
+    double *in, *buf;
     m->D = 1;
-    if (!in || !buf) {
-        st = rs_error(err, REISSNER_ENOMEM, "model: out of memory (source interval)");
-        goto done;
-    }
-    for (size_t i = 0; i < ns; i++)
-        in[i] = reissner_strike_force((double)i / m->fs, s->excite_amplitude, s->excite_duration);
+    reissner_status st = design_window(m, &ns, &in, &buf, "source interval", err);
+    if (st) goto done;
     double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
     int lat = 0;
     if ((st = feeding_trial(m, kf, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
