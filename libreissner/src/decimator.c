@@ -8,6 +8,9 @@
 struct reissner_decimator {
     int M, ch, len, D, phase, phase0, pos;
     double *h;    /* taps, len */
+    int nz;       /* the nonzero taps: their offsets in the window (oldest first) and values */
+    int *zo;
+    double *zh;
     double *buf;  /* ch × 2len ring (doubled, so a window is contiguous) */
 };
 
@@ -74,13 +77,23 @@ reissner_status reissner_decimator_create(int M, int channels, double fs_out, do
         double i0b = bessel_i0(beta), sum = 0;
         for (int k = 0; k < d->len; k++) {
             double t = k - d->D, x = 2.0 * fc * t / fs_in;
-            double sinc = t == 0 ? 1.0 : sin(RS_PI * x) / (RS_PI * x);
+            /* fc = fs_out/2: x = t/M, the sinc's zeros at the nonzero multiples of M exact
+             * (sin(π k) is not 0 in floating point) */
+            double sinc = t == 0 ? 1.0 : (k - d->D) % M == 0 ? 0.0 : sin(RS_PI * x) / (RS_PI * x);
             double r = t / d->D, w = bessel_i0(beta * sqrt(fmax(0.0, 1.0 - r * r))) / i0b;
             d->h[k] = 2.0 * fc / fs_in * sinc * w;
             sum += d->h[k];
         }
         for (int k = 0; k < d->len; k++) d->h[k] /= sum;
     }
+    d->zo = calloc((size_t)d->len, sizeof *d->zo);
+    d->zh = calloc((size_t)d->len, sizeof *d->zh);
+    if (!d->zo || !d->zh) {
+        reissner_decimator_free(d);
+        return rs_error(err, REISSNER_ENOMEM, "decimator: out of memory");
+    }
+    for (int k = 0; k < d->len; k++) /* window offset k holds the input aged len − 1 − k */
+        if (d->h[d->len - 1 - k] != 0) d->zo[d->nz] = k, d->zh[d->nz++] = d->h[d->len - 1 - k];
     *out = d;
     return REISSNER_OK;
 }
@@ -89,6 +102,8 @@ void reissner_decimator_free(reissner_decimator *d)
 {
     if (!d) return;
     free(d->h);
+    free(d->zo);
+    free(d->zh);
     free(d->buf);
     free(d);
 }
@@ -125,11 +140,23 @@ int reissner_decimator_push(reissner_decimator *d, const double *x, double *y)
     d->pos = d->pos + 1 == L ? 0 : d->pos + 1;
     if (++d->phase < d->M) return 0;
     d->phase = 0;
+    /* the nonzero taps only (a half-band at M = 2 has every other one zero), in four partial
+     * sums (four independent chains instead of one) */
+    const int nz = d->nz;
+    const int *restrict zo = d->zo;
+    const double *restrict zh = d->zh;
     for (int c = 0; c < d->ch; c++) {
-        const double *b = d->buf + (size_t)c * 2 * L + d->pos; /* oldest .. newest */
-        double acc = 0;
-        for (int k = 0; k < L; k++) acc += d->h[L - 1 - k] * b[k];
-        y[c] = acc;
+        const double *restrict b = d->buf + (size_t)c * 2 * L + d->pos; /* oldest .. newest */
+        double a0 = 0, a1 = 0, a2 = 0, a3 = 0;
+        int i = 0;
+        for (; i + 3 < nz; i += 4) {
+            a0 += zh[i] * b[zo[i]];
+            a1 += zh[i + 1] * b[zo[i + 1]];
+            a2 += zh[i + 2] * b[zo[i + 2]];
+            a3 += zh[i + 3] * b[zo[i + 3]];
+        }
+        for (; i < nz; i++) a0 += zh[i] * b[zo[i]];
+        y[c] = (a0 + a1) + (a2 + a3);
     }
     return 1;
 }
