@@ -182,6 +182,59 @@ START_TEST(source_oblique)
 }
 END_TEST
 
+/* The lazy chunks (volterra.c): a chunk silent so far saves only its start and regenerates its
+ * order-1 slots when an input arriving in it forces the FOH replay.  Against every slot saved,
+ * bit for bit: strikes that begin at every phase of the chunk (D = 4, M = 2: output samples fall
+ * on phases 0 and 2; odd delays of the onset's first nonzero internal step reach 1 and 3 through
+ * the FOH's ramp), each after a silence long enough for the cubic, orders 2 and 3. */
+START_TEST(lazy_chunks_exact)
+{
+    enum { NL = 6000 };
+    static double in[NL], ya[2][NL], yb[2][NL];
+    for (int order = 2; order <= 3; order++) {
+        reissner_scene s;
+        char err[REISSNER_ERRLEN];
+        reissner_scene_default(&s);
+        tu_set(&s, "synth.order", order == 2 ? "2" : "3");
+        tu_set(&s, "synth.modes", "16");
+        tu_set(&s, "synth.source_interval", "4");
+        tu_set(&s, "synth.oversample", "2");
+        memset(in, 0, sizeof in);
+        static const int onset[] = {0, 1201, 2402, 3603, 4805};
+        for (int e = 0; e < 5; e++)
+            for (int i = 0; i < 48 && onset[e] + i < NL; i++)
+                in[onset[e] + i] = reissner_strike_force(i / 48000.0, 0.3, 1e-3);
+        reissner_model *m;
+        ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_OK);
+        rs_volterra *va, *vb;
+        ck_assert_int_eq(rs_volterra_create(m, &va, err), REISSNER_OK);
+        ck_assert_int_eq(rs_volterra_create(m, &vb, err), REISSNER_OK);
+        rs_volterra_lazy(vb, 0);
+        memset(ya, 0, sizeof ya), memset(yb, 0, sizeof yb);
+        double *oa[2] = {ya[0], ya[1]}, *ob[2] = {yb[0], yb[1]};
+        unsigned long fa = 0, fb = 0;
+        for (int t = 0; t < NL; t += 64) {
+            double *pa[2] = {oa[0] + t, oa[1] + t}, *pb[2] = {ob[0] + t, ob[1] + t};
+            rs_volterra_process(va, in + t, pa, NULL, NL - t < 64 ? NL - t : 64, &fa);
+            rs_volterra_process(vb, in + t, pb, NULL, NL - t < 64 ? NL - t : 64, &fb);
+        }
+        ck_assert_uint_gt(rs_volterra_lazy(va, -1), 0); /* the regeneration was exercised */
+        ck_assert_uint_eq(rs_volterra_lazy(vb, -1), 0);
+        double peak = 0;
+        for (int c = 0; c < 2; c++)
+            for (int i = 0; i < NL; i++) {
+                ck_assert_msg(ya[c][i] == yb[c][i], "order %d channel %d sample %d: %.17g vs %.17g",
+                              order, c, i, ya[c][i], yb[c][i]);
+                if (fabs(ya[c][i]) > peak) peak = fabs(ya[c][i]);
+            }
+        ck_assert(peak > 0);
+        rs_volterra_free(va);
+        rs_volterra_free(vb);
+        reissner_model_free(m);
+    }
+}
+END_TEST
+
 Suite *vsource_suite(void)
 {
     Suite *s = suite_create("vsource");
@@ -189,6 +242,7 @@ Suite *vsource_suite(void)
     tcase_set_timeout(tc, 120);
     tcase_add_test(tc, source_planar);
     tcase_add_test(tc, source_oblique);
+    tcase_add_test(tc, lazy_chunks_exact);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -41,6 +41,8 @@ struct rs_volterra {
     int M;                          /* oversampling: internal steps per output sample */
     int n_modes;                    /* runtime modes (dynamic and quasi-static) */
     int n_out;                      /* output channels */
+    int nch;                        /* decimated channels: n_out × (N − 1), orders ≥ 2 (at least 1):
+                                       channel o·(N − 1) + k − 2 is order k of output o */
     double fsi, hi;                 /* internal rate M·fs and its step */
     reissner_resonator *res1, *resn; /* per mode at hi: input hold (order 1), synth hold */
     double *proj, *sig;             /* p_j, σ_j (the light settings in force) */
@@ -54,7 +56,7 @@ struct rs_volterra {
     double *amp;                    /* N × 3 × 6 × K1: amplitudes of η, η̇, η̈ per order */
     double *lfld, *ofld;            /* N × 5×6×nl, N × 5×6×n_out */
     double *PQ, *Rk;                /* work: 12 × max(np, nl) weak vectors, 6 × K1 projections */
-    double *ybuf, *ydec;            /* n_out × N internal-rate outputs, decimated */
+    double *ybuf, *ydec;            /* nch internal-rate outputs (orders ≥ 2), decimated */
     double *outc;                   /* n_out × n_modes linear output coefficients (U outputs) */
     reissner_decimator *dec;
     double fprev;
@@ -76,18 +78,29 @@ struct rs_volterra {
     int D, cubic, ph, Lx;   /* interval, cubic on, phase in the chunk, extra latency (samples) */
     unsigned long quiet;    /* internal steps since the input was last nonzero */
     double *c1, *cF;        /* D × 3 × nact[1] saved order-1 states (before a jump), D × 2 (Fb, Fout) */
+    double *c1s;            /* 3 × nact[1]: the order-1 states at a lazy chunk's start */
+    int lazy;               /* every step of the chunk so far was silent (silent_step): its slots
+                               are not saved but regenerated from c1s if a replay needs them */
+    double *w2_1;           /* nact[1]: ω² of the order-1 modes */
+    int nolazy;             /* tests: save every slot (rs_volterra_lazy) */
+    unsigned long lazy_fills; /* regenerations so far (tests) */
     double *gh, *yh;        /* (N+1) × 4 × n_modes sources, (N+1) × 4 × n_out output-polynomial
                                parts at the last four evaluations, oldest first */
     double *ypoly;          /* (N+1) × n_out: the output-polynomial parts at the current step */
     double *W;              /* n_modes × D × 4 × 2: the cubic-hold weights (dynamic modes) */
-    unsigned char *ckind[4]; /* per order k, per active mode: 0 resonator, 1 quasi-static, 2 none */
+    unsigned char *ckind[4]; /* per order k, per active mode: 0 resonator, 1 quasi-static, 2 none,
+                                3 asymptotic (a resonator above the sources' Nyquist, D12) */
     double *cw2[4];         /* per order k, per active mode: ω² */
+    int *cdyn[4], ncdyn[4]; /* per order k: the runtime modes of kind 0 (resonators stepped) */
+    int *cqs[4], ncqs[4];   /* per order k: the active indices q of kinds 1 and 3 */
+    double *qh;             /* (N+1) × 4 × 3 × n_out: the kinds 1 and 3's output sums at the
+                               last four evaluations (Σ c g/ω², Σ c 2σ g/ω⁴, Σ c g/ω⁴) */
     double *fb;             /* n_modes × 4: the FOH's bias per unit g'' and g''' (D12), removed at a switch */
     int was_cubic;          /* the last chunk ran the cubic */
-    double lq[16][4], lqd[16][4], lqdd[16][4]; /* Lagrange values and rates at each step's end */
-    double lqddd[4];        /* the cubic's third derivative (constant) */
-    double *ylin;           /* D × n_out × N: linear output parts per step of a cubic chunk */
-    double *fifo;           /* FN × (n_out·N) decimated outputs, in order */
+    double ld[5][16][4];    /* the Lagrange basis' derivatives of order 0..4 at each step's end
+                               (the third constant, the fourth zero) */
+    double *ylin;           /* D × nch: linear output parts per step of a cubic chunk */
+    double *fifo;           /* FN × nch decimated outputs, in order */
     int FN, fw, fr;
     int prof;               /* profiling on: time the sections of each internal step */
     double prof_ns[RS_PROF_N];
@@ -129,7 +142,7 @@ void rs_volterra_opcount(const rs_volterra *v, double *ops)
     ops[RS_PROF_OUTPUTS] =
         N * (2.0 * orows * (double)g->K1 * v->ogrid.np + 2.0 * v->n_modes * v->n_out);
     ops[RS_PROF_DECIMATION] =
-        2.0 * reissner_decimator_length(v->dec) * (v->n_out > 0 ? v->n_out : 1) * N / v->M;
+        2.0 * reissner_decimator_length(v->dec) * v->nch / v->M;
 }
 
 void rs_volterra_profile(rs_volterra *v, int on, double *ns, unsigned long *steps)
@@ -152,7 +165,8 @@ void rs_volterra_free(rs_volterra *v)
     rs_grid_free(&v->ogrid);
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++)
-        rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]), free(v->ckind[k]), free(v->cw2[k]);
+        rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]), free(v->ckind[k]), free(v->cw2[k]),
+            free(v->cdyn[k]), free(v->cqs[k]);
     for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++)
         for (int k = 0; k < 4; k++) rs_wpoly_free(&v->opoly[o][k]);
     free(v->opq);
@@ -162,7 +176,7 @@ void rs_volterra_free(rs_volterra *v)
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
                  v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc, v->c1, v->cF, v->gh,
-                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb};
+                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2_1};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
 }
@@ -173,11 +187,13 @@ static void chunk_reset(rs_volterra *v)
 {
     const size_t N1 = (size_t)v->N + 1, no = (size_t)(v->n_out > 0 ? v->n_out : 1);
     v->ph = 0;
+    v->lazy = 0;
     v->quiet = 0;
     v->was_cubic = 0;
     memset(v->gh, 0, N1 * 4 * (size_t)v->n_modes * sizeof(double));
     memset(v->yh, 0, N1 * 4 * no * sizeof(double));
-    memset(v->fifo, 0, (size_t)v->FN * no * (size_t)v->N * sizeof(double));
+    if (v->qh) memset(v->qh, 0, N1 * 4 * 3 * no * sizeof(double));
+    memset(v->fifo, 0, (size_t)v->FN * (size_t)v->nch * sizeof(double));
     v->fr = 0;
     v->fw = v->Lx;
 }
@@ -261,10 +277,11 @@ static void cubic_tables(rs_volterra *v)
         for (int i = 0; i < 4; i++) {
             double c[4];
             lagrange_coefs(v->D, jj, i, c);
-            v->lq[jj][i] = c[0] + c[1] + c[2] + c[3];
-            v->lqd[jj][i] = (c[1] + 2 * c[2] + 3 * c[3]) * v->fsi;
-            v->lqdd[jj][i] = (2 * c[2] + 6 * c[3]) * v->fsi * v->fsi;
-            v->lqddd[i] = 6 * c[3] * v->fsi * v->fsi * v->fsi;
+            v->ld[0][jj][i] = c[0] + c[1] + c[2] + c[3];
+            v->ld[1][jj][i] = (c[1] + 2 * c[2] + 3 * c[3]) * v->fsi;
+            v->ld[2][jj][i] = (2 * c[2] + 6 * c[3]) * v->fsi * v->fsi;
+            v->ld[3][jj][i] = 6 * c[3] * v->fsi * v->fsi * v->fsi;
+            v->ld[4][jj][i] = 0.0;
         }
 }
 
@@ -397,8 +414,9 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     v->PQ = calloc(12 * (npz > nlz ? npz : nlz), sizeof(double));
     v->Rk = calloc(6 * v->K1, sizeof(double));
     v->r = calloc((size_t)n, sizeof(double));
-    v->ybuf = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
-    v->ydec = calloc((size_t)(v->n_out + 1) * N, sizeof(double));
+    v->nch = v->n_out * (N - 1) > 0 ? v->n_out * (N - 1) : 1;
+    v->ybuf = calloc((size_t)v->nch, sizeof(double));
+    v->ydec = calloc((size_t)v->nch, sizeof(double));
     v->outc = calloc((size_t)(v->n_out + 1) * n, sizeof(double));
     v->D = reissner_model_source_interval(m, NULL);
     if (v->D < 1) v->D = 1;
@@ -409,19 +427,21 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     {
         const size_t no1 = (size_t)(v->n_out > 0 ? v->n_out : 1), N1 = (size_t)N + 1;
         v->c1 = calloc((size_t)v->D * 3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
+        v->c1s = calloc(3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
+        v->w2_1 = calloc((size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
         v->cF = calloc(2 * (size_t)v->D, sizeof(double));
         v->gh = calloc(N1 * 4 * (size_t)n, sizeof(double));
         v->yh = calloc(N1 * 4 * no1, sizeof(double));
         v->ypoly = calloc(N1 * no1, sizeof(double));
         v->W = calloc((size_t)n * (size_t)v->D * 8, sizeof(double));
         v->fb = calloc((size_t)n * 4, sizeof(double));
-        v->ylin = calloc((size_t)v->D * no1 * (size_t)N, sizeof(double));
-        v->fifo = calloc((size_t)v->FN * no1 * (size_t)N, sizeof(double));
+        v->ylin = calloc((size_t)v->D * (size_t)v->nch, sizeof(double));
+        v->fifo = calloc((size_t)v->FN * (size_t)v->nch, sizeof(double));
     }
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
         !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
         !v->ybuf || !v->ydec || !v->outc || !v->c1 || !v->cF || !v->gh || !v->yh || !v->ypoly ||
-        !v->W || !v->ylin || !v->fifo || !v->fb) {
+        !v->W || !v->ylin || !v->fifo || !v->fb || !v->c1s || !v->w2_1) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
@@ -445,19 +465,40 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
             goto fail;
     }
     if (v->cubic) cubic_tables(v);
-    for (int k = 2; k <= N; k++) { /* the cubic chunks' per-mode tables (D12) */
+    for (int q = 0; q < v->nact[1]; q++) {
+        const double om = v->mb->modes[v->act[1][q]].omega;
+        v->w2_1[q] = om * om;
+    }
+    /* The cubic chunks' per-mode tables (D12): a resonator of an order ≥ 2 above the sources'
+     * Nyquist frequency (ω > π fsi/D: its source, sampled every D steps, has no content there, or
+     * D fails its measurement) follows the source asymptotically in the chunks, kind 3 (D12). */
+    for (int k = 2; k <= N; k++) {
         const size_t na = (size_t)(v->nact[k] > 0 ? v->nact[k] : 1);
         v->ckind[k] = malloc(na);
         v->cw2[k] = malloc(na * sizeof(double));
-        if (!v->ckind[k] || !v->cw2[k]) {
+        v->cdyn[k] = malloc(na * sizeof(int));
+        v->cqs[k] = malloc(na * sizeof(int));
+        if (!v->ckind[k] || !v->cw2[k] || !v->cdyn[k] || !v->cqs[k]) {
             st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
             goto fail;
         }
+        const double wnyq = RS_PI * v->fsi / v->D;
         for (int q = 0; q < v->nact[k]; q++) {
-            const reissner_mode *md = &v->mb->modes[v->act[k][q]];
-            v->ckind[k][q] = md->dynamic ? 0 : md->omega > 0 && !s->no_quasistatic ? 1 : 2;
+            const int j = v->act[k][q];
+            const reissner_mode *md = &v->mb->modes[j];
+            const int kind = md->dynamic ? (v->D > 1 && md->omega > wnyq ? 3 : 0)
+                             : md->omega > 0 && !s->no_quasistatic ? 1
+                                                                   : 2;
+            v->ckind[k][q] = (unsigned char)kind;
             v->cw2[k][q] = md->omega * md->omega;
+            if (kind == 0) v->cdyn[k][v->ncdyn[k]++] = j;
+            if (kind == 1 || kind == 3) v->cqs[k][v->ncqs[k]++] = q;
         }
+    }
+    v->qh = calloc(((size_t)N + 1) * 4 * 3 * (size_t)(v->n_out > 0 ? v->n_out : 1), sizeof(double));
+    if (!v->qh) {
+        st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+        goto fail;
     }
     {
         /* a component may be nonzero at order m only if its family is present and its parity
@@ -505,7 +546,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         for (int o = 0; o < v->n_out; o++) v->ones[o] = 1.0;
     }
     double cut = reissner_model_cutoff(m), pass = fmin(cut, 0.45 * s->sample_rate);
-    if ((st = reissner_decimator_create(v->M, (v->n_out > 0 ? v->n_out : 1) * N, s->sample_rate,
+    if ((st = reissner_decimator_create(v->M, v->nch, s->sample_rate,
                                         pass, 120.0, &v->dec, err)))
         goto fail;
     /* the frames pushed for output sample t are internal times 3t − (M − 1) .. 3t (M = 3): the
@@ -676,7 +717,10 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
             /* quasi-static: η = g/ω², and at orders ≥ 2 (whose axial modes carry most of the
              * stretching) its rates from the held source: η̇ = ġ/ω² with ġ the FOH slope
              * (g1 − g0)/h, η̈ the change of that slope over the step (a backward difference).
-             * At order 1 (p Ḟ/ω² of the MHz shear branch) the rates are left out. */
+             * At order 1 (p Ḟ/ω² of the MHz shear branch) the rates are left out.  (The next
+             * term below resonance, −(g̈ + 2σ ġ)/ω⁴, from these backward differences cost the
+             * 8-mode scene's order-2 support.f1 4 dB at M = 1, 0.1 N, against the reference;
+             * the cubic chunks' asymptotic modes, kind 3, take it from the cubic.) */
             x[j] = g1[j] / (md->omega * md->omega);
             if (k >= 2) {
                 double rate = (g1[j] - g0[j]) * v->fsi / (md->omega * md->omega);
@@ -728,12 +772,11 @@ static void outputs(rs_volterra *v, double *y)
 {
     const int N = v->N, no = v->n_out;
     double yl[REISSNER_MAX_OUTPUTS];
-    for (int o = 0; o < no; o++) y[(size_t)o * N] = 0.0;
     for (int k = 2; k <= N; k++) {
         double *yp = v->ypoly + (size_t)k * (no > 0 ? no : 1);
         out_lin(v, k, yl);
         out_poly(v, k, yp);
-        for (int o = 0; o < no; o++) y[(size_t)o * N + k - 1] = yl[o] + yp[o];
+        for (int o = 0; o < no; o++) y[(size_t)o * (N - 1) + k - 2] = yl[o] + yp[o];
     }
 }
 
@@ -752,7 +795,7 @@ static void output_fields(rs_volterra *v, int upto)
 /* One internal-rate frame (n_out × N) into the decimator; a decimated output goes to the FIFO. */
 static void push_frame(rs_volterra *v, const double *frame)
 {
-    const size_t S = (size_t)(v->n_out > 0 ? v->n_out : 1) * (size_t)v->N;
+    const size_t S = (size_t)v->nch;
     if (reissner_decimator_push(v->dec, frame, v->ydec)) {
         memcpy(v->fifo + (size_t)(v->fw % v->FN) * S, v->ydec, S * sizeof(double));
         v->fw++;
@@ -769,6 +812,57 @@ static void order1_slot(rs_volterra *v, int jj, int save)
         if (save) c[q] = v->x[j], c[na + q] = v->v[j], c[2 * na + q] = v->acc[j];
         else v->x[j] = c[q], v->v[j] = c[na + q], v->acc[j] = c[2 * na + q];
     }
+}
+
+/* The order-1 states of the active modes at a lazy chunk's start: save to / restore from c1s. */
+static void order1_start(rs_volterra *v, int save)
+{
+    const int na = v->nact[1];
+    double *c = v->c1s;
+    for (int q = 0; q < na; q++) {
+        const int j = v->act[1][q];
+        if (save) c[q] = v->x[j], c[na + q] = v->v[j], c[2 * na + q] = v->acc[j];
+        else v->x[j] = c[q], v->v[j] = c[na + q], v->acc[j] = c[2 * na + q];
+    }
+}
+
+/* One internal step of order 1 with the input silent over it and over the step before (its
+ * quasi-static modes are 0 already and stay 0): the free resonators, η̈ = −2σ η̇ − ω² η.  The
+ * same numbers as bank_advance with zero sources (adding the zero input terms changes no bit). */
+static void silent_step(rs_volterra *v)
+{
+    const int *act = v->act[1];
+    double *restrict x = v->x, *restrict xd = v->v, *restrict xa = v->acc;
+    for (int q = 0; q < v->nact[1]; q++) {
+        const int j = act[q];
+        if (!v->mb->modes[j].dynamic) continue;
+        const double *ph = v->res1[j].phi, x0 = x[j], v0 = xd[j];
+        const double xn = ph[0] * x0 + ph[1] * v0, vn = ph[2] * x0 + ph[3] * v0;
+        x[j] = xn, xd[j] = vn;
+        xa[j] = -(2.0 * v->sig[j] * vn) - v->w2_1[q] * xn;
+    }
+}
+
+/* A lazy chunk's slots 0..upto−1 regenerated when a replay needs them: the current state (after
+ * step upto − 1, silent: no jump) is slot upto − 1; the others by its silent steps again from
+ * the chunk's start (the same arithmetic: the same numbers). */
+static void lazy_fill(rs_volterra *v, int upto)
+{
+    order1_slot(v, upto - 1, 1);
+    order1_start(v, 0);
+    for (int jj = 0; jj + 1 < upto; jj++) {
+        silent_step(v);
+        order1_slot(v, jj, 1);
+    }
+    order1_slot(v, upto - 1, 0);
+    v->lazy = 0;
+    v->lazy_fills++;
+}
+
+unsigned long rs_volterra_lazy(rs_volterra *v, int on)
+{
+    if (on >= 0) v->nolazy = !on;
+    return v->lazy_fills;
 }
 
 /* A ZOH input's jump from Fb to Fout at a sample instant, order 1: η̈ of the resonators and η of
@@ -851,9 +945,46 @@ static void hist_push(double *h, size_t len, const double *now)
     memcpy(h + 3 * len, now, len * sizeof(double));
 }
 
+/* The derivative order an output's linear term reads (η, η̇, η̈; a support output η). */
+static int out_deriv(const rs_volterra *v, int o)
+{
+    const reissner_output *ou = &v->sc->outputs[o];
+    return ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+}
+
+/* The output sums of order k's quasi-static and asymptotic modes (kinds 1, 3) for a source g:
+ * per output o, s[3o] = Σ c g/ω², s[3o+1] = Σ_{kind 3} c 2σ g/ω⁴, s[3o+2] = Σ_{kind 3} c g/ω⁴
+ * (D12: η = g/ω² for kind 1, as in the replay; η = (g − (g̈ + 2σ ġ)/ω²)/ω², the response below
+ * resonance, for kind 3; so an output's η^(d) part is Σ_i L_i^(d) s0_i − L_i^(d+1) s1_i −
+ * L_i^(d+2) s2_i over the four evaluations). */
+static void qs_sums(const rs_volterra *v, int k, const double *g, double *s)
+{
+    const int n = v->n_modes, no = v->n_out;
+    const int *act = v->act[k], *cq = v->cqs[k];
+    const unsigned char *kind = v->ckind[k];
+    const double *cw2 = v->cw2[k];
+    for (int o = 0; o < no; o++) {
+        const double *c = v->outc + (size_t)o * n;
+        double s0 = 0, s1 = 0, s2 = 0;
+        for (int i = 0; i < v->ncqs[k]; i++) {
+            const int q = cq[i], j = act[q];
+            const double a = c[j] * g[j] / cw2[q];
+            s0 += a;
+            if (kind[q] == 3) {
+                const double b = a / cw2[q];
+                s1 += 2.0 * v->sig[j] * b;
+                s2 += b;
+            }
+        }
+        s[3 * o] = s0, s[3 * o + 1] = s1, s[3 * o + 2] = s2;
+    }
+}
+
 /* A silent chunk (D12): per order 2..N one source evaluation at the chunk's end, then its D steps
- * by the cubic through the last four evaluations, integrated exactly (W); the quasi-static modes
- * follow the cubic and its rates; the outputs' polynomial parts interpolated by the same cubic. */
+ * by the cubic through the last four evaluations: the resonators (kind 0) integrate it exactly
+ * (W); the quasi-static and asymptotic modes (kinds 1, 3) follow it, their states set at the
+ * chunk's end and their output parts interpolated from the histories' sums (qs_sums); the
+ * outputs' polynomial parts interpolated by the same cubic. */
 static void chunk_cubic(rs_volterra *v, double *prof_tp)
 {
     const int N = v->N, nm = v->n_modes, D = v->D, no = v->n_out;
@@ -864,44 +995,72 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
     PROF_MARK(RS_PROF_FIELDS);
     for (int k = 2; k <= N; k++) {
         source(v, k, 0.0);
-        double *gh = v->gh + (size_t)k * 4 * (size_t)nm, *yh = v->yh + (size_t)k * 4 * no1;
+        double *gh = v->gh + (size_t)k * 4 * (size_t)nm, *yh = v->yh + (size_t)k * 4 * no1,
+               *qh = v->qh + (size_t)k * 4 * 3 * no1;
         hist_push(gh, (size_t)nm, v->r);
         memcpy(v->gs + (size_t)(k - 1) * nm, v->r, (size_t)nm * sizeof(double));
-        double yp[REISSNER_MAX_OUTPUTS];
+        double yp[REISSNER_MAX_OUTPUTS], sq[3 * REISSNER_MAX_OUTPUTS];
         out_poly(v, k, yp);
         hist_push(yh, no1, yp);
+        qs_sums(v, k, v->r, sq);
+        hist_push(qh, 3 * no1, sq);
         PROF_MARK(RS_PROF_SOURCES);
         double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
                *xa = v->acc + (size_t)(k - 1) * nm;
         const double *g0 = gh, *g1 = gh + nm, *g2 = gh + 2 * (size_t)nm, *g3 = gh + 3 * (size_t)nm;
-        const unsigned char *kind = v->ckind[k];
-        const double *cw2 = v->cw2[k];
+        const int *dyn = v->cdyn[k], nd = v->ncdyn[k];
         for (int jj = 0; jj < D; jj++) {
-            const double *l = v->lq[jj], *ld = v->lqd[jj], *ldd = v->lqdd[jj];
-            for (int q = 0; q < v->nact[k]; q++) {
-                const int j = v->act[k][q];
+            const double *l = v->ld[0][jj];
+            for (int q = 0; q < nd; q++) {
+                const int j = dyn[q];
                 const double gi = l[0] * g0[j] + l[1] * g1[j] + l[2] * g2[j] + l[3] * g3[j];
-                const double w2 = cw2[q];
-                if (kind[q] == 0) {
-                    const double *ph = v->resn[j].phi;
-                    const double *w = v->W + ((size_t)j * D + jj) * 8;
-                    const double xn = ph[0] * x[j] + ph[1] * xd[j] + w[0] * g0[j] + w[2] * g1[j] +
-                                      w[4] * g2[j] + w[6] * g3[j];
-                    const double vn = ph[2] * x[j] + ph[3] * xd[j] + w[1] * g0[j] + w[3] * g1[j] +
-                                      w[5] * g2[j] + w[7] * g3[j];
-                    x[j] = xn, xd[j] = vn;
-                    xa[j] = gi - 2.0 * v->sig[j] * vn - w2 * xn;
-                } else if (kind[q] == 1) {
-                    x[j] = gi / w2;
-                    xd[j] = (ld[0] * g0[j] + ld[1] * g1[j] + ld[2] * g2[j] + ld[3] * g3[j]) / w2;
-                    xa[j] = (ldd[0] * g0[j] + ldd[1] * g1[j] + ldd[2] * g2[j] + ldd[3] * g3[j]) / w2;
+                const double *ph = v->resn[j].phi;
+                const double *w = v->W + ((size_t)j * D + jj) * 8;
+                const double xn = ph[0] * x[j] + ph[1] * xd[j] + w[0] * g0[j] + w[2] * g1[j] +
+                                  w[4] * g2[j] + w[6] * g3[j];
+                const double vn = ph[2] * x[j] + ph[3] * xd[j] + w[1] * g0[j] + w[3] * g1[j] +
+                                  w[5] * g2[j] + w[7] * g3[j];
+                const double om = v->mb->modes[j].omega;
+                x[j] = xn, xd[j] = vn;
+                xa[j] = gi - 2.0 * v->sig[j] * vn - om * om * xn;
+            }
+            for (int o = 0; o < no; o++) {
+                const double *c = v->outc + (size_t)o * nm;
+                const int d = out_deriv(v, o);
+                const double *src = d == 0 ? x : d == 1 ? xd : xa;
+                double a = 0;
+                for (int q = 0; q < nd; q++) a += c[dyn[q]] * src[dyn[q]];
+                const double *L0 = v->ld[d][jj], *L1 = v->ld[d + 1][jj], *L2 = v->ld[d + 2][jj];
+                for (int i = 0; i < 4; i++) {
+                    const double *si = qh + (size_t)i * 3 * no1 + 3 * (size_t)o;
+                    a += L0[i] * si[0] - L1[i] * si[1] - L2[i] * si[2];
+                }
+                v->ylin[(size_t)jj * v->nch + (size_t)o * (N - 1) + k - 2] = a;
+            }
+        }
+        /* the chunk's end: the quasi-static and asymptotic states from the cubic there */
+        {
+            const double *l0 = v->ld[0][D - 1], *l1 = v->ld[1][D - 1], *l2 = v->ld[2][D - 1],
+                         *l3 = v->ld[3][D - 1];
+            const unsigned char *kind = v->ckind[k];
+            const double *cw2 = v->cw2[k];
+            for (int i = 0; i < v->ncqs[k]; i++) {
+                const int q = v->cqs[k][i], j = v->act[k][q];
+                double gd[4];
+                for (int e = 0; e < 4; e++) {
+                    const double *le = e == 0 ? l0 : e == 1 ? l1 : e == 2 ? l2 : l3;
+                    gd[e] = le[0] * g0[j] + le[1] * g1[j] + le[2] * g2[j] + le[3] * g3[j];
+                }
+                const double iw = 1.0 / cw2[q];
+                if (kind[q] == 1) { /* quasi-static, as bank_advance */
+                    x[j] = gd[0] * iw, xd[j] = gd[1] * iw, xa[j] = gd[2] * iw;
                 } else {
-                    x[j] = xd[j] = xa[j] = 0.0;
+                    const double s2 = 2.0 * v->sig[j];
+                    x[j] = (gd[0] - (gd[2] + s2 * gd[1]) * iw) * iw;
+                    xd[j] = (gd[1] - (gd[3] + s2 * gd[2]) * iw) * iw;
+                    xa[j] = (gd[2] - s2 * gd[3] * iw) * iw;
                 }
             }
-            double yl[REISSNER_MAX_OUTPUTS];
-            out_lin(v, k, yl);
-            for (int o = 0; o < no; o++) v->ylin[((size_t)jj * no1 + o) * N + k - 1] = yl[o];
         }
         PROF_MARK(RS_PROF_RESONATORS);
         if (k < N) {
@@ -911,13 +1070,13 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
         }
     }
     for (int jj = 0; jj < D; jj++) {
-        const double *l = v->lq[jj];
+        const double *l = v->ld[0][jj];
         double *fr = v->ybuf;
         for (int o = 0; o < no; o++) {
-            fr[(size_t)o * N] = 0.0;
             for (int k = 2; k <= N; k++) {
                 const double *yh = v->yh + (size_t)k * 4 * no1;
-                fr[(size_t)o * N + k - 1] = v->ylin[((size_t)jj * no1 + o) * N + k - 1] +
+                const size_t c = (size_t)o * (N - 1) + k - 2;
+                fr[c] = v->ylin[(size_t)jj * v->nch + c] +
                                             (l[0] * yh[o] + l[1] * yh[no1 + o] +
                                              l[2] * yh[2 * no1 + o] + l[3] * yh[3 * no1 + o]);
             }
@@ -931,19 +1090,20 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
 
 /* A chunk is complete: cubic if the input has been silent over the four evaluations' span, else
  * the FOH replay; then the history takes the sources and output parts at its end. */
-/* At a switch between the FOH replay and the cubic: move the dynamic modes of orders ≥ 2 off
+/* At a switch between the FOH replay and the cubic: move the resonators of orders ≥ 2 off
  * (sign −1) or onto (+1) the FOH's steady bias, δ g'' with g'' of the cubic through the history
- * at its newest point (D12). */
+ * at its newest point (D12).  The asymptotic modes (kind 3) are resonators only in the replay:
+ * onto the bias with it; off it they take the cubic's asymptotic state at the chunk's end. */
 static void foh_bias(rs_volterra *v, double sign)
 {
     const int nm = v->n_modes, D = v->D;
-    const double *l = v->lqdd[D - 1], *l3 = v->lqddd;
+    const double *l = v->ld[2][D - 1], *l3 = v->ld[3][D - 1];
     for (int k = 2; k <= v->N; k++) {
         const double *gh = v->gh + (size_t)k * 4 * (size_t)nm;
         double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
         for (int q = 0; q < v->nact[k]; q++) {
-            const int j = v->act[k][q];
-            if (!v->mb->modes[j].dynamic) continue;
+            const int j = v->act[k][q], kind = v->ckind[k][q];
+            if (!(kind == 0 || (kind == 3 && sign > 0))) continue;
             const double g2 = l[0] * gh[j] + l[1] * gh[nm + j] + l[2] * gh[2 * (size_t)nm + j] +
                               l[3] * gh[3 * (size_t)nm + j];
             const double g3 = l3[0] * gh[j] + l3[1] * gh[nm + j] + l3[2] * gh[2 * (size_t)nm + j] +
@@ -961,8 +1121,10 @@ static void chunk_run(rs_volterra *v, double *prof_t)
         if (!v->was_cubic) foh_bias(v, -1.0);
         v->was_cubic = 1;
         chunk_cubic(v, prof_t);
+        v->lazy = 0;
         return;
     }
+    if (v->lazy) lazy_fill(v, v->D);
     if (v->was_cubic) foh_bias(v, 1.0);
     v->was_cubic = 0;
     chunk_steps(v, prof_t);
@@ -972,6 +1134,9 @@ static void chunk_run(rs_volterra *v, double *prof_t)
     for (int k = 2; k <= v->N; k++) {
         hist_push(v->gh + (size_t)k * 4 * (size_t)nm, (size_t)nm, v->gs + (size_t)(k - 1) * nm);
         hist_push(v->yh + (size_t)k * 4 * no1, no1, v->ypoly + (size_t)k * no1);
+        double sq[3 * REISSNER_MAX_OUTPUTS];
+        qs_sums(v, k, v->gs + (size_t)(k - 1) * nm, sq);
+        hist_push(v->qh + (size_t)k * 4 * 3 * no1, 3 * no1, sq);
     }
 }
 
@@ -980,7 +1145,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
                                     unsigned long *faults)
 {
     const int N = v->N, M = v->M, nm = v->n_modes;
-    const size_t S = (size_t)(v->n_out > 0 ? v->n_out : 1) * (size_t)N;
+    const size_t S = (size_t)v->nch;
     reissner_status st = REISSNER_OK;
     double *g1 = v->g1;
     for (size_t t = 0; t < n_samples; t++) {
@@ -999,14 +1164,26 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             double Fa = foh ? f0 + (f - f0) * ta : f0, Fb = foh ? f0 + (f - f0) * tb : f0;
             /* right limit at the sample instant for the outputs (ZOH jumps to f there) */
             double Fout = sub == M ? f : Fb;
-            /* order 1, in real time; its state before the jump saved for the chunk */
-            double *gs1 = v->gs;
-            for (int q = 0; q < v->nact[1]; q++) {
-                const int j = v->act[1][q];
-                gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
+            /* order 1, in real time; its state before the jump saved for the chunk (a chunk
+             * silent so far saves only its start: lazy_fill) */
+            const int silent = Fa == 0 && Fb == 0 && Fout == 0 && v->quiet > 0;
+            if (v->ph == 0 && v->cubic && silent && !v->nolazy) {
+                v->lazy = 1;
+                order1_start(v, 1);
+            } else if (v->lazy && !silent) {
+                lazy_fill(v, v->ph);
             }
-            bank_advance(v, 1, v->res1, gs1, g1);
-            order1_slot(v, v->ph, 1);
+            if (silent) {
+                silent_step(v);
+            } else {
+                double *gs1 = v->gs;
+                for (int q = 0; q < v->nact[1]; q++) {
+                    const int j = v->act[1][q];
+                    gs1[j] = v->proj[j] * Fa, g1[j] = v->proj[j] * Fb;
+                }
+                bank_advance(v, 1, v->res1, gs1, g1);
+            }
+            if (!v->lazy) order1_slot(v, v->ph, 1);
             v->cF[2 * v->ph] = Fb, v->cF[2 * v->ph + 1] = Fout;
             if (Fout != Fb) order1_jump(v, Fb, Fout);
             if (Fa != 0 || Fb != 0 || Fout != 0) v->quiet = 0;
@@ -1027,7 +1204,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             for (int o = 0; o < v->n_out; o++) {
                 double sum = 0;
                 for (int k = 1; k < N; k++) {
-                    double y = yd[(size_t)o * N + k];
+                    double y = yd[(size_t)o * (N - 1) + k - 1];
                     sum += y;
                     if (out_orders) out_orders[(size_t)o * N + k][t] = y;
                 }

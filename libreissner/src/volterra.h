@@ -34,6 +34,10 @@ void rs_volterra_opcount(const rs_volterra *v, double *ops);
 
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err);
 void rs_volterra_free(rs_volterra *v);
+/* Tests: with on = 0 every chunk saves its order-1 slots (no lazy chunks: a chunk silent so far
+ * saves only its start and regenerates the slots when a replay needs them); on < 0 leaves it.
+ * Returns the regenerations so far. */
+unsigned long rs_volterra_lazy(rs_volterra *v, int on);
 void rs_volterra_reset(rs_volterra *v);
 /* n_samples output samples of orders 2..N (order 1 is the synth's bank at fs, every mode):
  * out_orders: n_out × N channel pointers (channel o, order k at o*N + k − 1; the order-1 slots
