@@ -4,10 +4,11 @@
  * - the key: default -60 dB, 0 = every mode feeds, out-of-range values refused by name;
  * - the selection: a tighter tolerance never feeds fewer modes; at 0 every input-family mode
  *   feeds; the predicted share is within the budget;
- * - accuracy, the promise itself: on the full mode set the capped run is within its tolerance of
- *   the run where every mode feeds, on support.f1 and support.f2, orders 2 and 3, at 0.03, 0.3
- *   and 1 N, on three presets (a steel string, the nylon string, a bar), over 60 ms; and within
- *   3 dB of the error the plan measured (scene amplitude, strike + 20 ms);
+ * - accuracy, the promise itself: on the full mode set the planned run (its feeding set and its
+ *   source interval) is within its tolerance of the run where every mode feeds at every step, on
+ *   support.f1 and support.f2, orders 2 and 3, at 0.03, 0.3 and 1 N, on three presets (a steel
+ *   string, the nylon string, a bar), over 60 ms; and within 3 dB of the errors the plan
+ *   measured (scene amplitude, strike + 20 ms; feeding and interval added in power);
  * - the runtime report: the design strike stays within the budget, a click (far richer in high
  *   modes than the 1 ms strike) is counted in feed_warnings;
  * - determinism: two renders in separate processes (fft strategy, order 2) give the same samples
@@ -97,21 +98,29 @@ static void render_kv(const char *preset, int order, double amp, const char *con
                       int nkv, const double *input, double *tot, double *nl, int *lat, int *D,
                       double *pred, double *feed_pred);
 
-/* Render a preset's strike at order N, amplitude A, tolerance tol: y[c] the output of channel c
- * (support.f2, support.f1), nl[c] its orders >= 2; *pred_db the summary's predicted error. */
+/* Render a preset's strike at order N, amplitude A, tolerance tol, everything else the plan's
+ * (the feeding set, the source interval: at tolerance 0 every mode feeds, every step): y[c] the
+ * output of channel c (support.f2, support.f1), nl[c] its orders >= 2; *pred_db the plan's
+ * measured errors (feeding and interval, added in power), *lat the latency. */
 static void render(const char *preset, int order, double amp, const char *tol, double *y,
-                   double *nl, double *pred_db)
+                   double *nl, double *pred_db, int *lat)
 {
-    const char *const kv[][2] = {{"synth.tolerance", tol},
-                                 {"synth.source_interval", "1"}}; /* the feeding set alone */
-    int lat;
-    render_kv(preset, order, amp, kv, 2, NULL, y, nl, &lat, NULL, NULL, pred_db);
+    const char *const kv[][2] = {{"synth.tolerance", tol}};
+    double feed, time;
+    int D;
+    render_kv(preset, order, amp, kv, 1, NULL, y, nl, lat, &D, &time, &feed);
+    *pred_db = 10 * log10((isfinite(feed) ? pow(10, feed / 10) : 0) +
+                          (D > 1 && isfinite(time) ? pow(10, time / 10) : 0) + 1e-300);
 }
 
-static double rel_db(const double *y, const double *r, const double *ref, size_t n)
+/* The error of y against r, shifted by sh samples (y later), relative to ref, in dB. */
+static double rel_db(const double *y, const double *r, const double *ref, size_t n, int sh)
 {
     double e = 0, a = 0;
-    for (size_t i = 0; i < n; i++) e += (y[i] - r[i]) * (y[i] - r[i]), a += ref[i] * ref[i];
+    for (size_t i = 0; i + (size_t)sh < n; i++) {
+        const double d = y[i + (size_t)sh] - r[i];
+        e += d * d, a += ref[i] * ref[i];
+    }
     return a > 0 ? 10 * log10(e / a + 1e-300) : -300;
 }
 
@@ -125,13 +134,15 @@ START_TEST(capped_within_tolerance)
         for (int order = 2; order <= 3; order++)
             for (int a = 0; a < 3; a++) {
                 double pred, pred0;
-                render(presets[p], order, amps[a], "0", r, nr, &pred0);
-                render(presets[p], order, amps[a], "-60", y, ny, &pred);
+                int lr, ly;
+                render(presets[p], order, amps[a], "0", r, nr, &pred0, &lr);
+                render(presets[p], order, amps[a], "-60", y, ny, &pred, &ly);
+                ck_assert(ly >= lr && ly - lr < 16); /* the source interval's chunk, later */
                 for (int c = 0; c < 2; c++) {
                     /* against the output (the tolerance's reference) and against the orders
                      * >= 2 themselves (the prediction's) */
-                    double e = rel_db(y + c * NS, r + c * NS, r + c * NS, NS);
-                    double enl = rel_db(ny + c * NS, nr + c * NS, nr + c * NS, NS);
+                    double e = rel_db(y + c * NS, r + c * NS, r + c * NS, NS, ly - lr);
+                    double enl = rel_db(ny + c * NS, nr + c * NS, nr + c * NS, NS, ly - lr);
                     if (getenv("REISSNER_VERBOSE"))
                         fprintf(stderr, "feeding: %s order %d %g N %s: error %.1f dB re the "
                                         "output (tolerance -60), %.1f dB re orders >= 2 "
@@ -296,9 +307,10 @@ static void render_kv(const char *preset, int order, double amp, const char *con
 
 /* The plan's source interval keeps its promise beyond its window (D12): the auto choice against
  * every step (source_interval = 1), 60 ms (the plan measured the design strike and 20 ms), at the
- * design amplitude and at 3× it, orders 2 and 3: within synth.tolerance − 20 dB of the output, +3
- * dB (the window and the amplitude differ from the plan's), and within 3 dB of the plan's own
- * figure.  The later run is compared shifted by its extra latency. */
+ * design amplitude and at 3× it, orders 2 and 3: within its budget of the output (what the
+ * feeding set's measured error leaves of synth.tolerance, in power, less 3 dB), +3 dB (the
+ * window and the amplitude differ from the plan's), and within 3 dB of the plan's own figure.
+ * The later run is compared shifted by its extra latency. */
 START_TEST(interval_within_budget)
 {
     static const char *const presets[] = {"steel-e2", "nylon-g3", "steel-bar"};
@@ -312,8 +324,12 @@ START_TEST(interval_within_budget)
             for (int ia = 0; ia < na; ia++) {
                 const double amp = ia ? 0.9 : 0.3;
                 int la, lb, D;
-                double pred;
-                render_kv(presets[p], order, amp, NULL, 0, NULL, a, NULL, &la, &D, &pred, NULL);
+                double pred, feed;
+                render_kv(presets[p], order, amp, NULL, 0, NULL, a, NULL, &la, &D, &pred, &feed);
+                /* the budget, restated: 10^(-60/10) less the feeding set's share, -3 dB */
+                const double rest = 1e-6 - (isfinite(feed) ? pow(10, feed / 10) : 0);
+                ck_assert(rest > 0);
+                const double budget = 10 * log10(rest) - 3.0;
                 render_kv(presets[p], order, amp, one, 1, NULL, b, NULL, &lb, NULL, NULL, NULL);
                 chosen_above_1 += D > 1;
                 const int sh = la - lb;
@@ -329,9 +345,11 @@ START_TEST(interval_within_budget)
                         fprintf(stderr, "interval: %s order %d %g N D = %d channel %d: %.1f dB "
                                         "(plan %.1f)\n",
                                 presets[p], order, amp, D, c, db, pred);
-                    ck_assert_msg(db <= -60.0 - 20.0 + 3.0, "%s order %d %g N D %d ch %d: %.1f dB",
-                                  presets[p], order, amp, D, c, db);
-                    if (D > 1) ck_assert(pred <= -80.0);
+                    ck_assert_msg(db <= budget + 3.0, "%s order %d %g N D %d ch %d: %.1f dB "
+                                  "(budget %.1f dB)", presets[p], order, amp, D, c, db, budget);
+                    ck_assert_msg(db <= pred + 3.0, "%s order %d %g N D %d ch %d: %.1f dB, plan "
+                                  "%.1f dB", presets[p], order, amp, D, c, db, pred);
+                    if (D > 1) ck_assert(pred <= budget);
                 }
             }
     ck_assert_int_gt(chosen_above_1, 0); /* the interval is used somewhere */

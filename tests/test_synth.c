@@ -1036,6 +1036,9 @@ static void retune_case(int order)
     if (order > 1) {
         sset_d(&s1, "synth.order", order);
         listen(&s1, "0.3, 0", "b2.acc, support.f1");
+        /* the source interval fixed: the auto one is measured on each scene's own strike, and
+         * a retune keeps the plan's */
+        sset(&s1, "synth.source_interval", "4");
     }
     s2 = s1;
     sset(&s2, "excite.position", "0.23");

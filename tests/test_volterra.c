@@ -83,6 +83,9 @@ END_TEST
 static void errors(const char *amp, double err[3][2])
 {
     reissner_scene s = base(amp, 3);
+    /* the runtime's own error (synth.tolerance: its source interval) far below the series'
+     * truncation at 0.1 N, whose law this measures */
+    tu_set(&s, "synth.tolerance", "-100");
     static double y[3][2][3][NS];
     int lat[4] = {0};
     for (int N = 1; N <= 3; N++) {

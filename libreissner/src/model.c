@@ -338,9 +338,13 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
                     m->D, m->D == 1 ? "" : "s", m->scene.source_interval,
                     m->scene.source_interval == 0 ? ", auto" : "",
                     isfinite(m->time_err_db) ? "" : "\n");
-        if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && isfinite(m->time_err_db))
-            fprintf(f, "; error measured against every step %.1f dB re the output\n",
-                    m->time_err_db);
+        if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && isfinite(m->time_err_db)) {
+            fprintf(f, "; error measured against every step %.1f dB re the output", m->time_err_db);
+            if (m->scene.source_interval == 0)
+                fprintf(f, " (budget %.1f dB: the tolerance the feeding set leaves, less 3 dB)",
+                        rs_interval_budget_db(m->scene.tolerance, m->feed_err_db));
+            fprintf(f, "\n");
+        }
         int np;
         const rs_strategy *st = rs_strategy_choose(&m->modal, &m->scene, &np);
         fprintf(f, "strategy: %s (%d points%s%s)\n", st->name, np,

@@ -44,6 +44,9 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
 /* The slope weight of a mode, (q max_c |coef_c|)²: its slope energy per squared amplitude (the
  * feeding share, MATH §6). */
 double rs_mode_slope_weight(const reissner_mode *md);
+/* The source interval's share of synth.tolerance, dB re the output (plan.c, D12): the tolerance
+ * the feeding set's measured error leaves (in power), less 3 dB; -INFINITY if none is left. */
+double rs_interval_budget_db(double tolerance_db, double feed_err_db);
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
  * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */

@@ -111,12 +111,23 @@ done:
     return st;
 }
 
+/* The source interval's share of synth.tolerance (D12): what the feeding set's measured error
+ * leaves of it, the two errors adding in power (they come from different approximations:
+ * uncorrelated), less 3 dB for other strikes and windows than the design's; in dB re the output.
+ * -INFINITY when the feeding set used it all. */
+double rs_interval_budget_db(double tolerance_db, double feed_err_db)
+{
+    const double rest = pow(10.0, tolerance_db / 10.0) -
+                        (isfinite(feed_err_db) ? pow(10.0, feed_err_db / 10.0) : 0.0);
+    return rest > 0 ? 10.0 * log10(rest) - 3.0 : -INFINITY;
+}
+
 /* Choose the source interval D by measurement (D12): with synth.hold = cubic and
  * synth.source_interval = 0 (auto), the largest D of 2, 3, 4, 5, 6, 8, 10, 12, 16 (taken in that
- * order, stopping at the first that fails) whose outputs' orders ≥ 2 stay within
- * synth.tolerance − 20 dB of D = 1's, over the design strike and the 20 ms after it (the feeding
- * set's window, feeding_measure).  The budget is 20 dB below the feeding set's, so that the time
- * step never dominates the runtime's error.  Sets m->D and m->time_err_db. */
+ * order, stopping at the first that fails) whose outputs' orders ≥ 2 stay within the interval's
+ * budget (rs_interval_budget_db: the tolerance the feeding set left, less 3 dB) of D = 1's, over
+ * the design strike and the 20 ms after it (the feeding set's window, feeding_measure).  Sets
+ * m->D and m->time_err_db. */
 static reissner_status interval_measure(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
@@ -129,7 +140,7 @@ static reissner_status interval_measure(reissner_model *m, char *err)
     double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
     int lat = 0;
     if ((st = feeding_trial(m, kf, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
-    const double tol = pow(10.0, (s->tolerance - 20.0) / 20.0);
+    const double tol = pow(10.0, rs_interval_budget_db(s->tolerance, m->feed_err_db) / 20.0);
     static const int cand[] = {2, 3, 4, 5, 6, 8, 10, 12, 16};
     int best = 1;
     double ebest = 0;
