@@ -13,11 +13,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <time.h>
-#include <unistd.h>
 #include "reissner/reference.h"
 #include "reissner/reissner.h"
+#include "render_util.h"
 
 static double now(void)
 {
@@ -161,29 +160,9 @@ int main(int argc, char **argv)
         else if (!strcmp(a, "--keep-diverged")) keep_diverged = 1;
     }
     if (!outpath) return fail("no output file: give -o OUT.wav (see --help)");
-    int subtype;
-    if (!strcmp(format, "float")) subtype = SF_FORMAT_FLOAT;
-    else if (!strcmp(format, "pcm24")) subtype = SF_FORMAT_PCM_24;
-    else if (!strcmp(format, "pcm16")) subtype = SF_FORMAT_PCM_16;
-    else {
-        snprintf(err, sizeof err, "--format '%s' is not one of float, pcm24, pcm16", format);
+    int subtype, major;
+    if (rt_sound_format(outpath, "-o", format, format_given, &major, &subtype, err))
         return fail(err);
-    }
-    const char *ext = strrchr(outpath, '.');
-    int major;
-    if (ext && !strcasecmp(ext, ".wav")) major = SF_FORMAT_WAV;
-    else if (ext && !strcasecmp(ext, ".flac")) major = SF_FORMAT_FLAC;
-    else if (ext && (!strcasecmp(ext, ".aiff") || !strcasecmp(ext, ".aif"))) major = SF_FORMAT_AIFF;
-    else {
-        snprintf(err, sizeof err, "-o '%s': unknown extension (accepted: .wav .flac .aiff)",
-                 outpath);
-        return fail(err);
-    }
-    if (major == SF_FORMAT_FLAC && subtype == SF_FORMAT_FLOAT) {
-        if (format_given)
-            return fail("--format float: FLAC stores integers only (use pcm24 or pcm16)");
-        subtype = SF_FORMAT_PCM_24; /* FLAC's default */
-    }
 
     /* the force signal: --input, or the scene's excite.file for kind = signal — a relative
      * excite.file from a scene file is found from that file's directory (from the current one
@@ -203,34 +182,10 @@ int main(int argc, char **argv)
     if (!input && scene.excite_kind == REISSNER_EXCITE_SIGNAL)
         return fail("excite.kind = signal needs a force signal: give --input FILE or set "
                     "excite.file");
-    sf_count_t force_frames = 0;
+    long force_frames = 0;
     if (input) {
-        SF_INFO ii;
-        memset(&ii, 0, sizeof ii);
-        SNDFILE *in = sf_open(input, SFM_READ, &ii);
-        if (!in) {
-            snprintf(err, sizeof err, "%s '%.300s': %s", input_key, input, sf_strerror(NULL));
+        if (rt_read_force(input, input_key, scene.sample_rate, &force_file, &force_frames, err))
             return fail(err);
-        }
-        if (fabs(ii.samplerate - scene.sample_rate) > 0) {
-            snprintf(err, sizeof err,
-                     "%s '%.300s' has sample rate %d Hz but synth.sample_rate = %g Hz (set "
-                     "--set synth.sample_rate=%d or resample the file)",
-                     input_key, input, ii.samplerate, scene.sample_rate, ii.samplerate);
-            sf_close(in);
-            return fail(err);
-        }
-        double *buf = malloc((size_t)ii.frames * (size_t)ii.channels * sizeof *buf + 1);
-        force_file = malloc((size_t)ii.frames * sizeof *force_file + 1);
-        if (!buf || !force_file) {
-            free(buf);
-            sf_close(in);
-            return fail("out of memory reading the force signal");
-        }
-        force_frames = sf_readf_double(in, buf, ii.frames);
-        for (sf_count_t t = 0; t < force_frames; t++) force_file[t] = buf[t * ii.channels];
-        free(buf);
-        sf_close(in);
         if (reissner_scene_set(&scene, "excite.kind", "signal", err)) return fail(err);
     }
 
@@ -283,127 +238,23 @@ int main(int argc, char **argv)
         /* what each channel holds, for reissner-analyze's pictures: the WAV/FLAC/AIFF comment
          * "reissner channels: NAME [UNIT]; ..." (NAME[k] for order k with --per-order) */
         static char com[2048];
-        size_t cl = (size_t)snprintf(com, sizeof com, "reissner channels:");
-        for (int o = 0; o < nch && cl < sizeof com - 80; o++) {
-            const reissner_output *ou = &scene.outputs[o / nord];
-            char nm[64];
-            reissner_output_name(ou, nm, sizeof nm);
-            const char *u = ou->kind == REISSNER_OUT_SUPPORT ? (ou->index < 3 ? "N" : "N m")
-                            : ou->kind == REISSNER_OUT_U && ou->index < 3 ? "rad"
-                                                                          : "m";
-            const char *d = ou->kind == REISSNER_OUT_SUPPORT ? ""
-                            : ou->deriv == 1                 ? "/s"
-                            : ou->deriv == 2                 ? "/s^2"
-                                                             : "";
-            char ord[16] = "";
-            if (per_order) snprintf(ord, sizeof ord, "[%d]", o % nord + 1);
-            cl += (size_t)snprintf(com + cl, sizeof com - cl, "%s %s%s [%s%s%s]", o ? ";" : "", nm,
-                                   ord, normalize ? "normalised " : "", u, d);
-        }
+        rt_channel_comment(&scene, per_order, normalize, com, sizeof com);
         sf_set_string(out, SF_STR_COMMENT, com);
         sf_set_string(out, SF_STR_SOFTWARE, "libreissner reissner-render");
     }
     interleaved = malloc(total * (size_t)nch * sizeof(float) + 1);
     data = malloc(total * (size_t)nch * sizeof(double) + 1);
-    enum { BLOCK = 256 };
-    double inbuf[BLOCK], outbuf[REISSNER_MAX_OUTPUTS][BLOCK];
-    double *outp[REISSNER_MAX_OUTPUTS];
-    for (int o = 0; o < nch; o++) outp[o] = outbuf[o];
     if (!interleaved || !data) return fail("out of memory for the output");
 
     /* the whole force signal */
     force = calloc(total + 2, sizeof *force);
     if (!force) return fail("out of memory for the input");
-    if (sc->excite_kind == REISSNER_EXCITE_SIGNAL) {
-        for (size_t i = 0; i < total; i++)
-            force[i] = (force_file && (sf_count_t)i < force_frames)
-                           ? sc->excite_amplitude * force_file[i]
-                           : 0.0;
-    } else {
-        reissner_scene_excitation(sc, fs, 0, total + 1, force);
-    }
-    double t1 = now(), last = t1, c1 = cpu_now();
-    int shown = 0, rc = 0;
-    const int stderr_tty = isatty(STDERR_FILENO);
-    double first_fault = -1; /* sample position of the first block with a fault */
-    for (size_t pos = 0; pos < total; pos += BLOCK) {
-        size_t n = total - pos < BLOCK ? total - pos : BLOCK;
-        memcpy(inbuf, force + pos, n * sizeof *inbuf);
-        reissner_status pst = use_ref     ? reissner_reference_process(ref, inbuf, outp, n)
-                          : per_order ? reissner_synth_process_orders(syn, inbuf, outp, n)
-                                      : reissner_synth_process(syn, inbuf, outp, n);
-        if (pst != REISSNER_OK) {
-            if (use_ref && first_fault < 0)
-                fprintf(stderr, "reissner-render: warning: the reference solver did not converge "
-                                "or went non-finite near t = %.4f s (the count follows)\n",
-                        pos / fs);
-            if (first_fault < 0) {
-                /* a non-finite input sample is located exactly; a fault of the state or the
-                 * outputs (or an unconverged reference step) only to its block */
-                first_fault = (double)pos;
-                for (size_t i = 0; i < n; i++)
-                    if (!isfinite(inbuf[i])) {
-                        first_fault = (double)(pos + i);
-                        break;
-                    }
-            }
-            rc = 1;
-        }
-        for (size_t i = 0; i < n; i++)
-            for (int o = 0; o < nch; o++) data[(pos + i) * nch + o] = outbuf[o][i];
-        double tn = now();
-        /* the progress bar only on a terminal: never carriage returns in a log or a pipe */
-        if (!quiet && stderr_tty && tn - t1 > 1.0 && (tn - last > 0.1 || pos + n >= total)) {
-            double fr = (double)(pos + n) / total;
-            int w = (int)(fr * 40);
-            fprintf(stderr, "\r[%.*s%*s] %3.0f%%", w, "========================================",
-                    40 - w, "", 100 * fr);
-            last = tn;
-            shown = 1;
-        }
-    }
+    rt_force(sc, force_file, force_frames, total, force);
+    double t1 = now(), c1 = cpu_now(), first_fault;
+    int rc = rt_process(syn, ref, per_order, force, total, nch, data, &first_fault, !quiet,
+                        "reissner-render");
     double t_run = now() - t1, c_run = cpu_now() - c1;
-    if (shown) fprintf(stderr, "\n");
-    if (syn) {
-        reissner_synth_status ss;
-        reissner_synth_get_status(syn, &ss);
-        if (ss.kc_ratio_max > 1.0 && sc->series == REISSNER_SERIES_TRUNCATED) {
-            fprintf(stderr,
-                    "reissner-render: warning: the input leaves the Volterra series' domain: the "
-                    "Kirchhoff-Carrier pitch-glide ratio reached %.3g (> 1)%s; use "
-                    "synth.series = renormalised (at synth.order = 1: the resonators glide), "
-                    "lower excite.amplitude, add loss, or check against synth.engine = "
-                    "reference\n",
-                    ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
-        }
-        if (ss.renorm_clamps)
-            fprintf(stderr,
-                    "reissner-render: warning: the renormalised series clamped %lu frequency "
-                    "updates to the stable range (a shift of up to %.0f cents): the strike is "
-                    "beyond what the gliding resonators can hold; lower excite.amplitude\n",
-                    ss.renorm_clamps, ss.renorm_cents_max);
-        if (ss.feed_warnings)
-            fprintf(stderr,
-                    "reissner-render: warning: the input put %.1f dB of the order-1 slope energy "
-                    "outside the modes that feed orders >= 2 (the plan allows %.1f dB for "
-                    "synth.tolerance = %g dB, %lu blocks above): the products miss more than the "
-                    "tolerance; lower synth.tolerance (0: every mode feeds) or plan for the strike "
-                    "you play (excite.duration)\n",
-                    10 * log10(ss.feed_share_max), 10 * log10(ss.feed_budget),
-                    sc->tolerance, ss.feed_warnings);
-        if (ss.spin_warnings)
-            fprintf(stderr,
-                    "reissner-render: warning: the torque turns the whole string (string.twist = "
-                    "free: the rigid spin, no restoring force) by up to %.3g rad%s; the "
-                    "Volterra orders >= 2 expand in this rotation; use string.twist = fixed or a "
-                    "smaller torque\n",
-                    ss.spin_max, sc->beam.sigma0 == 0 ? " and growing (loss.sigma0 = 0)" : "");
-        if (ss.faults)
-            fprintf(stderr,
-                    "reissner-render: error: %lu non-finite values were met (first near t = "
-                    "%.4f s); the synth was reset to silence each time\n",
-                    ss.faults, first_fault / fs);
-    }
+    if (syn) rt_warn_status(syn, sc, first_fault, "reissner-render");
 
     double peak[REISSNER_MAX_OUTPUTS] = {0}, gpeak = 0;
     for (size_t i = 0; i < total; i++)
