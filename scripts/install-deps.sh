@@ -3,7 +3,7 @@
 # Usage: scripts/install-deps.sh        (as root, or with sudo available)
 set -eu
 PKGS="build-essential pkg-config libgsl-dev libfftw3-dev libsndfile1-dev libinih-dev check \
-libcairo2-dev puredata-dev puredata-core pd-lib-builder valgrind sndfile-programs"
+libcairo2-dev puredata-dev puredata-core pd-lib-builder valgrind sndfile-programs parallel"
 missing=""
 for p in $PKGS; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
