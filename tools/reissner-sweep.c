@@ -884,7 +884,7 @@ static int row_complete(int r)
     path_of(p, sizeof p, st, ".json");
     FILE *f = fopen(p, "rb");
     if (!f) return 0;
-    char head[512];
+    char head[2048]; /* the status follows the row, output and scene (at most 2 x 400 bytes) */
     size_t n = fread(head, 1, sizeof head - 1, f);
     fclose(f);
     head[n] = 0;
@@ -1439,7 +1439,10 @@ int main(int argc, char **argv)
         }
         memcpy(ibuf, shard, (size_t)(sl - shard));
         ibuf[sl - shard] = 0;
-        if (parse_index("--shard I", ibuf, &si, err) || parse_index("--shard N", sl + 1, &sn, err))
+        char fi[160], fn[160];
+        bprintf(fi, sizeof fi, "--shard '%.100s': I", shard);
+        bprintf(fn, sizeof fn, "--shard '%.100s': N", shard);
+        if (parse_index(fi, ibuf, &si, err) || parse_index(fn, sl + 1, &sn, err))
             return fail(err);
         if (sn < 1 || si >= sn) {
             bprintf(err, sizeof err,
