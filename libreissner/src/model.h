@@ -47,6 +47,8 @@ double rs_mode_slope_weight(const reissner_mode *md);
 /* The source interval's share of synth.tolerance, dB re the output (plan.c, D12): the tolerance
  * the feeding set's measured error leaves (in power), less 3 dB; -INFINITY if none is left. */
 double rs_interval_budget_db(double tolerance_db, double feed_err_db);
+/* The feeding set's share of synth.tolerance, dB re the output (plan.c): tolerance − 3 dB. */
+double rs_feeding_budget_db(double tolerance_db);
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
  * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */

@@ -75,8 +75,16 @@ static reissner_status design_window(const reissner_model *m, size_t *ns, double
     return REISSNER_OK;
 }
 
+/* The feeding set's share of synth.tolerance: half its error power (−3 dB), the rest is the
+ * source interval's (rs_interval_budget_db).  Split so, the interval keeps a budget whatever set
+ * the bisection lands on: with all of the tolerance to the feeding set, a set just within it
+ * (steel-e2 struck at 0.1 of the length, loss.sigma0 = 2: −60.1 dB) left the interval −79 dB,
+ * and D = 1 — four times the cost of the D = 4 beside it. */
+double rs_feeding_budget_db(double tolerance_db) { return tolerance_db - 3.0; }
+
 /* Choose the feeding set from synth.tolerance by measurement (MATH §6): the smallest Kfeed whose
- * error on the outputs, against every mode feeding, is within 10^(tolerance/20) over the design
+ * error on the outputs, against every mode feeding, is within its budget (rs_feeding_budget_db:
+ * half of synth.tolerance's error power) over the design
  * strike (the scene's: its amplitude, duration, position) and the 20 ms after it; bisection on
  * Kfeed.  An energy-share rule with a fixed margin was tried first and failed: the margin that
  * held for steel-e2 (22-30 dB at order 2) left -41.5 dB for a -60 dB tolerance on nylon-g3,
@@ -93,7 +101,7 @@ static reissner_status feeding_measure(reissner_model *m, int *kf, char *err)
     double *rnl = buf, *rtot = buf + (size_t)no * ns, e;
     int lat = 0;
     if ((st = feeding_trial(m, K, in, ns, rnl, rtot, NULL, NULL, &lat, &e, err))) goto done;
-    const double tol = pow(10.0, s->tolerance / 20.0);
+    const double tol = pow(10.0, rs_feeding_budget_db(s->tolerance) / 20.0);
     int lo = 1, hi = K;
     double ehi = 0;
     while (lo < hi) {
