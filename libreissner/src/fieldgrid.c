@@ -213,13 +213,23 @@ static void dct1(const rs_grid *g, const double *in, double *out)
     const int N = g->nint;
     double *restrict y = g->tx;
     const double *restrict ws = g->tws, *restrict wc = g->twc, *restrict r = g->tr;
-    double c1 = in[0] - in[N];
+    double c1a = in[0] - in[N], c1b = 0; /* out_1 in two partial sums: two chains, not one */
     y[0] = in[0] + in[N];
-    for (int j = 1; j < N; j++) {
+    int j = 1;
+    for (; j + 1 < N; j += 2) {
+        const double a0 = in[j] + in[N - j], b0 = in[j] - in[N - j];
+        const double a1 = in[j + 1] + in[N - j - 1], b1 = in[j + 1] - in[N - j - 1];
+        y[j] = a0 - ws[j] * b0;
+        y[j + 1] = a1 - ws[j + 1] * b1;
+        c1a += wc[j] * b0;
+        c1b += wc[j + 1] * b1;
+    }
+    for (; j < N; j++) {
         const double a = in[j] + in[N - j], b = in[j] - in[N - j];
         y[j] = a - ws[j] * b;
-        c1 += wc[j] * b;
+        c1a += wc[j] * b;
     }
+    const double c1 = c1a + c1b;
     fftw_execute(g->rfft);
     out[0] = r[0];
     if (N >= 1) out[1] = c1;
@@ -303,24 +313,27 @@ static void fft_row(const rs_grid *g, const double *a, int cosine, double s1, do
         direct_row(g, c, kn, cosine ? g->C : g->S, dst);
         return;
     }
-    double *in = g->tin;
-    if (cosine) {
-        for (int k = 0; k <= kmax; k++) {
-            double q = k * dq, m = s2 != 0 ? s2 * q * q : s1 != 0 ? s1 * q : 1.0;
-            in[k] = (k == 0 ? 1.0 : 0.5) * m * a[k];
+    /* the series' coefficients up to the highest nonzero one, halved but for k = 0 (DCT-I's
+     * convention), times 1, s1 q_k or s2 q_k² (one loop each: no branch per k) */
+    double *restrict in = g->tin;
+    const int o = cosine ? 0 : 1; /* in[k − o]: the DST-I starts at k = 1 */
+    if (cosine) in[0] = s2 != 0 || s1 != 0 ? 0.0 * a[0] : a[0]; /* q_0 = 0 */
+    if (s2 != 0)
+        for (int k = 1; k <= kn; k++) {
+            const double q = k * dq;
+            in[k - o] = 0.5 * (s2 * q * q) * a[k];
         }
-        for (int k = kmax + 1; k <= N; k++) in[k] = 0;
-        dct1(g, in, g->tout);
-        memcpy(dst, g->tout, (size_t)(N + 1) * sizeof(double));
+    else if (s1 != 0)
+        for (int k = 1; k <= kn; k++) in[k - o] = 0.5 * (s1 * (k * dq)) * a[k];
+    else
+        for (int k = 1; k <= kn; k++) in[k - o] = 0.5 * a[k];
+    if (cosine) { /* the transforms write the row itself */
+        for (int k = kn + 1; k <= N; k++) in[k] = 0;
+        dct1(g, in, dst);
     } else {
-        for (int k = 1; k <= kmax; k++) {
-            double q = k * dq, m = s2 != 0 ? s2 * q * q : s1 != 0 ? s1 * q : 1.0;
-            in[k - 1] = 0.5 * m * a[k];
-        }
-        for (int k = kmax; k < N - 1; k++) in[k] = 0;
-        dst1(g, in, g->tout);
+        for (int k = kn; k < N - 1; k++) in[k] = 0;
+        dst1(g, in, dst + 1);
         dst[0] = dst[N] = 0;
-        memcpy(dst + 1, g->tout, (size_t)(N - 1) * sizeof(double));
     }
 }
 

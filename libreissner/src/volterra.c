@@ -81,11 +81,18 @@ struct rs_volterra {
     double *c1s;            /* 3 × nact[1]: the order-1 states at a lazy chunk's start */
     int lazy;               /* every step of the chunk so far was silent (silent_step): its slots
                                are not saved but regenerated from c1s if a replay needs them */
-    double *w2_1;           /* nact[1]: ω² of the order-1 modes */
+    double *w2m;           /* n_modes: ω² (the runtime's modes) */
+    int *dyn1, ndyn1;       /* the order-1 resonators (runtime indices) */
+    /* per order k, its amplitudes by target (amp_plan): target i is amp index at_t[k][i], the sum
+     * of at_c·x[at_j] over entries at_o[k][i] .. at_o[k][i + 1] (in the grid's entry order) */
+    int nat[4], *at_t[4], *at_o[4], *at_j[4];
+    double *at_c[4];
     int nolazy;             /* tests: save every slot (rs_volterra_lazy) */
     unsigned long lazy_fills; /* regenerations so far (tests) */
-    double *gh, *yh;        /* (N+1) × 4 × n_modes sources, (N+1) × 4 × n_out output-polynomial
-                               parts at the last four evaluations, oldest first */
+    double *gh, *yh;        /* (N+1) × 4 × n_modes sources (a ring per order: gring, gh_at),
+                               (N+1) × 4 × n_out output-polynomial parts (oldest first) at the
+                               last four evaluations */
+    int gring[4];           /* per order: the ring slot of the oldest source */
     double *ypoly;          /* (N+1) × n_out: the output-polynomial parts at the current step */
     double *W;              /* n_modes × D × 4 × 2: the cubic-hold weights (dynamic modes) */
     unsigned char *ckind[4]; /* per order k, per active mode: 0 resonator, 1 quasi-static, 2 none,
@@ -166,7 +173,8 @@ void rs_volterra_free(rs_volterra *v)
     reissner_decimator_free(v->dec);
     for (int k = 0; k < 4; k++)
         rs_wpoly_free(&v->ev.wp[k]), free(v->act[k]), free(v->ckind[k]), free(v->cw2[k]),
-            free(v->cdyn[k]), free(v->cqs[k]);
+            free(v->cdyn[k]), free(v->cqs[k]), free(v->at_t[k]), free(v->at_o[k]),
+            free(v->at_j[k]), free(v->at_c[k]);
     for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++)
         for (int k = 0; k < 4; k++) rs_wpoly_free(&v->opoly[o][k]);
     free(v->opq);
@@ -176,7 +184,7 @@ void rs_volterra_free(rs_volterra *v)
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
                  v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc, v->c1, v->cF, v->gh,
-                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2_1};
+                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2m, v->dyn1};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
 }
@@ -191,6 +199,7 @@ static void chunk_reset(rs_volterra *v)
     v->quiet = 0;
     v->was_cubic = 0;
     memset(v->gh, 0, N1 * 4 * (size_t)v->n_modes * sizeof(double));
+    memset(v->gring, 0, sizeof v->gring);
     memset(v->yh, 0, N1 * 4 * no * sizeof(double));
     if (v->qh) memset(v->qh, 0, N1 * 4 * 3 * no * sizeof(double));
     memset(v->fifo, 0, (size_t)v->FN * (size_t)v->nch * sizeof(double));
@@ -358,6 +367,8 @@ static reissner_status runtime_basis(rs_volterra *v, const reissner_modal *mbm, 
     return REISSNER_OK;
 }
 
+static reissner_status amp_plan(rs_volterra *v, int k, char *err);
+
 reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, char *err)
 {
     reissner_status st;
@@ -428,7 +439,8 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         const size_t no1 = (size_t)(v->n_out > 0 ? v->n_out : 1), N1 = (size_t)N + 1;
         v->c1 = calloc((size_t)v->D * 3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
         v->c1s = calloc(3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
-        v->w2_1 = calloc((size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
+        v->w2m = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+        v->dyn1 = calloc((size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(int));
         v->cF = calloc(2 * (size_t)v->D, sizeof(double));
         v->gh = calloc(N1 * 4 * (size_t)n, sizeof(double));
         v->yh = calloc(N1 * 4 * no1, sizeof(double));
@@ -441,7 +453,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
         !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
         !v->ybuf || !v->ydec || !v->outc || !v->c1 || !v->cF || !v->gh || !v->yh || !v->ypoly ||
-        !v->W || !v->ylin || !v->fifo || !v->fb || !v->c1s || !v->w2_1) {
+        !v->W || !v->ylin || !v->fifo || !v->fb || !v->c1s || !v->w2m || !v->dyn1) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
@@ -465,13 +477,14 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
             goto fail;
     }
     if (v->cubic) cubic_tables(v);
-    for (int q = 0; q < v->nact[1]; q++) {
-        const double om = v->mb->modes[v->act[1][q]].omega;
-        v->w2_1[q] = om * om;
-    }
+    for (int k = 1; k <= N; k++)
+        if ((st = amp_plan(v, k, err))) goto fail;
+    for (int j = 0; j < n; j++) v->w2m[j] = v->mb->modes[j].omega * v->mb->modes[j].omega;
+    for (int q = 0; q < v->nact[1]; q++)
+        if (v->mb->modes[v->act[1][q]].dynamic) v->dyn1[v->ndyn1++] = v->act[1][q];
     /* The cubic chunks' per-mode tables (D12): a resonator of an order ≥ 2 above the sources'
      * Nyquist frequency (ω > π fsi/D: its source, sampled every D steps, has no content there, or
-     * D fails its measurement) follows the source asymptotically in the chunks, kind 3 (D12). */
+     * D fails its measurement) follows the source asymptotically in the chunks, kind 3 (D23). */
     for (int k = 2; k <= N; k++) {
         const size_t na = (size_t)(v->nact[k] > 0 ? v->nact[k] : 1);
         v->ckind[k] = malloc(na);
@@ -563,6 +576,52 @@ fail:
     return st;
 }
 
+/* Order k's amplitude plan (fieldgrid.h's A_c[k] = Σ_{j: k_j = k} η_j coef_{j,c}, over the modes
+ * active at order k): the grid's sparse entries of those modes grouped by target, each target's in
+ * the grid's order (the same sums as rs_grid_amp).  The other targets stay 0 (calloc). */
+static reissner_status amp_plan(rs_volterra *v, int k, char *err)
+{
+    const rs_grid *g = &v->ev.grid;
+    const size_t nt = 6 * g->K1;
+    int *on = calloc((size_t)v->n_modes + 1, sizeof(int)), *cnt = calloc(nt, sizeof(int));
+    v->at_t[k] = malloc((nt > 0 ? nt : 1) * sizeof(int));
+    v->at_o[k] = malloc((nt + 1) * sizeof(int));
+    v->at_j[k] = malloc((size_t)(g->ne > 0 ? g->ne : 1) * sizeof(int));
+    v->at_c[k] = malloc((size_t)(g->ne > 0 ? g->ne : 1) * sizeof(double));
+    if (!on || !cnt || !v->at_t[k] || !v->at_o[k] || !v->at_j[k] || !v->at_c[k]) {
+        free(on), free(cnt);
+        return rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+    }
+    for (int q = 0; q < v->nact[k]; q++) on[v->act[k][q]] = 1;
+    for (int e = 0; e < g->ne; e++)
+        if (on[g->ej[e]]) cnt[g->eidx[e]]++;
+    int n = 0, o = 0;
+    for (size_t t = 0; t < nt; t++) {
+        if (!cnt[t]) continue;
+        v->at_t[k][n] = (int)t, v->at_o[k][n] = o;
+        for (int e = 0; e < g->ne; e++)
+            if (on[g->ej[e]] && (size_t)g->eidx[e] == t)
+                v->at_j[k][o] = g->ej[e], v->at_c[k][o] = g->ecoef[e], o++;
+        n++;
+    }
+    v->at_o[k][n] = o;
+    v->nat[k] = n;
+    free(on), free(cnt);
+    return REISSNER_OK;
+}
+
+/* The amplitudes of a modal vector x of order k into amp (6 × K1) by its plan. */
+static void amp_run(const rs_volterra *v, int k, const double *restrict x, double *restrict amp)
+{
+    const int *restrict t = v->at_t[k], *restrict o = v->at_o[k], *restrict j = v->at_j[k];
+    const double *restrict c = v->at_c[k];
+    for (int i = 0; i < v->nat[k]; i++) {
+        double a = 0;
+        for (int e = o[i]; e < o[i + 1]; e++) a += c[e] * x[j[e]];
+        amp[t[i]] = a;
+    }
+}
+
 /* The per-wavenumber amplitudes of order k's η, η̇, η̈ (every grid shares them: same basis), as
  * far as the field rows `rows` read them (η for u, u′, u″; η̇ for u̇; η̈ for ü). */
 static void order_amp(rs_volterra *v, int k, unsigned long rows)
@@ -574,9 +633,9 @@ static void order_amp(rs_volterra *v, int k, unsigned long rows)
     double *a = v->amp + (size_t)(k - 1) * 18 * K1;
 
     if (rows & (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(2)))
-        rs_grid_amp(&v->ev.grid, v->mb, x, a);
-    if (rows & RS_ROWS_FIELD(3)) rs_grid_amp(&v->ev.grid, v->mb, xd, a + 6 * K1);
-    if (rows & RS_ROWS_FIELD(4)) rs_grid_amp(&v->ev.grid, v->mb, xa, a + 12 * K1);
+        amp_run(v, k, x, a);
+    if (rows & RS_ROWS_FIELD(3)) amp_run(v, k, xd, a + 6 * K1);
+    if (rows & RS_ROWS_FIELD(4)) amp_run(v, k, xa, a + 12 * K1);
 }
 
 /* After order k's state changed: its amplitudes (for every grid's rows) and, with `fields`, its
@@ -831,15 +890,16 @@ static void order1_start(rs_volterra *v, int save)
  * same numbers as bank_advance with zero sources (adding the zero input terms changes no bit). */
 static void silent_step(rs_volterra *v)
 {
-    const int *act = v->act[1];
+    const int *restrict dyn = v->dyn1;
+    const reissner_resonator *restrict res = v->res1;
+    const double *restrict sig = v->sig, *restrict w2 = v->w2m;
     double *restrict x = v->x, *restrict xd = v->v, *restrict xa = v->acc;
-    for (int q = 0; q < v->nact[1]; q++) {
-        const int j = act[q];
-        if (!v->mb->modes[j].dynamic) continue;
-        const double *ph = v->res1[j].phi, x0 = x[j], v0 = xd[j];
+    for (int q = 0; q < v->ndyn1; q++) {
+        const int j = dyn[q];
+        const double *ph = res[j].phi, x0 = x[j], v0 = xd[j];
         const double xn = ph[0] * x0 + ph[1] * v0, vn = ph[2] * x0 + ph[3] * v0;
         x[j] = xn, xd[j] = vn;
-        xa[j] = -(2.0 * v->sig[j] * vn) - v->w2_1[q] * xn;
+        xa[j] = -(2.0 * sig[j] * vn) - w2[j] * xn;
     }
 }
 
@@ -938,6 +998,20 @@ static void chunk_steps(rs_volterra *v, double *prof_tp)
     *prof_tp = prof_t;
 }
 
+/* Order k's source at the history's evaluation i (0 the oldest .. 3 the newest). */
+static const double *gh_at(const rs_volterra *v, int k, int i)
+{
+    return v->gh + ((size_t)k * 4 + (size_t)((v->gring[k] + i) & 3)) * (size_t)v->n_modes;
+}
+
+/* Order k's newest source g into the ring (over the oldest). */
+static void gh_push(rs_volterra *v, int k, const double *g)
+{
+    memcpy(v->gh + ((size_t)k * 4 + (size_t)v->gring[k]) * (size_t)v->n_modes, g,
+           (size_t)v->n_modes * sizeof(double));
+    v->gring[k] = (v->gring[k] + 1) & 3;
+}
+
 /* Shift a 4-deep history of `len` values (oldest first) and put `now` last. */
 static void hist_push(double *h, size_t len, const double *now)
 {
@@ -954,8 +1028,8 @@ static int out_deriv(const rs_volterra *v, int o)
 
 /* The output sums of order k's quasi-static and asymptotic modes (kinds 1, 3) for a source g:
  * per output o, s[3o] = Σ c g/ω², s[3o+1] = Σ_{kind 3} c 2σ g/ω⁴, s[3o+2] = Σ_{kind 3} c g/ω⁴
- * (D12: η = g/ω² for kind 1, as in the replay; η = (g − (g̈ + 2σ ġ)/ω²)/ω², the response below
- * resonance, for kind 3; so an output's η^(d) part is Σ_i L_i^(d) s0_i − L_i^(d+1) s1_i −
+ * (D12: η = g/ω² for kind 1, as in the replay; D23: η = (g − (g̈ + 2σ ġ)/ω²)/ω², the response
+ * below resonance, for kind 3; so an output's η^(d) part is Σ_i L_i^(d) s0_i − L_i^(d+1) s1_i −
  * L_i^(d+2) s2_i over the four evaluations). */
 static void qs_sums(const rs_volterra *v, int k, const double *g, double *s)
 {
@@ -995,9 +1069,8 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
     PROF_MARK(RS_PROF_FIELDS);
     for (int k = 2; k <= N; k++) {
         source(v, k, 0.0);
-        double *gh = v->gh + (size_t)k * 4 * (size_t)nm, *yh = v->yh + (size_t)k * 4 * no1,
-               *qh = v->qh + (size_t)k * 4 * 3 * no1;
-        hist_push(gh, (size_t)nm, v->r);
+        double *yh = v->yh + (size_t)k * 4 * no1, *qh = v->qh + (size_t)k * 4 * 3 * no1;
+        gh_push(v, k, v->r);
         memcpy(v->gs + (size_t)(k - 1) * nm, v->r, (size_t)nm * sizeof(double));
         double yp[REISSNER_MAX_OUTPUTS], sq[3 * REISSNER_MAX_OUTPUTS];
         out_poly(v, k, yp);
@@ -1007,7 +1080,8 @@ static void chunk_cubic(rs_volterra *v, double *prof_tp)
         PROF_MARK(RS_PROF_SOURCES);
         double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm,
                *xa = v->acc + (size_t)(k - 1) * nm;
-        const double *g0 = gh, *g1 = gh + nm, *g2 = gh + 2 * (size_t)nm, *g3 = gh + 3 * (size_t)nm;
+        const double *g0 = gh_at(v, k, 0), *g1 = gh_at(v, k, 1), *g2 = gh_at(v, k, 2),
+                     *g3 = gh_at(v, k, 3);
         const int *dyn = v->cdyn[k], nd = v->ncdyn[k];
         for (int jj = 0; jj < D; jj++) {
             const double *l = v->ld[0][jj];
@@ -1099,15 +1173,14 @@ static void foh_bias(rs_volterra *v, double sign)
     const int nm = v->n_modes, D = v->D;
     const double *l = v->ld[2][D - 1], *l3 = v->ld[3][D - 1];
     for (int k = 2; k <= v->N; k++) {
-        const double *gh = v->gh + (size_t)k * 4 * (size_t)nm;
+        const double *h0 = gh_at(v, k, 0), *h1 = gh_at(v, k, 1), *h2 = gh_at(v, k, 2),
+                     *h3 = gh_at(v, k, 3);
         double *x = v->x + (size_t)(k - 1) * nm, *xd = v->v + (size_t)(k - 1) * nm;
         for (int q = 0; q < v->nact[k]; q++) {
             const int j = v->act[k][q], kind = v->ckind[k][q];
             if (!(kind == 0 || (kind == 3 && sign > 0))) continue;
-            const double g2 = l[0] * gh[j] + l[1] * gh[nm + j] + l[2] * gh[2 * (size_t)nm + j] +
-                              l[3] * gh[3 * (size_t)nm + j];
-            const double g3 = l3[0] * gh[j] + l3[1] * gh[nm + j] + l3[2] * gh[2 * (size_t)nm + j] +
-                              l3[3] * gh[3 * (size_t)nm + j];
+            const double g2 = l[0] * h0[j] + l[1] * h1[j] + l[2] * h2[j] + l[3] * h3[j];
+            const double g3 = l3[0] * h0[j] + l3[1] * h1[j] + l3[2] * h2[j] + l3[3] * h3[j];
             const double *f = v->fb + 4 * (size_t)j;
             x[j] += sign * (f[0] * g2 + f[2] * g3);
             xd[j] += sign * (f[1] * g2 + f[3] * g3);
@@ -1132,7 +1205,7 @@ static void chunk_run(rs_volterra *v, double *prof_t)
     const int nm = v->n_modes, no = v->n_out;
     const size_t no1 = (size_t)(no > 0 ? no : 1);
     for (int k = 2; k <= v->N; k++) {
-        hist_push(v->gh + (size_t)k * 4 * (size_t)nm, (size_t)nm, v->gs + (size_t)(k - 1) * nm);
+        gh_push(v, k, v->gs + (size_t)(k - 1) * nm);
         hist_push(v->yh + (size_t)k * 4 * no1, no1, v->ypoly + (size_t)k * no1);
         double sq[3 * REISSNER_MAX_OUTPUTS];
         qs_sums(v, k, v->gs + (size_t)(k - 1) * nm, sq);
