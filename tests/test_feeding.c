@@ -2,6 +2,8 @@
  * from synth.tolerance and the design strike.
  *
  * - the key: default -60 dB, 0 = every mode feeds, out-of-range values refused by name;
+ * - synth.feed, the set given (feed_key): the auto plan's choices given reproduce its samples bit
+ *   for bit; above K every mode feeds;
  * - the selection: a tighter tolerance never feeds fewer modes; at 0 every input-family mode
  *   feeds; the predicted share is within the budget;
  * - accuracy, the promise itself: on the full mode set the planned run (its feeding set and its
@@ -305,6 +307,101 @@ static void render_kv(const char *preset, int order, double amp, const char *con
     reissner_model_free(m);
 }
 
+/* The plan of steel-e2 at order 2, 0.3 N, listening to support.f2 and support.f1 (render_kv's
+ * scene) with the keys kv. */
+static reissner_model *plan_kv(const char *const (*kv)[2], int nkv)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN];
+    ck_assert_int_eq(reissner_scene_preset(&s, "steel-e2", err), 0);
+    tu_set(&s, "synth.order", "2");
+    tu_set(&s, "excite.amplitude", "0.3");
+    tu_set(&s, "listen.quantity", "support.f2 support.f1");
+    for (int i = 0; i < nkv; i++) tu_set(&s, kv[i][0], kv[i][1]);
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    return m;
+}
+
+/* synth.feed (the feeding set given, not measured; reissner-sweep pins it): out-of-range values
+ * refused by name, value and range; a plan given the auto plan's choices (synth.feed = its Kfeed,
+ * synth.source_interval = its D) renders the auto plan's samples bit for bit (the same build, no
+ * measurement) and reports the set with no measured error; a value above K feeds every mode
+ * (the samples of synth.tolerance = 0); with the set given and the interval auto, the interval's
+ * measured error is within all of the tolerance less 3 dB. 32 modes a family, 60 ms. */
+START_TEST(feed_key)
+{
+    reissner_scene s;
+    char err[REISSNER_ERRLEN], kfs[16], Ds[16];
+    reissner_scene_default(&s);
+    ck_assert_int_eq(s.feed, 0);
+    static const char *const bad[] = {"-1", "100001", "2.5", "x"};
+    for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
+        ck_assert_int_eq(reissner_scene_set(&s, "synth.feed", bad[i], err), REISSNER_EINVAL);
+        ck_assert_msg(strstr(err, "synth.feed") && strstr(err, bad[i]) &&
+                          strstr(err, "0 to 100000"),
+                      "%s", err);
+    }
+    tu_set(&s, "synth.feed", "100000");
+    /* the auto plan's choices */
+    const char *const autokv[][2] = {{"synth.modes", "32"}};
+    reissner_model *m = plan_kv(autokv, 1);
+    int kf0, kf1;
+    double ferr0, ferr1, terr;
+    const int nf0 = reissner_model_feeding(m, &kf0, NULL, &ferr0);
+    const int D0 = reissner_model_source_interval(m, NULL), K = reissner_model_modal(m)->set.K;
+    reissner_model_free(m);
+    TU_REPORT("feed_key: auto plan: Kfeed %d of K = %d (%d modes feed, %.1f dB), D = %d\n", kf0,
+              K, nf0, ferr0, D0);
+    ck_assert_msg(kf0 < K && D0 > 1, "the auto plan feeds every mode or takes D = 1: no test");
+    /* the choices given: the same samples, nothing measured */
+    snprintf(kfs, sizeof kfs, "%d", kf0);
+    snprintf(Ds, sizeof Ds, "%d", D0);
+    const char *const pinkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs},
+                                    {"synth.source_interval", Ds}};
+    m = plan_kv(pinkv, 3);
+    ck_assert_int_eq(reissner_model_feeding(m, &kf1, NULL, &ferr1), nf0);
+    ck_assert_int_eq(kf1, kf0);
+    ck_assert(ferr1 == -INFINITY);
+    char *sum = NULL;
+    size_t sn = 0;
+    FILE *mf = open_memstream(&sum, &sn);
+    reissner_model_print_summary(m, mf);
+    fclose(mf);
+    ck_assert_msg(strstr(sum, "(given: synth.feed = ") != NULL, "%s", sum);
+    free(sum);
+    reissner_model_free(m);
+    static double ya[2 * NS], yb[2 * NS];
+    int la, lb;
+    render_kv("steel-e2", 2, 0.3, autokv, 1, NULL, ya, NULL, &la, NULL, NULL, NULL);
+    render_kv("steel-e2", 2, 0.3, pinkv, 3, NULL, yb, NULL, &lb, NULL, NULL, NULL);
+    ck_assert_int_eq(la, lb);
+    ck_assert_msg(memcmp(ya, yb, sizeof ya) == 0, "synth.feed = %d, source_interval = %d: the "
+                  "samples differ from the auto plan's", kf0, D0);
+    /* the set given, the interval auto: budgeted with all of the tolerance (-60 dB) less 3 dB */
+    const char *const givenkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs}};
+    m = plan_kv(givenkv, 2);
+    const int D1 = reissner_model_source_interval(m, &terr);
+    reissner_model_free(m);
+    TU_REPORT("feed_key: synth.feed = %d, interval auto: D = %d, measured %.1f dB (budget "
+              "-63 dB)\n", kf0, D1, terr);
+    ck_assert_msg(D1 >= 1 && terr <= -63.0, "D = %d, %.1f dB", D1, terr);
+    /* above K: every mode, the samples of synth.tolerance = 0 (both at every step) */
+    const char *const allkv[][2] = {{"synth.modes", "32"}, {"synth.feed", "100000"},
+                                    {"synth.source_interval", "1"}};
+    const char *const tol0kv[][2] = {{"synth.modes", "32"}, {"synth.tolerance", "0"},
+                                     {"synth.source_interval", "1"}};
+    m = plan_kv(allkv, 3);
+    reissner_model_feeding(m, &kf1, NULL, NULL);
+    ck_assert_int_eq(kf1, K);
+    reissner_model_free(m);
+    render_kv("steel-e2", 2, 0.3, allkv, 3, NULL, ya, NULL, &la, NULL, NULL, NULL);
+    render_kv("steel-e2", 2, 0.3, tol0kv, 3, NULL, yb, NULL, &lb, NULL, NULL, NULL);
+    ck_assert_int_eq(la, lb);
+    ck_assert_msg(memcmp(ya, yb, sizeof ya) == 0, "synth.feed = 100000: not every mode feeding");
+}
+END_TEST
+
 /* The plan's source interval keeps its promise beyond its window (D12): the auto choice against
  * every step (source_interval = 1), 60 ms (the plan measured the design strike and 20 ms), at the
  * design amplitude and at 3× it, orders 2 and 3: within its budget of the output (what the
@@ -395,6 +492,7 @@ Suite *feeding_suite(void)
     tcase_add_test(tc, runtime_report);
     tcase_add_test(tc, renders_deterministic);
     tcase_add_test(tc, interval_keys);
+    tcase_add_test(tc, feed_key);
     tcase_add_test(tc, interval_within_budget);
     tcase_add_test(tc, interval_replay_is_foh);
     suite_add_tcase(s, tc);

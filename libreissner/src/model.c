@@ -324,7 +324,12 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
         fprintf(f, "\n");
     }
     if (m->scene.order > 1) {
-        if (m->scene.tolerance != 0)
+        if (m->scene.feed > 0)
+            fprintf(f, "feeding: k <= %d, %d modes feed orders >= 2 (given: synth.feed = %d, not "
+                       "measured); the design strike's slope energy left out %.1f dB\n",
+                    mb->set.Kfeed, m->n_feed, m->scene.feed,
+                    m->feed_drop > 0 ? 10.0 * log10(m->feed_drop) : -INFINITY);
+        else if (m->scene.tolerance != 0)
             fprintf(f, "feeding: k <= %d, %d modes feed orders >= 2 (synth.tolerance = %g dB); "
                        "the design strike's slope energy left out %.1f dB; error measured "
                        "against every mode feeding %.1f dB re the output\n",
@@ -341,8 +346,10 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
         if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && isfinite(m->time_err_db)) {
             fprintf(f, "; error measured against every step %.1f dB re the output", m->time_err_db);
             if (m->scene.source_interval == 0)
-                fprintf(f, " (budget %.1f dB: the tolerance the feeding set leaves, less 3 dB)",
-                        rs_interval_budget_db(m->scene.tolerance, m->feed_err_db));
+                fprintf(f, " (budget %.1f dB: %s, less 3 dB)",
+                        rs_interval_budget_db(m->scene.tolerance, m->feed_err_db),
+                        m->scene.feed > 0 ? "all of the tolerance, the feeding set given"
+                                          : "the tolerance the feeding set leaves");
             fprintf(f, "\n");
         }
         int np;

@@ -21,7 +21,8 @@ struct reissner_model {
     double feed_drop;
     int n_feed;    /* modes that feed */
     double feed_budget; /* the share of slope energy the runtime accepts outside them */
-    double feed_err_db; /* the feeding set's error measured at plan time, dB re the output */
+    double feed_err_db; /* the feeding set's error measured at plan time, dB re the output
+                           (-INFINITY: every mode feeds, or synth.feed gave the set) */
     int M;         /* internal steps per output sample (synth.oversample, or auto: MATH §6) */
     /* synth.series = renormalised (MATH §10): the rn_n modes that glide (model indices) and
      * Γ (rn_n × rn_n, D20); rn_linear the order-1 resonators that stay linear (ω = 0, or
@@ -45,7 +46,9 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
  * feeding share, MATH §6). */
 double rs_mode_slope_weight(const reissner_mode *md);
 /* The source interval's share of synth.tolerance, dB re the output (plan.c, D12): the tolerance
- * the feeding set's measured error leaves (in power), less 3 dB; -INFINITY if none is left. */
+ * the feeding set's measured error leaves (in power), less 3 dB; -INFINITY if none is left;
+ * feed_err_db = -INFINITY (no feeding error: every mode feeds, or synth.feed gave the set)
+ * leaves all of it. */
 double rs_interval_budget_db(double tolerance_db, double feed_err_db);
 /* The feeding set's share of synth.tolerance, dB re the output (plan.c): tolerance − 3 dB. */
 double rs_feeding_budget_db(double tolerance_db);

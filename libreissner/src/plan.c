@@ -1,7 +1,7 @@
 /* libreissner — reissner_model_create (reissner/model.h): the plan of a scene, with the feeding
- * set chosen by measurement (MATH §6).  It sits above the synth: it builds the model with every
- * mode feeding (model.c), runs the synth on the design strike to measure candidate feeding sets,
- * then builds the model of the chosen one. */
+ * set chosen by measurement (MATH §6) unless synth.feed gives it.  It sits above the synth: it
+ * builds the model with every mode feeding (model.c), runs the synth on the design strike to
+ * measure candidate feeding sets, then builds the model of the chosen one. */
 #include <math.h>
 #include <stdlib.h>
 #include "internal.h"
@@ -122,7 +122,9 @@ done:
 /* The source interval's share of synth.tolerance (D12): what the feeding set's measured error
  * leaves of it, the two errors adding in power (they come from different approximations:
  * uncorrelated), less 3 dB for other strikes and windows than the design's; in dB re the output.
- * -INFINITY when the feeding set used it all. */
+ * -INFINITY when the feeding set used it all.  feed_err_db = -INFINITY (no feeding error: every
+ * mode feeds, or synth.feed gave the set, which the interval is then measured against) leaves
+ * the interval all of it: tolerance - 3 dB. */
 double rs_interval_budget_db(double tolerance_db, double feed_err_db)
 {
     const double rest = pow(10.0, tolerance_db / 10.0) -
@@ -133,9 +135,9 @@ double rs_interval_budget_db(double tolerance_db, double feed_err_db)
 /* Choose the source interval D by measurement (D12): with synth.hold = cubic and
  * synth.source_interval = 0 (auto), the largest D of 2, 3, 4, 5, 6, 8, 10, 12, 16 (taken in that
  * order, stopping at the first that fails) whose outputs' orders ≥ 2 stay within the interval's
- * budget (rs_interval_budget_db: the tolerance the feeding set left, less 3 dB) of D = 1's, over
- * the design strike and the 20 ms after it (the feeding set's window, feeding_measure).  Sets
- * m->D and m->time_err_db. */
+ * budget (rs_interval_budget_db: the tolerance the feeding set left, less 3 dB) of D = 1's with
+ * the same feeding set, over the design strike and the 20 ms after it (the feeding set's window,
+ * feeding_measure).  Sets m->D and m->time_err_db. */
 static reissner_status interval_measure(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
@@ -172,7 +174,10 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
 {
     if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
     reissner_model *m;
-    reissner_status st = rs_model_build(scene, 0, 0, &m, err);
+    /* synth.feed > 0 gives the feeding set: built with it, not measured (no feeding error is
+     * charged to synth.tolerance, which is the source interval's alone then) */
+    const int given = scene->order >= 2 ? scene->feed : 0;
+    reissner_status st = rs_model_build(scene, given, 0, &m, err);
     if (st) return st;
     const reissner_scene *s = &m->scene;
     if (s->order < 2 || s->tolerance == 0) {
@@ -180,12 +185,12 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
         return REISSNER_OK;
     }
     int kf = 0;
-    if ((st = feeding_measure(m, &kf, err))) {
+    if (!given && (st = feeding_measure(m, &kf, err))) {
         reissner_model_free(m);
         return st;
     }
     const double measured = m->feed_err_db;
-    if (kf < m->modal.set.K) {
+    if (!given && kf < m->modal.set.K) {
         reissner_model_free(m);
         if ((st = rs_model_build(scene, kf, 0, &m, err))) return st;
     }

@@ -226,7 +226,7 @@ enum {
     K_EX_DURATION, K_EX_WIDTH, K_EX_TIME, K_EX_HOLD, K_EX_FILE,
     K_LI_POSITION, K_LI_QUANTITY,
     K_SY_ORDER, K_SY_CUTOFF, K_SY_MODES, K_SY_RATE, K_SY_DURATION, K_SY_OVERSAMPLE, K_SY_INTERVAL, K_SY_HOLD,
-    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE,
+    K_SY_ENGINE, K_SY_STRATEGY, K_SY_FAMILIES, K_SY_QUASISTATIC, K_SY_TOLERANCE, K_SY_FEED,
     K_SY_SERIES,
     K_RF_ORDER, K_RF_CAP, K_RF_SUBSTEPS, K_RF_INTEGRATOR, K_RF_TOLERANCE,
     K_COUNT
@@ -370,6 +370,9 @@ static const keydef keys[K_COUNT] = {
     {K_SY_TOLERANCE, S_SYNTH, "tolerance", T_REAL, OFF(tolerance), -200.0, -10.0, F_ZERO, NULL,
      "dB", "error budget of the modes feeding orders >= 2, re the output; 0 = every mode feeds",
      W_HEAVY},
+    {K_SY_FEED, S_SYNTH, "feed", T_INT, OFF(feed), 0, 100000, 0, NULL, "",
+     "0 = auto (the fewest within synth.tolerance); K: the input families' modes k <= K feed "
+     "orders >= 2, not measured", W_HEAVY},
     {K_SY_SERIES, S_SYNTH, "series", T_ENUM, 0, 0, 0, 0, nm_series, "",
      "renormalised: resonators that glide (MATH 10); order 1 only", W_HEAVY},
 

@@ -36,11 +36,12 @@ REISSNER_API double reissner_model_projection(const reissner_model *m, int j);
 REISSNER_API double reissner_model_output_coef(const reissner_model *m, int o, int j);
 
 /* The feeding set (MATH §6): the number of modes that feed the products of orders ≥ 2 (0 for a
- * NULL model), *kfeed their wavenumber limit, *dropped_db the share of the design strike's slope
+ * NULL model), *kfeed their wavenumber limit (measured from synth.tolerance, or synth.feed's
+ * value capped at the scene's K), *dropped_db the share of the design strike's slope
  * energy they leave out, in dB (−inf when none is left out), *predicted_db the error the plan
  * measured for the set: the outputs' orders ≥ 2 against every mode feeding, over the design
- * strike and 20 ms after it, relative to the output (≤ synth.tolerance; −inf when every mode
- * feeds).  Any pointer may be NULL. */
+ * strike and 20 ms after it, relative to the output (≤ synth.tolerance − 3 dB; −inf when every
+ * mode feeds or synth.feed gave the set).  Any pointer may be NULL. */
 REISSNER_API int reissner_model_feeding(const reissner_model *m, int *kfeed, double *dropped_db,
                                         double *predicted_db);
 
@@ -50,8 +51,9 @@ REISSNER_API int reissner_model_oversample(const reissner_model *m);
 /* Internal steps between evaluations of the sources of orders ≥ 2 (D12: synth.source_interval,
  * or the plan's measured choice for 0 = auto; 1 with synth.hold = zoh or foh); 0 for NULL.
  * *err_db (may be NULL) receives the error the plan measured for the choice: the outputs' orders
- * ≥ 2 against D = 1 over the design strike and 20 ms after it, dB re the output (≤
- * synth.tolerance − 20 dB; −inf when not measured). */
+ * ≥ 2 against D = 1 over the design strike and 20 ms after it, dB re the output (within the
+ * interval's budget: what the feeding set's error leaves of synth.tolerance, less 3 dB; −inf
+ * when not measured). */
 REISSNER_API int reissner_model_source_interval(const reissner_model *m, double *err_db);
 
 /* synth.series = renormalised (MATH §10, D20): the number of modes whose frequency glides

@@ -83,6 +83,8 @@ typedef struct {
     int no_quasistatic;   /* 1 (synth.quasistatic = off): drop the quasi-static modes (tests) */
     double tolerance;     /* synth.tolerance [dB re the output]: the error budget of the modes
                              that feed the products of orders >= 2 (MATH §6); 0 = every mode */
+    int feed;             /* synth.feed: the input families' modes k <= feed feed the products of
+                             orders >= 2, given instead of measured from synth.tolerance; 0 = auto */
     reissner_series series; /* synth.series: truncated (default) or renormalised (MATH §10) */
 
     /* [reference] */
