@@ -269,10 +269,10 @@ START_TEST(interval_keys)
 }
 END_TEST
 
-/* Per-order outputs (2 channels × order) of a scene with extra keys, and the synth's latency. */
-static void render_kv(const char *preset, int order, double amp, const char *const (*kv)[2],
-                      int nkv, const double *input, double *tot, double *nl, int *lat, int *D,
-                      double *pred, double *feed_pred)
+/* The plan of a preset at an order and strike amplitude, listening to support.f2 and
+ * support.f1, with the extra keys kv. */
+static reissner_model *plan_kv(const char *preset, int order, double amp,
+                               const char *const (*kv)[2], int nkv)
 {
     reissner_scene s;
     char err[REISSNER_ERRLEN], v[32];
@@ -284,8 +284,18 @@ static void render_kv(const char *preset, int order, double amp, const char *con
     tu_set(&s, "listen.quantity", "support.f2 support.f1");
     for (int i = 0; i < nkv; i++) tu_set(&s, kv[i][0], kv[i][1]);
     reissner_model *m;
-    reissner_synth *sy;
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    return m;
+}
+
+/* Per-order outputs (2 channels × order) of a scene with extra keys, and the synth's latency. */
+static void render_kv(const char *preset, int order, double amp, const char *const (*kv)[2],
+                      int nkv, const double *input, double *tot, double *nl, int *lat, int *D,
+                      double *pred, double *feed_pred)
+{
+    char err[REISSNER_ERRLEN];
+    reissner_model *m = plan_kv(preset, order, amp, kv, nkv);
+    reissner_synth *sy;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
     if (D) *D = reissner_model_source_interval(m, pred);
     if (feed_pred) reissner_model_feeding(m, NULL, NULL, feed_pred);
@@ -305,22 +315,6 @@ static void render_kv(const char *preset, int order, double amp, const char *con
     *lat = reissner_synth_latency(sy);
     reissner_synth_free(sy);
     reissner_model_free(m);
-}
-
-/* The plan of steel-e2 at order 2, 0.3 N, listening to support.f2 and support.f1 (render_kv's
- * scene) with the keys kv. */
-static reissner_model *plan_kv(const char *const (*kv)[2], int nkv)
-{
-    reissner_scene s;
-    char err[REISSNER_ERRLEN];
-    ck_assert_int_eq(reissner_scene_preset(&s, "steel-e2", err), 0);
-    tu_set(&s, "synth.order", "2");
-    tu_set(&s, "excite.amplitude", "0.3");
-    tu_set(&s, "listen.quantity", "support.f2 support.f1");
-    for (int i = 0; i < nkv; i++) tu_set(&s, kv[i][0], kv[i][1]);
-    reissner_model *m;
-    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
-    return m;
 }
 
 /* synth.feed (the feeding set given, not measured; reissner-sweep pins it): out-of-range values
@@ -345,7 +339,7 @@ START_TEST(feed_key)
     tu_set(&s, "synth.feed", "100000");
     /* the auto plan's choices */
     const char *const autokv[][2] = {{"synth.modes", "32"}};
-    reissner_model *m = plan_kv(autokv, 1);
+    reissner_model *m = plan_kv("steel-e2", 2, 0.3, autokv, 1);
     int kf0, kf1;
     double ferr0, ferr1, terr;
     const int nf0 = reissner_model_feeding(m, &kf0, NULL, &ferr0);
@@ -359,7 +353,7 @@ START_TEST(feed_key)
     snprintf(Ds, sizeof Ds, "%d", D0);
     const char *const pinkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs},
                                     {"synth.source_interval", Ds}};
-    m = plan_kv(pinkv, 3);
+    m = plan_kv("steel-e2", 2, 0.3, pinkv, 3);
     ck_assert_int_eq(reissner_model_feeding(m, &kf1, NULL, &ferr1), nf0);
     ck_assert_int_eq(kf1, kf0);
     ck_assert(ferr1 == -INFINITY);
@@ -380,7 +374,7 @@ START_TEST(feed_key)
                   "samples differ from the auto plan's", kf0, D0);
     /* the set given, the interval auto: budgeted with all of the tolerance (-60 dB) less 3 dB */
     const char *const givenkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs}};
-    m = plan_kv(givenkv, 2);
+    m = plan_kv("steel-e2", 2, 0.3, givenkv, 2);
     const int D1 = reissner_model_source_interval(m, &terr);
     reissner_model_free(m);
     TU_REPORT("feed_key: synth.feed = %d, interval auto: D = %d, measured %.1f dB (budget "
@@ -391,7 +385,7 @@ START_TEST(feed_key)
                                     {"synth.source_interval", "1"}};
     const char *const tol0kv[][2] = {{"synth.modes", "32"}, {"synth.tolerance", "0"},
                                      {"synth.source_interval", "1"}};
-    m = plan_kv(allkv, 3);
+    m = plan_kv("steel-e2", 2, 0.3, allkv, 3);
     reissner_model_feeding(m, &kf1, NULL, NULL);
     ck_assert_int_eq(kf1, K);
     reissner_model_free(m);

@@ -8,10 +8,14 @@
  *  - bad manifests and flags are refused before anything is rendered (exit 2; the output
  *    directory is not even created), naming the row, the key and the value;
  *  - --grid expands into a manifest (lists and ranges), and a failed row (order 3 diverged) is
- *    recorded with its error while the others render (exit 1; --collect exits 1 too). */
+ *    recorded with its error while the others render (exit 1; --collect exits 1 too);
+ *  - the scene files pin the shared plan's measured choices (synth.feed, synth.source_interval):
+ *    reissner-render STEM.ini reproduces each row of an order-2 grid to the retune's rounding,
+ *    where without the pins rows differ (scene_files_reproduce). */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
+#include <math.h>
 #include <signal.h>
 #include <sndfile.h>
 #include <string.h>
@@ -102,9 +106,9 @@ static int exists(const char *sub, const char *name)
     return access(p, F_OK) == 0;
 }
 
-/* The sample data of two sound files are equal (the headers may differ: the PEAK chunk's
- * timestamp). */
-static void same_samples(const char *a, const char *b)
+/* The samples of two sound files of the same shape (frames, channels, rate; *n samples in all),
+ * read as float into malloc'd *xa, *xb. */
+static void read_pair(const char *a, const char *b, float **xa, float **xb, size_t *n)
 {
     SF_INFO ia, ib;
     memset(&ia, 0, sizeof ia);
@@ -116,16 +120,49 @@ static void same_samples(const char *a, const char *b)
                   "%s: %lld x %d at %d, %s: %lld x %d at %d", a, (long long)ia.frames,
                   ia.channels, ia.samplerate, b, (long long)ib.frames, ib.channels,
                   ib.samplerate);
-    size_t n = (size_t)ia.frames * (size_t)ia.channels;
-    float *xa = malloc(n * sizeof *xa), *xb = malloc(n * sizeof *xb);
-    ck_assert(xa && xb);
-    ck_assert(sf_readf_float(fa, xa, ia.frames) == ia.frames);
-    ck_assert(sf_readf_float(fb, xb, ib.frames) == ib.frames);
+    *n = (size_t)ia.frames * (size_t)ia.channels;
+    *xa = malloc(*n * sizeof **xa);
+    *xb = malloc(*n * sizeof **xb);
+    ck_assert(*xa && *xb);
+    ck_assert(sf_readf_float(fa, *xa, ia.frames) == ia.frames);
+    ck_assert(sf_readf_float(fb, *xb, ib.frames) == ib.frames);
+    sf_close(fa);
+    sf_close(fb);
+}
+
+/* The sample data of two sound files are equal (the headers may differ: the PEAK chunk's
+ * timestamp). */
+static void same_samples(const char *a, const char *b)
+{
+    float *xa, *xb;
+    size_t n;
+    read_pair(a, b, &xa, &xb, &n);
     ck_assert_msg(memcmp(xa, xb, n * sizeof *xa) == 0, "%s and %s: the samples differ", a, b);
     free(xa);
     free(xb);
-    sf_close(fa);
-    sf_close(fb);
+}
+
+/* The largest difference of two sound files' samples relative to the peak of b (over every
+ * channel), and how many samples differ beyond one float32 rounding (the files hold float32:
+ * renders 1e-12 apart in double may round to neighbouring floats) plus 1e-12 of the peak. */
+static double rel_diff(const char *a, const char *b, long *beyond)
+{
+    float *xa, *xb;
+    size_t n;
+    read_pair(a, b, &xa, &xb, &n);
+    double pk = 0, d = 0;
+    for (size_t i = 0; i < n; i++) pk = fmax(pk, fabs(xb[i]));
+    ck_assert(pk > 0);
+    *beyond = 0;
+    for (size_t i = 0; i < n; i++) {
+        const float big = fmaxf(fabsf(xa[i]), fabsf(xb[i]));
+        const double e = fabs((double)xa[i] - xb[i]);
+        d = fmax(d, e);
+        *beyond += e > 1e-12 * pk + (nextafterf(big, INFINITY) - big);
+    }
+    free(xa);
+    free(xb);
+    return d / pk;
 }
 
 #define NROWS 12
@@ -317,6 +354,104 @@ START_TEST(parallel_kill_resume)
 }
 END_TEST
 
+/* An integer key's value in a scene file (-1 when absent). */
+static int ini_int(const char *path, const char *key)
+{
+    char *t = read_text(path), want[64];
+    ck_assert_ptr_nonnull(t);
+    snprintf(want, sizeof want, "\n%s = ", key);
+    const char *p = strstr(t, want);
+    int v = p ? atoi(p + strlen(want)) : -1;
+    free(t);
+    return v;
+}
+
+/* An integer after `label` in a text (-1 when absent). */
+static int after(const char *text, const char *label)
+{
+    const char *p = strstr(text, label);
+    return p ? atoi(p + strlen(label)) : -1;
+}
+
+/* The scene files pin the plan (issue 18): the rows of a plan share the first row's feeding set
+ * and source interval (measured on its strike, retuned), which a fresh plan of another row's scene
+ * may choose otherwise.  A grid at order 2 over excite.position and loss.sigma0 (light) and
+ * synth.modes = 12, 32 (heavy: two plans; at 12 modes the rows' own plans take another D, at 32
+ * another Kfeed).  Truth: reissner-render of each STEM.ini, a fresh plan, equals the row's sound
+ * to the retune's rounding (1e-12 of the peak; the files hold float32, so one float rounding
+ * more); without the pins (synth.feed = 0, synth.source_interval = 0 on the command line) rows of
+ * both plans differ, D for one, Kfeed for the other (the case discriminates).  A rerun accepts the
+ * pinned files as complete; a scene file whose pin is edited is rendered again. */
+START_TEST(scene_files_reproduce)
+{
+    scratch();
+    char out[16384], err[16384], cmd[2048], a[900], b[900];
+    const char *sweep = "$BIN/reissner-sweep --set synth.order=2 --set synth.duration=0.1 "
+                        "--grid synth.modes=12,32 --grid excite.position=0.1,0.2,0.37 "
+                        "--grid loss.sigma0=1,2 -o pin";
+    snprintf(cmd, sizeof cmd, "%s --quiet", sweep);
+    int rc = sh(cmd, out, sizeof out, err, sizeof err);
+    ck_assert_msg(rc == 0, "exit %d: %s", rc, err);
+    ck_assert_msg(strstr(out, "12 rows: 12 rendered, 0 skipped (complete), 0 failed; 2 plans for "
+                              "12 rows (10 shared)"),
+                  "%s", out);
+    int d_other = 0, kf_other = 0;
+    double worst = 0;
+    for (int r = 0; r < 12; r++) {
+        snprintf(a, sizeof a, "%s/pin/row-%04d.ini", dir_, r);
+        const int feed = ini_int(a, "feed"), D = ini_int(a, "source_interval");
+        ck_assert_msg(feed >= 1 && D >= 1, "row %d: synth.feed = %d, source_interval = %d: not "
+                      "pinned", r, feed, D);
+        snprintf(a, sizeof a, "%s/pin/row-%04d.json", dir_, r);
+        char *rec = read_text(a), want[96];
+        snprintf(want, sizeof want, "\"plan\":{\"kfeed\":%d,", feed);
+        ck_assert_msg(rec && strstr(rec, want) && after(rec, "\"source_interval\":") == D,
+                      "row %d: the record does not give the plan's choices: %s", r, rec);
+        free(rec);
+        /* the fresh plan of the scene file */
+        snprintf(cmd, sizeof cmd, "$BIN/reissner-render pin/row-%04d.ini -o fresh-%d.wav", r, r);
+        rc = sh(cmd, out, sizeof out, err, sizeof err);
+        ck_assert_msg(rc == 0, "%s: exit %d: %s", cmd, rc, err);
+        snprintf(a, sizeof a, "%s/fresh-%d.wav", dir_, r);
+        snprintf(b, sizeof b, "%s/pin/row-%04d.wav", dir_, r);
+        long beyond;
+        const double d = rel_diff(a, b, &beyond);
+        ck_assert_msg(beyond == 0, "row %d: reissner-render of its scene file differs by %.3g of "
+                      "the peak (%ld samples beyond the rounding)", r, d, beyond);
+        worst = fmax(worst, d);
+        /* without the pins: the row's own choices */
+        snprintf(cmd, sizeof cmd, "$BIN/reissner-render pin/row-%04d.ini --set synth.feed=0 "
+                 "--set synth.source_interval=0 -o own-%d.wav", r, r);
+        rc = sh(cmd, out, sizeof out, err, sizeof err);
+        ck_assert_msg(rc == 0, "%s: exit %d: %s", cmd, rc, err);
+        const int kf_own = after(out, "feeding: k <= "), D_own = after(out, "source interval: ");
+        snprintf(a, sizeof a, "%s/own-%d.wav", dir_, r);
+        const double d_own = rel_diff(a, b, &beyond);
+        TU_REPORT("sweep: row %2d: pinned Kfeed %d, D %d: fresh plan %.2g of the peak; own plan "
+                  "Kfeed %d, D %d: %.2g\n", r, feed, D, d, kf_own, D_own, d_own);
+        if (D_own != D) d_other += d_own > 1e-3;
+        if (kf_own != feed) kf_other += d_own > 1e-5;
+    }
+    ck_assert_msg(d_other > 0 && kf_other > 0, "the rows' own plans chose another D in %d rows "
+                  "and another Kfeed in %d (the test needs both)", d_other, kf_other);
+    /* the rerun: complete; an edited pin is not the plan's: rendered again */
+    rc = sh(sweep, out, sizeof out, err, sizeof err);
+    ck_assert_msg(rc == 0 && strstr(out, "12 rows: 0 rendered, 12 skipped (complete)"), "%s%s",
+                  out, err);
+    rc = sh("sed -i 's/^feed = .*/feed = 3/' pin/row-0002.ini && "
+            "sed -i 's/^source_interval = .*/source_interval = 0/' pin/row-0007.ini",
+            out, sizeof out, err, sizeof err);
+    ck_assert_int_eq(rc, 0);
+    rc = sh(sweep, out, sizeof out, err, sizeof err);
+    ck_assert_msg(rc == 0 && strstr(out, "row 2 row-0002.wav: ok") &&
+                      strstr(out, "row 7 row-0007.wav: ok") &&
+                      strstr(out, "12 rows: 2 rendered, 10 skipped (complete)"),
+                  "%s%s", out, err);
+    TU_REPORT("sweep: scene files reproduce their rows to %.2g of the peak\n", worst);
+    scratch_remove();
+}
+END_TEST
+
 typedef struct {
     const char *manifest; /* NULL: m.csv as in the parallel test */
     const char *args;
@@ -417,6 +552,7 @@ Suite *sweep_suite(void)
     tcase_add_test(tc, parallel_kill_resume);
     tcase_add_test(tc, bad_manifests);
     tcase_add_test(tc, grid_and_failed_row);
+    tcase_add_test(tc, scene_files_reproduce);
     suite_add_tcase(s, tc);
     return s;
 }

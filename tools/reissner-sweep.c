@@ -16,7 +16,8 @@
  * frames), each written to a temporary name in DIR and renamed.  The rows of a job whose scenes
  * differ in light keys only (reissner_scene_heavy_difference) run on one plan: the plan of the
  * first such row of the manifest, retuned (reissner_synth_retune), so a row renders the same
- * samples whatever the sharding. */
+ * samples whatever the sharding; its STEM.ini pins that plan's measured choices (the feeding set
+ * and the source interval, pin_plan), so that reissner-render STEM.ini plans them too. */
 #define _POSIX_C_SOURCE 200809L
 #include <dirent.h>
 #include <errno.h>
@@ -874,8 +875,27 @@ static int file_equals(const char *path, const char *text)
     return same && i == n;
 }
 
-/* A row is complete when its record says ok, its scene file is its scene and its sound has the
- * scene's frames and channels. */
+/* The row's scene with the plan's measured choices pinned, the scene file written next to its
+ * sound: a row runs on the plan of row G.rep[r], retuned, and at orders >= 2 a fresh plan of the
+ * row's own scene could measure another feeding set or source interval (MATH §6, D12), so that
+ * reissner-render STEM.ini would not reproduce it.  On the Volterra engine at orders >= 2:
+ * synth.feed = kfeed when it was 0 (auto) and synth.tolerance != 0, synth.source_interval = D
+ * when it was 0 (auto) with synth.hold = cubic.  0 if a key pinned gets a value below 1 (a scene
+ * file without the pins). */
+static int pin_plan(const reissner_scene *s, int kfeed, int D, reissner_scene *out)
+{
+    int ok = 1;
+    *out = *s;
+    if (s->engine != REISSNER_ENGINE_VOLTERRA || s->order < 2) return 1;
+    if (s->feed == 0 && s->tolerance != 0) out->feed = kfeed, ok &= kfeed >= 1;
+    if (s->source_interval == 0 && s->synth_hold == REISSNER_HOLD_CUBIC)
+        out->source_interval = D, ok &= D >= 1;
+    return ok;
+}
+
+/* A row is complete when its record says ok, its scene file is its scene with the choices of
+ * the plan it ran on pinned (pin_plan, the choices as the record gives them) and its sound has
+ * the scene's frames and channels. */
 static int row_complete(int r)
 {
     const char *nm = G.rows[r].cell[G.out_col];
@@ -884,12 +904,20 @@ static int row_complete(int r)
     path_of(p, sizeof p, st, ".json");
     FILE *f = fopen(p, "rb");
     if (!f) return 0;
-    char head[2048]; /* the status follows the row, output and scene (at most 2 x 400 bytes) */
-    size_t n = fread(head, 1, sizeof head - 1, f);
+    char *rec = NULL;
+    size_t cap = 0;
+    const ssize_t n = getline(&rec, &cap, f);
     fclose(f);
-    head[n] = 0;
-    if (!strstr(head, "\"status\":\"ok\"")) return 0;
-    char *text = scene_string(&G.scenes[r]);
+    int kf = 0, D = 0;
+    const char *pl = n > 0 ? strstr(rec, "\"plan\":{\"kfeed\":") : NULL, *q;
+    if (pl && sscanf(pl + strlen("\"plan\":{\"kfeed\":"), "%d", &kf) == 1 &&
+        (q = strstr(pl, "\"source_interval\":")))
+        D = atoi(q + strlen("\"source_interval\":"));
+    const int ok = n > 0 && strstr(rec, "\"status\":\"ok\"");
+    free(rec);
+    reissner_scene pinned;
+    if (!ok || !pin_plan(&G.scenes[r], kf, D, &pinned)) return 0;
+    char *text = scene_string(&pinned);
     path_of(p, sizeof p, st, ".ini");
     int same = text && file_equals(p, text);
     free(text);
@@ -1004,6 +1032,19 @@ static void write_record(FILE *f, int r, const base_t *b, const row_result *res)
             jkey(f, "first_order"), fprintf(f, "%d}", mb->set.first_order[fam]);
         }
         fputs("}}", f);
+    }
+    if (G.syn && s->order >= 2) { /* the plan's choices (its row: cost.plan_row), pinned in STEM.ini */
+        const reissner_model *m = reissner_synth_model(G.syn);
+        int kf;
+        double fe, te;
+        const int nf = reissner_model_feeding(m, &kf, NULL, &fe);
+        const int D = reissner_model_source_interval(m, &te);
+        fputc(',', f), jkey(f, "plan"), fputc('{', f);
+        jkey(f, "kfeed"), fprintf(f, "%d,", kf);
+        jkey(f, "feeding_modes"), fprintf(f, "%d,", nf);
+        jkey(f, "feed_error_db"), jnum(f, fe), fputc(',', f);
+        jkey(f, "source_interval"), fprintf(f, "%d,", D);
+        jkey(f, "interval_error_db"), jnum(f, te), fputc('}', f);
     }
     if (res->rendered) {
         fputc(',', f), jkey(f, "peak"), fputc('[', f);
@@ -1234,7 +1275,14 @@ static int run_row(int r, const base_t *b, row_result *res, char *errbuf)
         goto failed;
     }
     free(G.scene_text);
-    G.scene_text = scene_string(s);
+    {
+        const reissner_model *m = reissner_synth_model(G.syn); /* NULL for the reference */
+        int kf = 0;
+        reissner_model_feeding(m, &kf, NULL, NULL);
+        reissner_scene pinned;
+        pin_plan(s, kf, reissner_model_source_interval(m, NULL), &pinned);
+        G.scene_text = scene_string(&pinned);
+    }
     if (!G.scene_text) {
         bprintf(e2, sizeof e2, "out of memory writing the scene");
         goto failed;
