@@ -343,14 +343,14 @@ START_TEST(feed_key)
     int kf0, kf1;
     double ferr0, ferr1, terr;
     const int nf0 = reissner_model_feeding(m, &kf0, NULL, &ferr0);
-    const int D0 = reissner_model_source_interval(m, NULL), K = reissner_model_modal(m)->set.K;
+    const int Dauto = reissner_model_source_interval(m, NULL), K = reissner_model_modal(m)->set.K;
     reissner_model_free(m);
     TU_REPORT("feed_key: auto plan: Kfeed %d of K = %d (%d modes feed, %.1f dB), D = %d\n", kf0,
-              K, nf0, ferr0, D0);
-    ck_assert_msg(kf0 < K && D0 > 1, "the auto plan feeds every mode or takes D = 1: no test");
+              K, nf0, ferr0, Dauto);
+    ck_assert_msg(kf0 < K && Dauto > 1, "the auto plan feeds every mode or takes D = 1: no test");
     /* the choices given: the same samples, nothing measured */
     snprintf(kfs, sizeof kfs, "%d", kf0);
-    snprintf(Ds, sizeof Ds, "%d", D0);
+    snprintf(Ds, sizeof Ds, "%d", Dauto);
     const char *const pinkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs},
                                     {"synth.source_interval", Ds}};
     m = plan_kv("steel-e2", 2, 0.3, pinkv, 3);
@@ -371,15 +371,15 @@ START_TEST(feed_key)
     render_kv("steel-e2", 2, 0.3, pinkv, 3, NULL, yb, NULL, &lb, NULL, NULL, NULL);
     ck_assert_int_eq(la, lb);
     ck_assert_msg(memcmp(ya, yb, sizeof ya) == 0, "synth.feed = %d, source_interval = %d: the "
-                  "samples differ from the auto plan's", kf0, D0);
+                  "samples differ from the auto plan's", kf0, Dauto);
     /* the set given, the interval auto: budgeted with all of the tolerance (-60 dB) less 3 dB */
     const char *const givenkv[][2] = {{"synth.modes", "32"}, {"synth.feed", kfs}};
     m = plan_kv("steel-e2", 2, 0.3, givenkv, 2);
-    const int D1 = reissner_model_source_interval(m, &terr);
+    const int Dgiven = reissner_model_source_interval(m, &terr);
     reissner_model_free(m);
     TU_REPORT("feed_key: synth.feed = %d, interval auto: D = %d, measured %.1f dB (budget "
-              "-63 dB)\n", kf0, D1, terr);
-    ck_assert_msg(D1 >= 1 && terr <= -63.0, "D = %d, %.1f dB", D1, terr);
+              "-63 dB)\n", kf0, Dgiven, terr);
+    ck_assert_msg(Dgiven >= 1 && terr <= -63.0, "D = %d, %.1f dB", Dgiven, terr);
     /* above K: every mode, the samples of synth.tolerance = 0 (both at every step) */
     const char *const allkv[][2] = {{"synth.modes", "32"}, {"synth.feed", "100000"},
                                     {"synth.source_interval", "1"}};

@@ -1033,7 +1033,8 @@ static void write_record(FILE *f, int r, const base_t *b, const row_result *res)
         }
         fputs("}}", f);
     }
-    if (G.syn && s->order >= 2) { /* the plan's choices (its row: cost.plan_row), pinned in STEM.ini */
+    /* the plan's choices (its row: cost.plan_row), pinned in STEM.ini */
+    if (G.syn && s->order >= 2) {
         const reissner_model *m = reissner_synth_model(G.syn);
         int kf;
         double fe, te;
