@@ -80,6 +80,7 @@ struct reissner_reference {
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
     double aa_gram[AA_MS * AA_MS]; /* ΔF_a · ΔF_c by physical slot, kept as slots are written */
+    int uniform;      /* the rule is the uniform grid's trapezoid rule (FFT transforms) */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
     double *symbuf;   /* its allocation */
@@ -318,6 +319,17 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
     return REISSNER_OK;
 }
 
+/* Every term of the weak integrand keeps the sin/cos parity of its component (twist = free, or no
+ * torsion mode): its even extension is smooth and 2L-periodic, so the trapezoid rule of a uniform
+ * grid converges geometrically (§6), its fields and projections by r2r transforms. */
+static int parity_kept(const reissner_modal *mb)
+{
+    if (mb->beam.twist == REISSNER_TWIST_FREE) return 1;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == REISSNER_FAM_TORSION) return 0;
+    return 1;
+}
+
 static int gl_points(double P)
 {
     int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
@@ -332,9 +344,15 @@ static reissner_status rule_nonlinear(reissner_reference *r, int np, const doubl
 {
     reissner_status st;
     rs_grid_free(&r->grid);
-    r->np = np;
-    if ((st = rs_grid_init(&r->grid, &r->modal, np, NULL, NULL, err))) return st;
-    r->symw = grid_symmetric(&r->grid) ? r->symbuf : NULL;
+    if (r->uniform) {
+        if ((st = rs_grid_init_uniform(&r->grid, &r->modal, np, err))) return st;
+        r->np = np + 1;
+        r->symw = NULL;
+    } else {
+        r->np = np;
+        if ((st = rs_grid_init(&r->grid, &r->modal, np, NULL, NULL, err))) return st;
+        r->symw = grid_symmetric(&r->grid) ? r->symbuf : NULL;
+    }
     memset(r->r0, 0, (size_t)r->n * sizeof(double));
     residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
     nonlinear(r, x, xd, xa, F, Nout, lin);
@@ -367,11 +385,11 @@ static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
         xa[j] = m->omega > 0 ? -p : 0.0;
     }
     reissner_status st;
-    int np = r->np;
+    int np = r->uniform ? r->grid.nint : r->np;
     double e = INFINITY;
     for (;;) {
         double lin;
-        if ((st = rule_nonlinear(r, 2 * np, x, xd, xa, A, Nb, &lin, err)) ||
+        if ((st = rule_nonlinear(r, r->uniform ? rs_fft_size(2 * np) : 2 * np, x, xd, xa, A, Nb, &lin, err)) ||
             (st = rule_nonlinear(r, np, x, xd, xa, A, Na, &lin, err)))
             return st;
         double d = 0, sz = 0;
@@ -382,8 +400,12 @@ static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
         e = sz > 0 ? d / sz : 0.0;
         /* done when within the tolerance, or below the rounding floor of the linear terms (at
          * tiny amplitudes N is itself mostly that floor: the fixed point's own limit, D9) */
+#ifdef REF_TRACE
+        fprintf(stderr, "rule %d: e %.3g d/lin %.3g\n", np, e, d / lin);
+#endif
         if (e <= REF_RULE_TOL || d <= 1e-13 * lin || np >= np_max) break;
         np = (int)ceil(1.5 * np);
+        if (r->uniform) np = rs_fft_size(np);
         if (np > np_max) np = np_max;
     }
     r->rule_error = e;
@@ -461,9 +483,14 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->np = gl_points(P);
     const int np_max = 4 * r->np;
     if (s->ref_integrator == REISSNER_REF_STIFF) r->np = gl_points(REF_RULE_P0 * (kmax > 0 ? kmax : 1));
+    r->uniform = s->ref_integrator == REISSNER_REF_STIFF && parity_kept(&r->modal);
     int fail = 0;
-    const size_t K1 = (size_t)kmax + 1, np = 2 * (size_t)np_max; /* work buffers: the check too */
-    if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
+    /* work buffers: the check's doubled rule too (a uniform one of rs_fft_size(2 nint) + 1) */
+    const size_t K1 = (size_t)kmax + 1, np = (size_t)rs_fft_size(2 * np_max) + 1;
+    if (r->uniform) {
+        if ((st = rs_grid_init_uniform(&r->grid, &r->modal, rs_fft_size(kmax + 1), err))) goto fail;
+        r->np = r->grid.np;
+    } else if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
     if ((st = rs_grid_init_load(&r->lgrid, &r->modal, s->excite_position, s->excite_width, err)))
         goto fail;
     r->nl = r->lgrid.np;
@@ -512,7 +539,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
         reissner_decimator_align(r->dec, 1);
     }
     /* the stiff integrator folds the symmetric Gauss grid (the collocation one stays as it was) */
-    if (s->ref_integrator == REISSNER_REF_STIFF && grid_symmetric(&r->grid)) r->symw = r->symbuf;
+    if (s->ref_integrator == REISSNER_REF_STIFF && !r->uniform && grid_symmetric(&r->grid)) r->symw = r->symbuf;
     memset(&r->unit_load, 0, sizeof r->unit_load);
     r->unit_load.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     for (int i = 0; i < 3; i++) {
