@@ -5,6 +5,8 @@
  * transverse frequencies. */
 #include <string.h>
 #include "testutil.h"
+#include "operators_planar.h"
+#include "reissner/operators.h"
 #include "reissner/reference.h"
 #include "reissner/synth.h"
 
@@ -313,6 +315,52 @@ START_TEST(reference_phantom_partials)
 }
 END_TEST
 
+/* The planar operators (operators_planar.h) against the general ones on planar states: the
+ * default steel string's beam, random states in the e1–e2 plane with rotations up to 3 rad (the
+ * series and the closed forms of D2 both), displacements up to 2 mm and their rates at audio and
+ * MHz scales.  Asserted: the general operators' out-of-plane components vanish (the invariance the
+ * planar path rests on) and the in-plane ones agree within 1e-13 of each vector's largest term
+ * (measured: 1.6e-15). */
+START_TEST(reference_planar_operators)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    char err[REISSNER_ERRLEN];
+    reissner_beam b;
+    ck_assert_msg(reissner_beam_init(&b, &s.beam, err) == 0, "%s", err);
+    unsigned long long seed = 17;
+    double worst = 0, off = 0;
+    for (int t = 0; t < 2000; t++) {
+        const double th = t < 1000 ? 1e-3 : 3.0, d = 2e-3, w = 2 * PI * 2e4;
+        reissner_point pt;
+        memset(&pt, 0, sizeof pt);
+        double *f[4] = {pt.u, pt.du, pt.ut, pt.utt};
+        const double sc[4] = {1.0, 30.0, w, w * w}; /* per field: X-derivative, rates */
+        for (int q = 0; q < 4; q++) {
+            f[q][2] = tu_rand(&seed, -th, th) * sc[q];
+            f[q][3] = tu_rand(&seed, -d, d) * sc[q];
+            f[q][4] = tu_rand(&seed, -d, d) * sc[q];
+        }
+        double P[6], Q[6], p3[3], q3[3], in[4][3];
+        for (int q = 0; q < 4; q++)
+            for (int c = 0; c < 3; c++) in[q][c] = f[q][2 + c];
+        reissner_exact_weak_vectors(&b, &pt, NULL, P, Q);
+        rs_exact_weak_vectors_planar(&b, in[0], in[1], in[2], in[3], p3, q3);
+        double sp = 0, sq = 0, e = 0;
+        for (int c = 0; c < 6; c++) sp = fmax(sp, fabs(P[c])), sq = fmax(sq, fabs(Q[c]));
+        for (int c = 0; c < 3; c++)
+            e = fmax(e, fmax(fabs(P[2 + c] - p3[c]) / sp, fabs(Q[2 + c] - q3[c]) / sq));
+        const int out[3] = {0, 1, 5};
+        for (int c = 0; c < 3; c++)
+            off = fmax(off, fmax(fabs(P[out[c]]) / sp, fabs(Q[out[c]]) / sq));
+        worst = fmax(worst, e);
+    }
+    if (tu_verbose()) printf("planar: largest difference %.3e, out of plane %.3e\n", worst, off);
+    ck_assert_msg(off == 0, "out-of-plane components %.3e", off);
+    ck_assert_msg(worst < 1e-13, "planar against general operators: %.3e", worst);
+}
+END_TEST
+
 /* Step-size resonances (D13): the 1-mode steel string, undamped (5 modes: bending k = 1, the two
  * MHz shear modes, axial k = 1, 2), with the sample rate chosen so that the axial k = 2 mode sits
  * at ω h = π, 2π or 3π, each ± 1 %, and the bending mode set ringing at 0.5 mm (its tension
@@ -522,6 +570,7 @@ Suite *reference_suite(void)
     TCase *tc = tcase_create("exact");
     tcase_set_timeout(tc, tu_long() ? 7200 : 300);
     tcase_add_test(tc, reference_tiny_equals_linear);
+    tcase_add_test(tc, reference_planar_operators);
     tcase_add_test(tc, reference_resonance);
     if (!tu_quick()) { /* the long runs (20 s) stay out of valgrind's quick pass */
         tcase_add_test(tc, reference_energy_order);

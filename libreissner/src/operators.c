@@ -3,6 +3,7 @@
 #include <string.h>
 #include "reissner/operators.h"
 #include "reissner/se3.h"
+#include "operators_planar.h"
 
 static void vec6_axpy(double *y, double a, const double *x)
 {
@@ -154,4 +155,58 @@ void reissner_exact_centroid(const reissner_beam *b, double X, const double u[6]
     for (int i = 0; i < 3; i++) x[i] = V[3 * i] * u[3] + V[3 * i + 1] * u[4] + V[3 * i + 2] * u[5];
     x[0] += b->lambda * X;
     if (R) reissner_so3_exp(u, R);
+}
+
+/* The weak vectors of reissner_exact_weak_vectors (no load) for a state in the e1–e2 plane,
+ * u = (0, 0, θ, b1, b2, 0) and its rates likewise: the same closed forms (D1–D3, D5) restricted to
+ * the plane, which they leave invariant (a ∥ e3 ⊥ b, so s = a·b = 0):
+ *   dexp_{-u} = [[1, 0], [d, A2]] on (θ; b1, b2), A2 = [[α, β], [−β, α]], d = Q(a, b) e3
+ *   = (γ b1 − δ b2, δ b1 + γ b2), α = sin θ/θ = 1 − c2 θ², β = c1 θ, γ = c2 θ, δ = c1, and its
+ *   derivative along w: [[0, 0], [w_θ (γ′ b1 − δ′ b2, δ′ b1 + γ′ b2) + (γ w1 − δ w2, δ w1 + γ w2),
+ *   w_θ A2′]], α′ = −2 c2 θ + 2 c4 θ³, β′ = c1 + E1 θ², γ′ = c2 − 2 c4 θ², δ′ = E1 θ;
+ *   ad_xᵀ y = (y1 x2 − y2 x1; y2 x_θ, −y1 x_θ).
+ * The scalar functions are reissner_se3_coefficients' (D2's switches).  u, du, ut, utt, P, Q hold
+ * the components (θ, b1, b2). */
+void rs_exact_weak_vectors_planar(const reissner_beam *b, const double u[3], const double du[3],
+                                  const double ut[3], const double utt[3], double P[3],
+                                  double Q[3])
+{
+    double k[9];
+    const double th = u[0], b1 = u[1], b2 = u[2], lam = b->lambda;
+    reissner_se3_coefficients(th, k);
+    const double c1 = k[1], c2 = k[2], c4 = k[4], E1 = k[5], t2 = th * th;
+    const double al = k[0], be = c1 * th, ga = c2 * th, de = c1;
+    const double alp = 2.0 * th * (c4 * t2 - c2), bep = c1 + E1 * t2, gap = c2 - 2.0 * c4 * t2,
+                 dep = E1 * th;
+    const double d1 = ga * b1 - de * b2, d2 = de * b1 + ga * b2;
+    /* the derivative's θ column without its w_θ part: (γ′ b1 − δ′ b2, δ′ b1 + γ′ b2) */
+    const double e1p = gap * b1 - dep * b2, e2p = dep * b1 + gap * b2;
+    /* T = D u̇; Ṫ = D ü + D′[u̇] u̇ */
+    const double wt = ut[0], w1 = ut[1], w2 = ut[2];
+    const double T0 = wt, T1 = d1 * wt + al * w1 + be * w2, T2 = d2 * wt - be * w1 + al * w2;
+    const double dd1 = wt * e1p + ga * w1 - de * w2, dd2 = wt * e2p + de * w1 + ga * w2;
+    const double Td0 = utt[0];
+    const double Td1 = d1 * utt[0] + al * utt[1] + be * utt[2] + dd1 * wt +
+                       wt * (alp * w1 + bep * w2);
+    const double Td2 = d2 * utt[0] - be * utt[1] + al * utt[2] + dd2 * wt +
+                       wt * (-bep * w1 + alp * w2);
+    /* ε1 = u′ + ad_{ξ0} u = (θ′, b1′, b2′ − λθ); Ξ = ξ0 + D ε1; Λ = Λ0 + Σ D ε1 */
+    const double x0 = du[0], x1 = du[1], x2 = du[2] - lam * th;
+    const double X0 = x0, dev1 = d1 * x0 + al * x1 + be * x2, X2 = d2 * x0 - be * x1 + al * x2;
+    const double X1 = dev1 + lam;
+    const double L0 = b->Sigma[2] * X0, L1 = b->Sigma[3] * dev1 + b->N0, L2 = b->Sigma[4] * X2;
+    /* F = J Ṫ − ad_Tᵀ J T + ad_Ξᵀ Λ */
+    const double J0 = b->J[2] * T0, J1 = b->J[3] * T1, J2 = b->J[4] * T2;
+    const double F0 = b->J[2] * Td0 - (J1 * T2 - J2 * T1) + (L1 * X2 - L2 * X1);
+    const double F1 = b->J[3] * Td1 - J2 * T0 + L2 * X0;
+    const double F2 = b->J[4] * Td2 + J1 * T0 - L1 * X0;
+    (void)J0;
+    /* P = Dᵀ F + (D′[u′])ᵀ Λ,  Q = Dᵀ Λ */
+    const double q1 = x0 * e1p + ga * du[1] - de * du[2], q2 = x0 * e2p + de * du[1] + ga * du[2];
+    P[0] = F0 + d1 * F1 + d2 * F2 + q1 * L1 + q2 * L2;
+    P[1] = al * F1 - be * F2 + x0 * (alp * L1 - bep * L2);
+    P[2] = be * F1 + al * F2 + x0 * (bep * L1 + alp * L2);
+    Q[0] = L0 + d1 * L1 + d2 * L2;
+    Q[1] = al * L1 - be * L2;
+    Q[2] = be * L1 + al * L2;
 }

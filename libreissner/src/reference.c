@@ -13,6 +13,7 @@
 #include <stdio.h>
 #endif
 #include "fieldgrid.h"
+#include "operators_planar.h"
 #include "outputs.h"
 #include "internal.h"
 #include "reissner/decimator.h"
@@ -80,6 +81,7 @@ struct reissner_reference {
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
     double aa_gram[AA_MS * AA_MS]; /* ΔF_a · ΔF_c by physical slot, kept as slots are written */
+    int plane;        /* 2: every mode in the e1–e2 plane (a3, b1, b2), 1: e1–e3; 0: 3D */
     int uniform;      /* the rule is the uniform grid's trapezoid rule (FFT transforms) */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
@@ -330,6 +332,20 @@ static int parity_kept(const reissner_modal *mb)
     return 1;
 }
 
+/* The plane every mode moves in: 2 when no mode has an a1, a2 or b3 component (the e1–e2 plane),
+ * 1 when none has a1, a3 or b2 (e1–e3); 0 otherwise.  The model keeps a planar state planar (an
+ * isotropic section), so the residual may use the planar operators there. */
+static int planar(const reissner_modal *mb)
+{
+    int used[6] = {0};
+    for (int j = 0; j < mb->n; j++)
+        for (int c = 0; c < 6; c++) used[c] |= mb->modes[j].coef[c] != 0;
+    if (used[0]) return 0;
+    if (!used[1] && !used[5]) return 2;
+    if (!used[2] && !used[4]) return 1;
+    return 0;
+}
+
 static int gl_points(double P)
 {
     int np = (int)ceil(RS_PI * P / 4.0 + 9.0 * cbrt(P));
@@ -484,6 +500,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     const int np_max = 4 * r->np;
     if (s->ref_integrator == REISSNER_REF_STIFF) r->np = gl_points(REF_RULE_P0 * (kmax > 0 ? kmax : 1));
     r->uniform = s->ref_integrator == REISSNER_REF_STIFF && parity_kept(&r->modal);
+    r->plane = s->ref_integrator == REISSNER_REF_STIFF ? planar(&r->modal) : 0;
     int fail = 0;
     /* work buffers: the check's doubled rule too (a uniform one of rs_fft_size(2 nint) + 1) */
     const size_t K1 = (size_t)kmax + 1, np = (size_t)rs_fft_size(2 * np_max) + 1;
@@ -781,16 +798,38 @@ static void residual(reissner_reference *r, const double *x, const double *xd, c
         sym_fields(r, a0, xd ? a1 : NULL, xa ? a2 : NULL, r->fld);
     } else
         grid_fields(r, &r->grid, x, xd, xa, r->fld);
-    for (size_t p = 0; p < np; p++) {
-        reissner_point pt;
-        double P[6], Q[6];
-        point_at(r->fld, np, p, &pt);
-        reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
-        for (int c = 0; c < 6; c++) {
-            r->PQ[c * np + p] = r->grid.w[p] * P[c];
-            r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
+    if (r->plane) { /* a planar state: the restricted operators, components (ca, b1, cb) */
+        const int ca = r->plane == 2 ? 2 : 1, cb = r->plane == 2 ? 4 : 5;
+        const double sa = r->plane == 2 ? 1.0 : -1.0; /* the e1–e3 plane turned onto e1–e2 */
+        const double *f = r->fld;
+        for (size_t p = 0; p < np; p++) {
+            double u[4][3], P[3], Q[3];
+            static const int fr[4] = {0, 1, 3, 4}; /* u, u′, u̇, ü */
+            for (int q = 0; q < 4; q++) {
+                u[q][0] = sa * f[(size_t)(fr[q] * 6 + ca) * np + p];
+                u[q][1] = f[(size_t)(fr[q] * 6 + 3) * np + p];
+                u[q][2] = f[(size_t)(fr[q] * 6 + cb) * np + p];
+            }
+            rs_exact_weak_vectors_planar(&r->beam, u[0], u[1], u[2], u[3], P, Q);
+            const double w = r->grid.w[p];
+            r->PQ[ca * np + p] = sa * w * P[0];
+            r->PQ[3 * np + p] = w * P[1];
+            r->PQ[cb * np + p] = w * P[2];
+            r->PQ[(6 + ca) * np + p] = sa * w * Q[0];
+            r->PQ[(6 + 3) * np + p] = w * Q[1];
+            r->PQ[(6 + cb) * np + p] = w * Q[2];
         }
-    }
+    } else
+        for (size_t p = 0; p < np; p++) {
+            reissner_point pt;
+            double P[6], Q[6];
+            point_at(r->fld, np, p, &pt);
+            reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
+            for (int c = 0; c < 6; c++) {
+                r->PQ[c * np + p] = r->grid.w[p] * P[c];
+                r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
+            }
+        }
     if (r->symw) sym_project(r, r->PQ, r->PQ + 6 * np, r->Rk);
     else rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
     /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
