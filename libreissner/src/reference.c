@@ -25,6 +25,12 @@
 
 #define NODES 2    /* the collocation integrator (D9) */
 #define SNODES 3   /* the stiff integrator (D13) */
+/* the stiff integrator's initial guess: N at the next step's nodes extrapolated by the polynomial
+ * through the last REF_EXTP node values of the last REF_HIST steps of equal length (D13) */
+#define REF_HIST 2
+#ifndef REF_EXTP
+#define REF_EXTP 5
+#endif
 #define REF_CAP_DEFAULT 512
 #define FP_MAXIT 60
 #ifndef AA_M
@@ -77,7 +83,9 @@ struct reissner_reference {
     double Lc[SNODES * SNODES]; /* Lagrange basis through the nodes, monomial coefficients */
     double hprev;     /* the last step's length (the extrapolation of N) */
     double *save;     /* REF_LEVELS × n × (2 + ns): the state before a step, for a retry */
-    double *Nprev;    /* ns × n */
+    double *Nprev;    /* 2 × ns × n: the last step's node values of N, then the step's before */
+    int nhist;        /* how many of those steps (0, 1, 2) had the length hprev */
+    double extw[SNODES * REF_HIST * SNODES]; /* that extrapolation to the next step's nodes */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
     double aa_gram[AA_MS * AA_MS]; /* ΔF_a · ΔF_c by physical slot, kept as slots are written */
@@ -133,7 +141,9 @@ static double *alloc0(size_t n, int *fail)
  * linear flow is exact.  Below π with a margin: exponential collocation resonates with the node
  * sampling near ω h = π (D9), and the classical collocation damps free oscillations of modes
  * it does not resolve. */
+#ifndef REF_THETA
 #define REF_THETA 2.0
+#endif
 /* A step whose fixed point does not converge within FP_COARSE iterations is redone as two of
  * half the length, down to h/2^(REF_LEVELS − 1) (there FP_MAXIT iterations, then counted). */
 #define REF_LEVELS 6
@@ -307,6 +317,26 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
         for (int q = 0; q < S; q++) L[k * S + q] = p[q] / den;
     }
     memcpy(r->Lc, L, sizeof L);
+    /* the initial guess's weights: from the last REF_HIST steps' nodes (c_k − 1 for the last,
+     * c_k − 2 for the one before, in units of the step) to the next step's c_i, through the most
+     * recent REF_EXTP of them (the last step's nodes, then the one's before from its end back) */
+    {
+        const int H = REF_HIST * S;
+        double t[REF_HIST * SNODES];
+        int use[REF_HIST * SNODES];
+        for (int m = 0; m < H; m++) {
+            const int q = m / S, k = m % S;
+            t[m] = r->c[k] - 1.0 - q;
+            use[m] = q == 0 || q * S + (S - 1 - k) < REF_EXTP;
+        }
+        for (int i = 0; i < S; i++)
+            for (int m = 0; m < H; m++) {
+                double w = use[m];
+                for (int l = 0; l < H && w != 0; l++)
+                    if (l != m && use[l]) w *= (r->c[i] - t[l]) / (t[m] - t[l]);
+                r->extw[i * H + m] = w;
+            }
+    }
     r->n_stiff = 0;
     const size_t per = (size_t)S * 2 * (2 + S);
     for (int l = 0; l < REF_LEVELS; l++)
@@ -524,8 +554,8 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->nodeetad = alloc0((size_t)n * SNODES, &fail);
     r->nodeacc = alloc0((size_t)n * SNODES, &fail);
     r->tab = alloc0((size_t)REF_LEVELS * n * SNODES * 2 * (2 + SNODES), &fail);
-    r->save = alloc0((size_t)REF_LEVELS * n * (2 + SNODES), &fail);
-    r->Nprev = alloc0((size_t)n * SNODES, &fail);
+    r->save = alloc0((size_t)REF_LEVELS * n * (2 + REF_HIST * SNODES), &fail);
+    r->Nprev = alloc0((size_t)n * REF_HIST * SNODES, &fail);
     r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
     r->frame = alloc0(REISSNER_MAX_OUTPUTS, &fail);
     r->yout = alloc0(REISSNER_MAX_OUTPUTS, &fail);
@@ -606,7 +636,8 @@ void reissner_reference_reset(reissner_reference *r)
     memset(r->etad, 0, n * sizeof(double));
     memset(r->bN0, 0, n * sizeof(double));
     memset(r->bN1, 0, n * sizeof(double));
-    memset(r->Nprev, 0, n * SNODES * sizeof(double));
+    memset(r->Nprev, 0, n * REF_HIST * SNODES * sizeof(double));
+    r->nhist = 0;
     r->hprev = r->h;
     r->fprev = 0;
     r->fout_prev = 0;
@@ -647,7 +678,8 @@ void reissner_reference_set_state(reissner_reference *r, const double *eta, cons
     if (etadot) memcpy(r->etad, etadot, (size_t)r->n * sizeof(double));
     memset(r->bN0, 0, (size_t)r->n * sizeof(double));
     memset(r->bN1, 0, (size_t)r->n * sizeof(double));
-    memset(r->Nprev, 0, (size_t)r->n * SNODES * sizeof(double));
+    memset(r->Nprev, 0, (size_t)r->n * REF_HIST * SNODES * sizeof(double));
+    r->nhist = 0;
     r->aa_have = 0;
 }
 
@@ -1122,21 +1154,28 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
     const double h = ldexp(r->h, -level);
     const size_t per = (size_t)S * 2 * W;
     const double *tab = &r->tab[(size_t)level * n * per];
-    /* initial guess: the previous step's node values, extrapolated by their Lagrange polynomial
-     * to this step's nodes (the previous step may have had another length: then the carried
-     * Anderson history, which belongs to that length, is dropped) */
+    /* initial guess: after REF_HIST steps of this length, the node values of N extrapolated by
+     * the polynomial through the last REF_EXTP of theirs (extw); else the previous step's, by
+     * their Lagrange polynomial (rescaled when the previous step had another length: then the
+     * carried Anderson history, which belongs to that length, is dropped too) */
     if (h != r->hprev) r->aa_have = 0;
-    double ext[SNODES * SNODES];
-    for (int i = 0; i < S; i++)
-        for (int k = 0; k < S; k++) {
-            double u = 1.0 + r->c[i] * h / r->hprev, v = 0, um = 1.0;
-            for (int q = 0; q < S; q++, um *= u) v += r->Lc[k * S + q] * um;
-            ext[i * S + k] = v;
-        }
+    double ext[SNODES * REF_HIST * SNODES];
+    int K = REF_HIST * S;
+    if (r->nhist >= REF_HIST && h == r->hprev)
+        memcpy(ext, r->extw, sizeof ext);
+    else {
+        K = S;
+        for (int i = 0; i < S; i++)
+            for (int k = 0; k < S; k++) {
+                double u = 1.0 + r->c[i] * h / r->hprev, v = 0, um = 1.0;
+                for (int q = 0; q < S; q++, um *= u) v += r->Lc[k * S + q] * um;
+                ext[i * S + k] = v;
+            }
+    }
     for (int i = 0; i < S; i++)
         for (int j = 0; j < n; j++) {
             double v = 0;
-            for (int k = 0; k < S; k++) v += ext[i * S + k] * r->Nprev[k * n + j];
+            for (int k = 0; k < K; k++) v += ext[i * K + k] * r->Nprev[k * n + j];
             r->N[i * n + j] = v;
         }
     int it, ok = 0;
@@ -1200,8 +1239,10 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
         r->eta[j] = xx;
         r->etad[j] = vv;
         r->beta0[j] = g[S - 1]; /* forcing at the step end, for the outputs */
+        for (int k = REF_HIST * S - 1; k >= S; k--) r->Nprev[k * n + j] = r->Nprev[(k - S) * n + j];
         for (int k = 0; k < S; k++) r->Nprev[k * n + j] = r->N[k * n + j];
     }
+    r->nhist = h == r->hprev ? (r->nhist < REF_HIST ? r->nhist + 1 : REF_HIST) : 1;
     r->hprev = h;
     return ok;
 }
@@ -1211,11 +1252,12 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
 static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
 {
     const int n = r->n, S = r->ns, fine = level + 1 >= REF_LEVELS;
-    double *sv = &r->save[(size_t)level * n * (2 + S)];
+    double *sv = &r->save[(size_t)level * n * (2 + REF_HIST * S)];
     const double hp = r->hprev;
+    const int nh = r->nhist;
     memcpy(sv, r->eta, (size_t)n * sizeof(double));
     memcpy(sv + n, r->etad, (size_t)n * sizeof(double));
-    memcpy(sv + 2 * n, r->Nprev, (size_t)(S * n) * sizeof(double));
+    memcpy(sv + 2 * n, r->Nprev, (size_t)(REF_HIST * S * n) * sizeof(double));
     if (stiff_step(r, level, Fa, Fs, fine ? FP_MAXIT : FP_COARSE)) return 1;
     if (fine) {
         r->stats.failures++; /* kept, and counted: an unconverged step */
@@ -1223,8 +1265,9 @@ static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
     }
     memcpy(r->eta, sv, (size_t)n * sizeof(double));
     memcpy(r->etad, sv + n, (size_t)n * sizeof(double));
-    memcpy(r->Nprev, sv + 2 * n, (size_t)(S * n) * sizeof(double));
+    memcpy(r->Nprev, sv + 2 * n, (size_t)(REF_HIST * S * n) * sizeof(double));
     r->hprev = hp;
+    r->nhist = nh;
     r->aa_have = 0;
     r->stats.refined++;
     const double hh = ldexp(r->h, -level - 1);
