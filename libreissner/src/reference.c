@@ -39,7 +39,9 @@
 /* the stiff integrator's Anderson memory (its history is carried across steps, D13): measured
  * on the default scene, 6 / 12 / 20 / 32 give 3.85 / 3.40 / 3.22 / 3.12 iterations per step at
  * 0.3 N and 17.7 / 13.1 / 10.0 / 8.1 at 10 N (73, 1, 0, 0 refined steps); 20 costs least */
+#ifndef AA_MS
 #define AA_MS 20
+#endif
 #define AA_MAX (AA_M > AA_MS ? AA_M : AA_MS)
 
 struct reissner_reference {
@@ -693,15 +695,18 @@ void reissner_reference_get_stats(const reissner_reference *r, reissner_referenc
 
 /* Fields (u, u′, u″, u̇, ü) on grid g from the modal vectors (xd, xa may be NULL). */
 static void grid_fields(reissner_reference *r, const rs_grid *g, const double *x, const double *xd,
-                        const double *xa, double *fld)
+                        const double *xa, double *fld, unsigned long rows)
 {
     const size_t K1 = (size_t)r->kmax + 1;
     double *a0 = r->amp, *a1 = r->amp + 6 * K1, *a2 = r->amp + 12 * K1;
     rs_grid_amp(g, &r->modal, x, a0);
     if (xd) rs_grid_amp(g, &r->modal, xd, a1);
     if (xa) rs_grid_amp(g, &r->modal, xa, a2);
-    rs_grid_fields(g, a0, xd ? a1 : NULL, xa ? a2 : NULL, fld);
+    rs_grid_fields_rows(g, a0, xd ? a1 : NULL, xa ? a2 : NULL, fld, rows);
 }
+/* every field but u″, which the weak vectors do not read (it enters Ξ′ only) */
+#define REF_ROWS_WEAK (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(3) | RS_ROWS_FIELD(4))
+#define REF_ROWS_ALL (REF_ROWS_WEAK | RS_ROWS_FIELD(2))
 
 static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
 {
@@ -829,7 +834,7 @@ static void residual(reissner_reference *r, const double *x, const double *xd, c
         if (xa) rs_grid_amp(&r->grid, &r->modal, xa, a2);
         sym_fields(r, a0, xd ? a1 : NULL, xa ? a2 : NULL, r->fld);
     } else
-        grid_fields(r, &r->grid, x, xd, xa, r->fld);
+        grid_fields(r, &r->grid, x, xd, xa, r->fld, REF_ROWS_WEAK);
     if (r->plane) { /* a planar state: the restricted operators, components (ca, b1, cb) */
         const int ca = r->plane == 2 ? 2 : 1, cb = r->plane == 2 ? 4 : 5;
         const double sa = r->plane == 2 ? 1.0 : -1.0; /* the e1–e3 plane turned onto e1–e2 */
@@ -866,7 +871,7 @@ static void residual(reissner_reference *r, const double *x, const double *xd, c
     else rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
     /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
     if (F != 0) {
-        grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl);
+        grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl, RS_ROWS_FIELD(0));
         double *V = r->PQ; /* 6 × nl, reused */
         for (size_t i = 0; i < nl; i++) {
             reissner_point pt;
@@ -1388,7 +1393,7 @@ double reissner_reference_energy(const reissner_reference *r)
     if (!r) return NAN;
     reissner_reference *rw = (reissner_reference *)r; /* work buffers only */
     const size_t np = (size_t)r->np;
-    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld, REF_ROWS_ALL);
     double e = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
@@ -1407,7 +1412,7 @@ void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[
     reissner_reference *rw = (reissner_reference *)r;
     const size_t np = (size_t)r->np;
     const reissner_beam *b = &r->beam;
-    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld, REF_ROWS_ALL);
     Lw[0] = Lw[1] = Lw[2] = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
