@@ -101,6 +101,7 @@ struct reissner_reference {
     double fs_out, fout_prev;
     reissner_decimator *dec; /* NULL for M = 1 */
     double *frame, *yout;
+    double *outphi;   /* n_outputs × n × 18: φ, φ′, φ″ of every mode at each output's point */
 };
 
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
@@ -121,12 +122,18 @@ void reissner_reference_free(reissner_reference *r)
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
     reissner_decimator_free(r->dec);
-    double *arrs[] = {r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->frame, r->yout, r->proj, r->r0, r->fldl,
+    double *arrs[] = {r->outphi, r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->frame, r->yout, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
     for (size_t i = 0; i < sizeof arrs / sizeof arrs[0]; i++) free(arrs[i]);
     free(r);
+}
+
+/* The point an output reads: X = 0 for the support wrench. */
+static double output_x(const reissner_reference *r, const reissner_output *o)
+{
+    return o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * r->beam.L;
 }
 
 static double *alloc0(size_t n, int *fail)
@@ -560,6 +567,7 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->Nprev = alloc0((size_t)n * REF_HIST * SNODES, &fail);
     r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
     r->frame = alloc0(REISSNER_MAX_OUTPUTS, &fail);
+    r->outphi = alloc0((size_t)(s->n_outputs > 0 ? s->n_outputs : 1) * n * 18, &fail);
     r->yout = alloc0(REISSNER_MAX_OUTPUTS, &fail);
     r->beta0 = alloc0((size_t)n, &fail);
     r->beta1 = alloc0((size_t)n, &fail);
@@ -595,6 +603,11 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
         if (s->load_type == REISSNER_LOAD_FORCE) r->unit_load.f[i] = s->excite_direction[i];
         else r->unit_load.tau[i] = s->excite_direction[i];
     }
+    for (int o = 0; o < s->n_outputs; o++)
+        for (int j = 0; j < n; j++) {
+            double *ph = &r->outphi[((size_t)o * n + j) * 18];
+            reissner_mode_eval(&r->modal, j, output_x(r, &s->outputs[o]), ph, ph + 6, ph + 12);
+        }
     /* per-mode step coefficients and projections */
     for (int j = 0; j < n; j++) {
         const reissner_mode *m = &r->modal.modes[j];
@@ -1280,14 +1293,14 @@ static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
     return stiff_advance(r, level + 1, Fa + Fs * hh, Fs) && ok;
 }
 
-/* Fields (u, u′, u″, u̇, ü) at one point X from the modal state. */
-static void state_point(const reissner_reference *r, double X, const double *acc,
-                        reissner_point *pt)
+/* Fields (u, u′, u″, u̇, ü) at output o's point from the modal state, by the modes' values there
+ * (outphi: φ, φ′, φ″ of every mode, tabulated at plan time). */
+static void state_point(const reissner_reference *r, int o, const double *acc, reissner_point *pt)
 {
     memset(pt, 0, sizeof *pt);
-    for (int j = 0; j < r->n; j++) {
-        double phi[6], dphi[6], ddphi[6];
-        reissner_mode_eval(&r->modal, j, X, phi, dphi, ddphi);
+    const double *ph = &r->outphi[(size_t)o * r->n * 18];
+    for (int j = 0; j < r->n; j++, ph += 18) {
+        const double *phi = ph, *dphi = ph + 6, *ddphi = ph + 12;
         for (int c = 0; c < 6; c++) {
             pt->u[c] += r->eta[j] * phi[c];
             pt->du[c] += r->eta[j] * dphi[c];
@@ -1298,12 +1311,11 @@ static void state_point(const reissner_reference *r, double X, const double *acc
     }
 }
 
-static double output_value(const reissner_reference *r, const reissner_output *o, const double *acc)
+static double output_value(const reissner_reference *r, int o, const double *acc)
 {
     reissner_point pt;
-    double X = o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * r->beam.L;
-    state_point(r, X, acc, &pt);
-    return rs_output_exact(&r->beam, o, X, &pt);
+    state_point(r, o, acc, &pt);
+    return rs_output_exact(&r->beam, &r->scene.outputs[o], output_x(r, &r->scene.outputs[o]), &pt);
 }
 
 /* One internal sample: advance to the next internal instant with the input's value f there (the
@@ -1332,7 +1344,7 @@ static int internal_sample(reissner_reference *r, double f, double *frame, int *
     }
     double chk = 0;
     for (int o = 0; o < r->scene.n_outputs; o++) {
-        frame[o] = output_value(r, &r->scene.outputs[o], acc);
+        frame[o] = output_value(r, o, acc);
         chk += frame[o] - frame[o]; /* NaN for a non-finite output */
     }
     for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
