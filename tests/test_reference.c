@@ -370,9 +370,10 @@ END_TEST
  * their quasi-static response to the bending state, and that free oscillation, 8.2e-4 of the
  * energy, is damped within the first steps; after 200 steps the energy must stay within 1e-6 of
  * its value, with no unconverged step, over 2·10⁴ steps (10⁶ in make check-long).  Measured over
- * 2·10⁴ steps: 7e-11 at π, 3.9e-10 at 2π, 4.3e-9 at 3π, the last from the bending mode's own
- * error at ω h = 0.1, growing linearly; over 10⁶ steps 4.6e-10, 1.9e-8 and 2.2e-7 (9.3e-7 at 3π
- * with the mode at 1 mm, too near the bound: hence 0.5 mm).
+ * 2·10⁴ steps: 3.7e-9 at π, 4.8e-10 at 2π, 4.0e-9 at 3π, the last from the bending mode's own
+ * error at ω h = 0.1, growing linearly; over 10⁶ steps 1.8e-7, 2.4e-8 and 2.1e-7 (at π 4.6e-10
+ * with the three-node initial guess, which made the fixed point iterate further below its
+ * tolerance; 9.3e-7 at 3π with the mode at 1 mm, too near the bound: hence 0.5 mm).
  * And the collocation integrator must fail the same test at π (so that it can fail). */
 static double resonance_drift(const char *integrator, double target, long nsteps, int *bad)
 {
@@ -531,8 +532,8 @@ END_TEST
 
 /* Energy over a long lossless ring-out (D13): the 8-mode scene, undamped, the default 0.3 N
  * strike; from 2 ms (after the strike) the exact energy must stay within 1e-6 relative, with no
- * unconverged step, over 1 s in make check-long (measured 9.5e-10; 1.9e-11 with
- * reference.tolerance = 1e-12) and 50 ms in make check (the drift grows with the fixed point's
+ * unconverged step, over 1 s in make check-long (measured 1.15e-9; 1.9e-11 with
+ * reference.tolerance = 1e-12, before the five-node initial guess) and 50 ms in make check (the drift grows with the fixed point's
  * tolerance and the step's error, both far below the bound here). */
 START_TEST(reference_energy_drift)
 {

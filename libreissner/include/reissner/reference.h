@@ -59,11 +59,12 @@ REISSNER_API int reissner_reference_substeps(const reissner_reference *r);
 REISSNER_API int reissner_reference_n_points(const reissner_reference *r);
 REISSNER_API int reissner_reference_latency(const reissner_reference *r);
 
-/* The pointwise rule's own error: with the stiff integrator the Gauss–Legendre rule is sized at
- * plan time by a doubling check (from the points of P = 2 kmax, growing by half until the
- * nonlinear forcing N at a test state, the static deflection under twice the scene's force
- * amplitude, agrees with a rule of twice the points within 1e-9 of its size); this returns that
- * relative difference (NaN for the collocation integrator, whose rule is P = (order + 2) kmax
+/* The pointwise rule's own error: with the stiff integrator the rule (the uniform grid's trapezoid
+ * rule, by r2r transforms, where every term keeps its sin/cos parity: twist free or no torsion
+ * mode; else Gauss–Legendre) is sized at plan time by a doubling check (from the points that
+ * integrate the linear terms exactly, growing by half until the nonlinear forcing N at a test
+ * state, the static deflection under twice the scene's force amplitude, agrees with a rule of
+ * twice the points within 1e-9 of its size); this returns that relative difference (NaN for the collocation integrator, whose rule is P = (order + 2) kmax
  * unchecked).  And the number of modes the stiff integrator takes by the L-stable collocation
  * (ω h > 2; 0 for the collocation integrator). */
 REISSNER_API double reissner_reference_rule_error(const reissner_reference *r);
