@@ -5,6 +5,8 @@
  * transverse frequencies. */
 #include <string.h>
 #include "testutil.h"
+#include "operators_planar.h"
+#include "reissner/operators.h"
 #include "reissner/reference.h"
 #include "reissner/synth.h"
 
@@ -313,6 +315,52 @@ START_TEST(reference_phantom_partials)
 }
 END_TEST
 
+/* The planar operators (operators_planar.h) against the general ones on planar states: the
+ * default steel string's beam, random states in the e1–e2 plane with rotations up to 3 rad (the
+ * series and the closed forms of D2 both), displacements up to 2 mm and their rates at audio and
+ * MHz scales.  Asserted: the general operators' out-of-plane components vanish (the invariance the
+ * planar path rests on) and the in-plane ones agree within 1e-13 of each vector's largest term
+ * (measured: 1.6e-15). */
+START_TEST(reference_planar_operators)
+{
+    reissner_scene s;
+    reissner_scene_default(&s);
+    char err[REISSNER_ERRLEN];
+    reissner_beam b;
+    ck_assert_msg(reissner_beam_init(&b, &s.beam, err) == 0, "%s", err);
+    unsigned long long seed = 17;
+    double worst = 0, off = 0;
+    for (int t = 0; t < 2000; t++) {
+        const double th = t < 1000 ? 1e-3 : 3.0, d = 2e-3, w = 2 * PI * 2e4;
+        reissner_point pt;
+        memset(&pt, 0, sizeof pt);
+        double *f[4] = {pt.u, pt.du, pt.ut, pt.utt};
+        const double sc[4] = {1.0, 30.0, w, w * w}; /* per field: X-derivative, rates */
+        for (int q = 0; q < 4; q++) {
+            f[q][2] = tu_rand(&seed, -th, th) * sc[q];
+            f[q][3] = tu_rand(&seed, -d, d) * sc[q];
+            f[q][4] = tu_rand(&seed, -d, d) * sc[q];
+        }
+        double P[6], Q[6], p3[3], q3[3], in[4][3];
+        for (int q = 0; q < 4; q++)
+            for (int c = 0; c < 3; c++) in[q][c] = f[q][2 + c];
+        reissner_exact_weak_vectors(&b, &pt, NULL, P, Q);
+        rs_exact_weak_vectors_planar(&b, in[0], in[1], in[2], in[3], p3, q3);
+        double sp = 0, sq = 0, e = 0;
+        for (int c = 0; c < 6; c++) sp = fmax(sp, fabs(P[c])), sq = fmax(sq, fabs(Q[c]));
+        for (int c = 0; c < 3; c++)
+            e = fmax(e, fmax(fabs(P[2 + c] - p3[c]) / sp, fabs(Q[2 + c] - q3[c]) / sq));
+        const int out[3] = {0, 1, 5};
+        for (int c = 0; c < 3; c++)
+            off = fmax(off, fmax(fabs(P[out[c]]) / sp, fabs(Q[out[c]]) / sq));
+        worst = fmax(worst, e);
+    }
+    if (tu_verbose()) printf("planar: largest difference %.3e, out of plane %.3e\n", worst, off);
+    ck_assert_msg(off == 0, "out-of-plane components %.3e", off);
+    ck_assert_msg(worst < 1e-13, "planar against general operators: %.3e", worst);
+}
+END_TEST
+
 /* Step-size resonances (D13): the 1-mode steel string, undamped (5 modes: bending k = 1, the two
  * MHz shear modes, axial k = 1, 2), with the sample rate chosen so that the axial k = 2 mode sits
  * at ω h = π, 2π or 3π, each ± 1 %, and the bending mode set ringing at 0.5 mm (its tension
@@ -322,9 +370,10 @@ END_TEST
  * their quasi-static response to the bending state, and that free oscillation, 8.2e-4 of the
  * energy, is damped within the first steps; after 200 steps the energy must stay within 1e-6 of
  * its value, with no unconverged step, over 2·10⁴ steps (10⁶ in make check-long).  Measured over
- * 2·10⁴ steps: 7e-11 at π, 3.9e-10 at 2π, 4.3e-9 at 3π, the last from the bending mode's own
- * error at ω h = 0.1, growing linearly; over 10⁶ steps 4.6e-10, 1.9e-8 and 2.2e-7 (9.3e-7 at 3π
- * with the mode at 1 mm, too near the bound: hence 0.5 mm).
+ * 2·10⁴ steps: 3.7e-9 at π, 4.8e-10 at 2π, 4.0e-9 at 3π, the last from the bending mode's own
+ * error at ω h = 0.1, growing linearly; over 10⁶ steps 1.8e-7, 2.4e-8 and 2.1e-7 (at π 4.6e-10
+ * with the three-node initial guess, which made the fixed point iterate further below its
+ * tolerance; 9.3e-7 at 3π with the mode at 1 mm, too near the bound: hence 0.5 mm).
  * And the collocation integrator must fail the same test at π (so that it can fail). */
 static double resonance_drift(const char *integrator, double target, long nsteps, int *bad)
 {
@@ -483,8 +532,8 @@ END_TEST
 
 /* Energy over a long lossless ring-out (D13): the 8-mode scene, undamped, the default 0.3 N
  * strike; from 2 ms (after the strike) the exact energy must stay within 1e-6 relative, with no
- * unconverged step, over 1 s in make check-long (measured 9.5e-10; 1.9e-11 with
- * reference.tolerance = 1e-12) and 50 ms in make check (the drift grows with the fixed point's
+ * unconverged step, over 1 s in make check-long (measured 1.15e-9; 1.9e-11 with
+ * reference.tolerance = 1e-12, before the five-node initial guess) and 50 ms in make check (the drift grows with the fixed point's
  * tolerance and the step's error, both far below the bound here). */
 START_TEST(reference_energy_drift)
 {
@@ -522,6 +571,7 @@ Suite *reference_suite(void)
     TCase *tc = tcase_create("exact");
     tcase_set_timeout(tc, tu_long() ? 7200 : 300);
     tcase_add_test(tc, reference_tiny_equals_linear);
+    tcase_add_test(tc, reference_planar_operators);
     tcase_add_test(tc, reference_resonance);
     if (!tu_quick()) { /* the long runs (20 s) stay out of valgrind's quick pass */
         tcase_add_test(tc, reference_energy_order);

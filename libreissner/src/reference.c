@@ -13,6 +13,7 @@
 #include <stdio.h>
 #endif
 #include "fieldgrid.h"
+#include "operators_planar.h"
 #include "outputs.h"
 #include "internal.h"
 #include "reissner/decimator.h"
@@ -24,6 +25,12 @@
 
 #define NODES 2    /* the collocation integrator (D9) */
 #define SNODES 3   /* the stiff integrator (D13) */
+/* the stiff integrator's initial guess: N at the next step's nodes extrapolated by the polynomial
+ * through the last REF_EXTP node values of the last REF_HIST steps of equal length (D13) */
+#define REF_HIST 2
+#ifndef REF_EXTP
+#define REF_EXTP 5
+#endif
 #define REF_CAP_DEFAULT 512
 #define FP_MAXIT 60
 #ifndef AA_M
@@ -32,7 +39,9 @@
 /* the stiff integrator's Anderson memory (its history is carried across steps, D13): measured
  * on the default scene, 6 / 12 / 20 / 32 give 3.85 / 3.40 / 3.22 / 3.12 iterations per step at
  * 0.3 N and 17.7 / 13.1 / 10.0 / 8.1 at 10 N (73, 1, 0, 0 refined steps); 20 costs least */
+#ifndef AA_MS
 #define AA_MS 20
+#endif
 #define AA_MAX (AA_M > AA_MS ? AA_M : AA_MS)
 
 struct reissner_reference {
@@ -76,10 +85,14 @@ struct reissner_reference {
     double Lc[SNODES * SNODES]; /* Lagrange basis through the nodes, monomial coefficients */
     double hprev;     /* the last step's length (the extrapolation of N) */
     double *save;     /* REF_LEVELS × n × (2 + ns): the state before a step, for a retry */
-    double *Nprev;    /* ns × n */
+    double *Nprev;    /* 2 × ns × n: the last step's node values of N, then the step's before */
+    int nhist;        /* how many of those steps (0, 1, 2) had the length hprev */
+    double extw[SNODES * REF_HIST * SNODES]; /* that extrapolation to the next step's nodes */
     int n_stiff;      /* modes integrated by the L-stable collocation (ω h > REF_THETA) */
     int aa_slot, aa_have; /* the stiff integrator's carried Anderson history */
     double aa_gram[AA_MS * AA_MS]; /* ΔF_a · ΔF_c by physical slot, kept as slots are written */
+    int plane;        /* 2: every mode in the e1–e2 plane (a3, b1, b2), 1: e1–e3; 0: 3D */
+    int uniform;      /* the rule is the uniform grid's trapezoid rule (FFT transforms) */
     double rule_error; /* the doubling check's relative error of N (NaN: not checked) */
     double *symw;     /* work of the symmetric fields and projection (NULL: not used) */
     double *symbuf;   /* its allocation */
@@ -88,6 +101,7 @@ struct reissner_reference {
     double fs_out, fout_prev;
     reissner_decimator *dec; /* NULL for M = 1 */
     double *frame, *yout;
+    double *outphi;   /* n_outputs × n × 18: φ, φ′, φ″ of every mode at each output's point */
 };
 
 static void residual(reissner_reference *r, const double *x, const double *xd, const double *xa,
@@ -108,12 +122,18 @@ void reissner_reference_free(reissner_reference *r)
     rs_grid_free(&r->grid);
     rs_grid_free(&r->lgrid);
     reissner_decimator_free(r->dec);
-    double *arrs[] = {r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->frame, r->yout, r->proj, r->r0, r->fldl,
+    double *arrs[] = {r->outphi, r->stepc, r->tab, r->save, r->Nprev, r->symbuf, r->frame, r->yout, r->proj, r->r0, r->fldl,
                       r->eta, r->etad, r->bN0, r->bN1, r->N, r->Nnew, r->nodeeta, r->nodeetad,
                       r->nodeacc, r->beta0, r->beta1, r->amp, r->fld, r->PQ, r->Rk,
                       r->wscale, r->aaF, r->aaG, r->aaf, r->aag};
     for (size_t i = 0; i < sizeof arrs / sizeof arrs[0]; i++) free(arrs[i]);
     free(r);
+}
+
+/* The point an output reads: X = 0 for the support wrench. */
+static double output_x(const reissner_reference *r, const reissner_output *o)
+{
+    return o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * r->beam.L;
 }
 
 static double *alloc0(size_t n, int *fail)
@@ -130,7 +150,9 @@ static double *alloc0(size_t n, int *fail)
  * linear flow is exact.  Below π with a margin: exponential collocation resonates with the node
  * sampling near ω h = π (D9), and the classical collocation damps free oscillations of modes
  * it does not resolve. */
+#ifndef REF_THETA
 #define REF_THETA 2.0
+#endif
 /* A step whose fixed point does not converge within FP_COARSE iterations is redone as two of
  * half the length, down to h/2^(REF_LEVELS − 1) (there FP_MAXIT iterations, then counted). */
 #define REF_LEVELS 6
@@ -304,6 +326,26 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
         for (int q = 0; q < S; q++) L[k * S + q] = p[q] / den;
     }
     memcpy(r->Lc, L, sizeof L);
+    /* the initial guess's weights: from the last REF_HIST steps' nodes (c_k − 1 for the last,
+     * c_k − 2 for the one before, in units of the step) to the next step's c_i, through the most
+     * recent REF_EXTP of them (the last step's nodes, then the one's before from its end back) */
+    {
+        const int H = REF_HIST * S;
+        double t[REF_HIST * SNODES];
+        int use[REF_HIST * SNODES];
+        for (int m = 0; m < H; m++) {
+            const int q = m / S, k = m % S;
+            t[m] = r->c[k] - 1.0 - q;
+            use[m] = q == 0 || q * S + (S - 1 - k) < REF_EXTP;
+        }
+        for (int i = 0; i < S; i++)
+            for (int m = 0; m < H; m++) {
+                double w = use[m];
+                for (int l = 0; l < H && w != 0; l++)
+                    if (l != m && use[l]) w *= (r->c[i] - t[l]) / (t[m] - t[l]);
+                r->extw[i * H + m] = w;
+            }
+    }
     r->n_stiff = 0;
     const size_t per = (size_t)S * 2 * (2 + S);
     for (int l = 0; l < REF_LEVELS; l++)
@@ -316,6 +358,31 @@ static reissner_status stiff_plan(reissner_reference *r, char *err)
         }
     r->hprev = r->h;
     return REISSNER_OK;
+}
+
+/* Every term of the weak integrand keeps the sin/cos parity of its component (twist = free, or no
+ * torsion mode): its even extension is smooth and 2L-periodic, so the trapezoid rule of a uniform
+ * grid converges geometrically (§6), its fields and projections by r2r transforms. */
+static int parity_kept(const reissner_modal *mb)
+{
+    if (mb->beam.twist == REISSNER_TWIST_FREE) return 1;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].family == REISSNER_FAM_TORSION) return 0;
+    return 1;
+}
+
+/* The plane every mode moves in: 2 when no mode has an a1, a2 or b3 component (the e1–e2 plane),
+ * 1 when none has a1, a3 or b2 (e1–e3); 0 otherwise.  The model keeps a planar state planar (an
+ * isotropic section), so the residual may use the planar operators there. */
+static int planar(const reissner_modal *mb)
+{
+    int used[6] = {0};
+    for (int j = 0; j < mb->n; j++)
+        for (int c = 0; c < 6; c++) used[c] |= mb->modes[j].coef[c] != 0;
+    if (used[0]) return 0;
+    if (!used[1] && !used[5]) return 2;
+    if (!used[2] && !used[4]) return 1;
+    return 0;
 }
 
 static int gl_points(double P)
@@ -332,9 +399,15 @@ static reissner_status rule_nonlinear(reissner_reference *r, int np, const doubl
 {
     reissner_status st;
     rs_grid_free(&r->grid);
-    r->np = np;
-    if ((st = rs_grid_init(&r->grid, &r->modal, np, NULL, NULL, err))) return st;
-    r->symw = grid_symmetric(&r->grid) ? r->symbuf : NULL;
+    if (r->uniform) {
+        if ((st = rs_grid_init_uniform(&r->grid, &r->modal, np, err))) return st;
+        r->np = np + 1;
+        r->symw = NULL;
+    } else {
+        r->np = np;
+        if ((st = rs_grid_init(&r->grid, &r->modal, np, NULL, NULL, err))) return st;
+        r->symw = grid_symmetric(&r->grid) ? r->symbuf : NULL;
+    }
     memset(r->r0, 0, (size_t)r->n * sizeof(double));
     residual(r, r->eta, r->etad, r->eta, 0.0, r->r0);
     nonlinear(r, x, xd, xa, F, Nout, lin);
@@ -367,11 +440,11 @@ static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
         xa[j] = m->omega > 0 ? -p : 0.0;
     }
     reissner_status st;
-    int np = r->np;
+    int np = r->uniform ? r->grid.nint : r->np;
     double e = INFINITY;
     for (;;) {
         double lin;
-        if ((st = rule_nonlinear(r, 2 * np, x, xd, xa, A, Nb, &lin, err)) ||
+        if ((st = rule_nonlinear(r, r->uniform ? rs_fft_size(2 * np) : 2 * np, x, xd, xa, A, Nb, &lin, err)) ||
             (st = rule_nonlinear(r, np, x, xd, xa, A, Na, &lin, err)))
             return st;
         double d = 0, sz = 0;
@@ -382,8 +455,12 @@ static reissner_status size_rule(reissner_reference *r, int np_max, char *err)
         e = sz > 0 ? d / sz : 0.0;
         /* done when within the tolerance, or below the rounding floor of the linear terms (at
          * tiny amplitudes N is itself mostly that floor: the fixed point's own limit, D9) */
+#ifdef REF_TRACE
+        fprintf(stderr, "rule %d: e %.3g d/lin %.3g\n", np, e, d / lin);
+#endif
         if (e <= REF_RULE_TOL || d <= 1e-13 * lin || np >= np_max) break;
         np = (int)ceil(1.5 * np);
+        if (r->uniform) np = rs_fft_size(np);
         if (np > np_max) np = np_max;
     }
     r->rule_error = e;
@@ -461,9 +538,15 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->np = gl_points(P);
     const int np_max = 4 * r->np;
     if (s->ref_integrator == REISSNER_REF_STIFF) r->np = gl_points(REF_RULE_P0 * (kmax > 0 ? kmax : 1));
+    r->uniform = s->ref_integrator == REISSNER_REF_STIFF && parity_kept(&r->modal);
+    r->plane = s->ref_integrator == REISSNER_REF_STIFF ? planar(&r->modal) : 0;
     int fail = 0;
-    const size_t K1 = (size_t)kmax + 1, np = 2 * (size_t)np_max; /* work buffers: the check too */
-    if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
+    /* work buffers: the check's doubled rule too (a uniform one of rs_fft_size(2 nint) + 1) */
+    const size_t K1 = (size_t)kmax + 1, np = (size_t)rs_fft_size(2 * np_max) + 1;
+    if (r->uniform) {
+        if ((st = rs_grid_init_uniform(&r->grid, &r->modal, rs_fft_size(kmax + 1), err))) goto fail;
+        r->np = r->grid.np;
+    } else if ((st = rs_grid_init(&r->grid, &r->modal, r->np, NULL, NULL, err))) goto fail;
     if ((st = rs_grid_init_load(&r->lgrid, &r->modal, s->excite_position, s->excite_width, err)))
         goto fail;
     r->nl = r->lgrid.np;
@@ -480,10 +563,11 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
     r->nodeetad = alloc0((size_t)n * SNODES, &fail);
     r->nodeacc = alloc0((size_t)n * SNODES, &fail);
     r->tab = alloc0((size_t)REF_LEVELS * n * SNODES * 2 * (2 + SNODES), &fail);
-    r->save = alloc0((size_t)REF_LEVELS * n * (2 + SNODES), &fail);
-    r->Nprev = alloc0((size_t)n * SNODES, &fail);
+    r->save = alloc0((size_t)REF_LEVELS * n * (2 + REF_HIST * SNODES), &fail);
+    r->Nprev = alloc0((size_t)n * REF_HIST * SNODES, &fail);
     r->symbuf = alloc0(10 * (np / 2 + 1), &fail);
     r->frame = alloc0(REISSNER_MAX_OUTPUTS, &fail);
+    r->outphi = alloc0((size_t)(s->n_outputs > 0 ? s->n_outputs : 1) * n * 18, &fail);
     r->yout = alloc0(REISSNER_MAX_OUTPUTS, &fail);
     r->beta0 = alloc0((size_t)n, &fail);
     r->beta1 = alloc0((size_t)n, &fail);
@@ -512,13 +596,18 @@ reissner_status reissner_reference_create(const reissner_scene *scene, reissner_
         reissner_decimator_align(r->dec, 1);
     }
     /* the stiff integrator folds the symmetric Gauss grid (the collocation one stays as it was) */
-    if (s->ref_integrator == REISSNER_REF_STIFF && grid_symmetric(&r->grid)) r->symw = r->symbuf;
+    if (s->ref_integrator == REISSNER_REF_STIFF && !r->uniform && grid_symmetric(&r->grid)) r->symw = r->symbuf;
     memset(&r->unit_load, 0, sizeof r->unit_load);
     r->unit_load.follower = s->load_frame == REISSNER_LOAD_FOLLOWER;
     for (int i = 0; i < 3; i++) {
         if (s->load_type == REISSNER_LOAD_FORCE) r->unit_load.f[i] = s->excite_direction[i];
         else r->unit_load.tau[i] = s->excite_direction[i];
     }
+    for (int o = 0; o < s->n_outputs; o++)
+        for (int j = 0; j < n; j++) {
+            double *ph = &r->outphi[((size_t)o * n + j) * 18];
+            reissner_mode_eval(&r->modal, j, output_x(r, &s->outputs[o]), ph, ph + 6, ph + 12);
+        }
     /* per-mode step coefficients and projections */
     for (int j = 0; j < n; j++) {
         const reissner_mode *m = &r->modal.modes[j];
@@ -562,7 +651,8 @@ void reissner_reference_reset(reissner_reference *r)
     memset(r->etad, 0, n * sizeof(double));
     memset(r->bN0, 0, n * sizeof(double));
     memset(r->bN1, 0, n * sizeof(double));
-    memset(r->Nprev, 0, n * SNODES * sizeof(double));
+    memset(r->Nprev, 0, n * REF_HIST * SNODES * sizeof(double));
+    r->nhist = 0;
     r->hprev = r->h;
     r->fprev = 0;
     r->fout_prev = 0;
@@ -603,7 +693,8 @@ void reissner_reference_set_state(reissner_reference *r, const double *eta, cons
     if (etadot) memcpy(r->etad, etadot, (size_t)r->n * sizeof(double));
     memset(r->bN0, 0, (size_t)r->n * sizeof(double));
     memset(r->bN1, 0, (size_t)r->n * sizeof(double));
-    memset(r->Nprev, 0, (size_t)r->n * SNODES * sizeof(double));
+    memset(r->Nprev, 0, (size_t)r->n * REF_HIST * SNODES * sizeof(double));
+    r->nhist = 0;
     r->aa_have = 0;
 }
 
@@ -617,15 +708,18 @@ void reissner_reference_get_stats(const reissner_reference *r, reissner_referenc
 
 /* Fields (u, u′, u″, u̇, ü) on grid g from the modal vectors (xd, xa may be NULL). */
 static void grid_fields(reissner_reference *r, const rs_grid *g, const double *x, const double *xd,
-                        const double *xa, double *fld)
+                        const double *xa, double *fld, unsigned long rows)
 {
     const size_t K1 = (size_t)r->kmax + 1;
     double *a0 = r->amp, *a1 = r->amp + 6 * K1, *a2 = r->amp + 12 * K1;
     rs_grid_amp(g, &r->modal, x, a0);
     if (xd) rs_grid_amp(g, &r->modal, xd, a1);
     if (xa) rs_grid_amp(g, &r->modal, xa, a2);
-    rs_grid_fields(g, a0, xd ? a1 : NULL, xa ? a2 : NULL, fld);
+    rs_grid_fields_rows(g, a0, xd ? a1 : NULL, xa ? a2 : NULL, fld, rows);
 }
+/* every field but u″, which the weak vectors do not read (it enters Ξ′ only) */
+#define REF_ROWS_WEAK (RS_ROWS_FIELD(0) | RS_ROWS_FIELD(1) | RS_ROWS_FIELD(3) | RS_ROWS_FIELD(4))
+#define REF_ROWS_ALL (REF_ROWS_WEAK | RS_ROWS_FIELD(2))
 
 static void point_at(const double *fld, size_t np, size_t p, reissner_point *pt)
 {
@@ -753,22 +847,44 @@ static void residual(reissner_reference *r, const double *x, const double *xd, c
         if (xa) rs_grid_amp(&r->grid, &r->modal, xa, a2);
         sym_fields(r, a0, xd ? a1 : NULL, xa ? a2 : NULL, r->fld);
     } else
-        grid_fields(r, &r->grid, x, xd, xa, r->fld);
-    for (size_t p = 0; p < np; p++) {
-        reissner_point pt;
-        double P[6], Q[6];
-        point_at(r->fld, np, p, &pt);
-        reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
-        for (int c = 0; c < 6; c++) {
-            r->PQ[c * np + p] = r->grid.w[p] * P[c];
-            r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
+        grid_fields(r, &r->grid, x, xd, xa, r->fld, REF_ROWS_WEAK);
+    if (r->plane) { /* a planar state: the restricted operators, components (ca, b1, cb) */
+        const int ca = r->plane == 2 ? 2 : 1, cb = r->plane == 2 ? 4 : 5;
+        const double sa = r->plane == 2 ? 1.0 : -1.0; /* the e1–e3 plane turned onto e1–e2 */
+        const double *f = r->fld;
+        for (size_t p = 0; p < np; p++) {
+            double u[4][3], P[3], Q[3];
+            static const int fr[4] = {0, 1, 3, 4}; /* u, u′, u̇, ü */
+            for (int q = 0; q < 4; q++) {
+                u[q][0] = sa * f[(size_t)(fr[q] * 6 + ca) * np + p];
+                u[q][1] = f[(size_t)(fr[q] * 6 + 3) * np + p];
+                u[q][2] = f[(size_t)(fr[q] * 6 + cb) * np + p];
+            }
+            rs_exact_weak_vectors_planar(&r->beam, u[0], u[1], u[2], u[3], P, Q);
+            const double w = r->grid.w[p];
+            r->PQ[ca * np + p] = sa * w * P[0];
+            r->PQ[3 * np + p] = w * P[1];
+            r->PQ[cb * np + p] = w * P[2];
+            r->PQ[(6 + ca) * np + p] = sa * w * Q[0];
+            r->PQ[(6 + 3) * np + p] = w * Q[1];
+            r->PQ[(6 + cb) * np + p] = w * Q[2];
         }
-    }
+    } else
+        for (size_t p = 0; p < np; p++) {
+            reissner_point pt;
+            double P[6], Q[6];
+            point_at(r->fld, np, p, &pt);
+            reissner_exact_weak_vectors(&r->beam, &pt, NULL, P, Q);
+            for (int c = 0; c < 6; c++) {
+                r->PQ[c * np + p] = r->grid.w[p] * P[c];
+                r->PQ[(6 + c) * np + p] = r->grid.w[p] * Q[c];
+            }
+        }
     if (r->symw) sym_project(r, r->PQ, r->PQ + 6 * np, r->Rk);
     else rs_grid_project(&r->grid, r->PQ, r->PQ + 6 * np, r->Rk);
     /* the load, on its own nodes: −∫ η·W = −∫ φ·dexp_{-u}ᵀ W(u) */
     if (F != 0) {
-        grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl);
+        grid_fields(r, &r->lgrid, x, NULL, NULL, r->fldl, RS_ROWS_FIELD(0));
         double *V = r->PQ; /* 6 × nl, reused */
         for (size_t i = 0; i < nl; i++) {
             reissner_point pt;
@@ -1056,21 +1172,28 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
     const double h = ldexp(r->h, -level);
     const size_t per = (size_t)S * 2 * W;
     const double *tab = &r->tab[(size_t)level * n * per];
-    /* initial guess: the previous step's node values, extrapolated by their Lagrange polynomial
-     * to this step's nodes (the previous step may have had another length: then the carried
-     * Anderson history, which belongs to that length, is dropped) */
+    /* initial guess: after REF_HIST steps of this length, the node values of N extrapolated by
+     * the polynomial through the last REF_EXTP of theirs (extw); else the previous step's, by
+     * their Lagrange polynomial (rescaled when the previous step had another length: then the
+     * carried Anderson history, which belongs to that length, is dropped too) */
     if (h != r->hprev) r->aa_have = 0;
-    double ext[SNODES * SNODES];
-    for (int i = 0; i < S; i++)
-        for (int k = 0; k < S; k++) {
-            double u = 1.0 + r->c[i] * h / r->hprev, v = 0, um = 1.0;
-            for (int q = 0; q < S; q++, um *= u) v += r->Lc[k * S + q] * um;
-            ext[i * S + k] = v;
-        }
+    double ext[SNODES * REF_HIST * SNODES];
+    int K = REF_HIST * S;
+    if (r->nhist >= REF_HIST && h == r->hprev)
+        memcpy(ext, r->extw, sizeof ext);
+    else {
+        K = S;
+        for (int i = 0; i < S; i++)
+            for (int k = 0; k < S; k++) {
+                double u = 1.0 + r->c[i] * h / r->hprev, v = 0, um = 1.0;
+                for (int q = 0; q < S; q++, um *= u) v += r->Lc[k * S + q] * um;
+                ext[i * S + k] = v;
+            }
+    }
     for (int i = 0; i < S; i++)
         for (int j = 0; j < n; j++) {
             double v = 0;
-            for (int k = 0; k < S; k++) v += ext[i * S + k] * r->Nprev[k * n + j];
+            for (int k = 0; k < K; k++) v += ext[i * K + k] * r->Nprev[k * n + j];
             r->N[i * n + j] = v;
         }
     int it, ok = 0;
@@ -1134,8 +1257,10 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
         r->eta[j] = xx;
         r->etad[j] = vv;
         r->beta0[j] = g[S - 1]; /* forcing at the step end, for the outputs */
+        for (int k = REF_HIST * S - 1; k >= S; k--) r->Nprev[k * n + j] = r->Nprev[(k - S) * n + j];
         for (int k = 0; k < S; k++) r->Nprev[k * n + j] = r->N[k * n + j];
     }
+    r->nhist = h == r->hprev ? (r->nhist < REF_HIST ? r->nhist + 1 : REF_HIST) : 1;
     r->hprev = h;
     return ok;
 }
@@ -1145,11 +1270,12 @@ static int stiff_step(reissner_reference *r, int level, double Fa, double Fs, in
 static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
 {
     const int n = r->n, S = r->ns, fine = level + 1 >= REF_LEVELS;
-    double *sv = &r->save[(size_t)level * n * (2 + S)];
+    double *sv = &r->save[(size_t)level * n * (2 + REF_HIST * S)];
     const double hp = r->hprev;
+    const int nh = r->nhist;
     memcpy(sv, r->eta, (size_t)n * sizeof(double));
     memcpy(sv + n, r->etad, (size_t)n * sizeof(double));
-    memcpy(sv + 2 * n, r->Nprev, (size_t)(S * n) * sizeof(double));
+    memcpy(sv + 2 * n, r->Nprev, (size_t)(REF_HIST * S * n) * sizeof(double));
     if (stiff_step(r, level, Fa, Fs, fine ? FP_MAXIT : FP_COARSE)) return 1;
     if (fine) {
         r->stats.failures++; /* kept, and counted: an unconverged step */
@@ -1157,8 +1283,9 @@ static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
     }
     memcpy(r->eta, sv, (size_t)n * sizeof(double));
     memcpy(r->etad, sv + n, (size_t)n * sizeof(double));
-    memcpy(r->Nprev, sv + 2 * n, (size_t)(S * n) * sizeof(double));
+    memcpy(r->Nprev, sv + 2 * n, (size_t)(REF_HIST * S * n) * sizeof(double));
     r->hprev = hp;
+    r->nhist = nh;
     r->aa_have = 0;
     r->stats.refined++;
     const double hh = ldexp(r->h, -level - 1);
@@ -1166,14 +1293,14 @@ static int stiff_advance(reissner_reference *r, int level, double Fa, double Fs)
     return stiff_advance(r, level + 1, Fa + Fs * hh, Fs) && ok;
 }
 
-/* Fields (u, u′, u″, u̇, ü) at one point X from the modal state. */
-static void state_point(const reissner_reference *r, double X, const double *acc,
-                        reissner_point *pt)
+/* Fields (u, u′, u″, u̇, ü) at output o's point from the modal state, by the modes' values there
+ * (outphi: φ, φ′, φ″ of every mode, tabulated at plan time). */
+static void state_point(const reissner_reference *r, int o, const double *acc, reissner_point *pt)
 {
     memset(pt, 0, sizeof *pt);
-    for (int j = 0; j < r->n; j++) {
-        double phi[6], dphi[6], ddphi[6];
-        reissner_mode_eval(&r->modal, j, X, phi, dphi, ddphi);
+    const double *ph = &r->outphi[(size_t)o * r->n * 18];
+    for (int j = 0; j < r->n; j++, ph += 18) {
+        const double *phi = ph, *dphi = ph + 6, *ddphi = ph + 12;
         for (int c = 0; c < 6; c++) {
             pt->u[c] += r->eta[j] * phi[c];
             pt->du[c] += r->eta[j] * dphi[c];
@@ -1184,12 +1311,11 @@ static void state_point(const reissner_reference *r, double X, const double *acc
     }
 }
 
-static double output_value(const reissner_reference *r, const reissner_output *o, const double *acc)
+static double output_value(const reissner_reference *r, int o, const double *acc)
 {
     reissner_point pt;
-    double X = o->kind == REISSNER_OUT_SUPPORT ? 0.0 : o->position * r->beam.L;
-    state_point(r, X, acc, &pt);
-    return rs_output_exact(&r->beam, o, X, &pt);
+    state_point(r, o, acc, &pt);
+    return rs_output_exact(&r->beam, &r->scene.outputs[o], output_x(r, &r->scene.outputs[o]), &pt);
 }
 
 /* One internal sample: advance to the next internal instant with the input's value f there (the
@@ -1218,7 +1344,7 @@ static int internal_sample(reissner_reference *r, double f, double *frame, int *
     }
     double chk = 0;
     for (int o = 0; o < r->scene.n_outputs; o++) {
-        frame[o] = output_value(r, &r->scene.outputs[o], acc);
+        frame[o] = output_value(r, o, acc);
         chk += frame[o] - frame[o]; /* NaN for a non-finite output */
     }
     for (int j = 0; j < r->n; j++) chk += r->eta[j] + r->etad[j];
@@ -1279,7 +1405,7 @@ double reissner_reference_energy(const reissner_reference *r)
     if (!r) return NAN;
     reissner_reference *rw = (reissner_reference *)r; /* work buffers only */
     const size_t np = (size_t)r->np;
-    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld, REF_ROWS_ALL);
     double e = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
@@ -1298,7 +1424,7 @@ void reissner_reference_angular_momentum(const reissner_reference *r, double Lw[
     reissner_reference *rw = (reissner_reference *)r;
     const size_t np = (size_t)r->np;
     const reissner_beam *b = &r->beam;
-    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld);
+    grid_fields(rw, &r->grid, r->eta, r->etad, NULL, rw->fld, REF_ROWS_ALL);
     Lw[0] = Lw[1] = Lw[2] = 0;
     for (size_t p = 0; p < np; p++) {
         reissner_point pt;
