@@ -395,17 +395,44 @@ void rs_grid_fields_rows(const rs_grid *g, const double *a0, const double *a1, c
                 if (!a) continue;
                 a += c * K1;
                 /* trig of the row: u, u″, u̇, ü the basis; u′ the other one, times ∓q */
-                const double *T = (f == 1) != isc ? g->C : g->S;
+                const int sine = (f == 1) == isc;
+                const double *T = sine ? g->S : g->C;
                 double *dst = &fld[(size_t)(f * 6 + c) * np];
                 for (size_t p = 0; p < np; p++) {
-                    double sum = 0;
-                    if (f == 1)
-                        for (size_t k = 0; k < K1; k++) sum += (double)k * a[k] * T[k * np + p];
-                    else if (f == 2)
-                        for (size_t k = 0; k < K1; k++)
-                            sum += (double)(k * k) * a[k] * T[k * np + p];
-                    else
-                        for (size_t k = 0; k < K1; k++) sum += a[k] * T[k * np + p];
+                    if (sine && (g->X[p] == 0 || g->X[p] == g->L)) { /* sin(q_k X) = 0 */
+                        dst[p] = 0;
+                        continue;
+                    }
+                    /* four partial sums: four chains instead of one */
+                    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+                    const double *t = T + p;
+                    size_t k = 0;
+                    if (f == 1) {
+                        for (; k + 3 < K1; k += 4) {
+                            s0 += (double)k * a[k] * t[k * np];
+                            s1 += (double)(k + 1) * a[k + 1] * t[(k + 1) * np];
+                            s2 += (double)(k + 2) * a[k + 2] * t[(k + 2) * np];
+                            s3 += (double)(k + 3) * a[k + 3] * t[(k + 3) * np];
+                        }
+                        for (; k < K1; k++) s0 += (double)k * a[k] * t[k * np];
+                    } else if (f == 2) {
+                        for (; k + 3 < K1; k += 4) {
+                            s0 += (double)(k * k) * a[k] * t[k * np];
+                            s1 += (double)((k + 1) * (k + 1)) * a[k + 1] * t[(k + 1) * np];
+                            s2 += (double)((k + 2) * (k + 2)) * a[k + 2] * t[(k + 2) * np];
+                            s3 += (double)((k + 3) * (k + 3)) * a[k + 3] * t[(k + 3) * np];
+                        }
+                        for (; k < K1; k++) s0 += (double)(k * k) * a[k] * t[k * np];
+                    } else {
+                        for (; k + 3 < K1; k += 4) {
+                            s0 += a[k] * t[k * np];
+                            s1 += a[k + 1] * t[(k + 1) * np];
+                            s2 += a[k + 2] * t[(k + 2) * np];
+                            s3 += a[k + 3] * t[(k + 3) * np];
+                        }
+                        for (; k < K1; k++) s0 += a[k] * t[k * np];
+                    }
+                    const double sum = (s0 + s1) + (s2 + s3);
                     dst[p] = f == 1   ? (isc ? -dqk : dqk) * sum
                              : f == 2 ? -dqk * dqk * sum
                                       : sum;
