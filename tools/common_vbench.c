@@ -173,6 +173,32 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
                 fflush(stdout);
             }
         }
+    /* what a player hears: one note, the strike and its ring, at the plan's own settings (the
+     * table above is the strike's first window, where the source interval replays every step
+     * while the input is active: MATH §6, D12) */
+    static const double target_ns[4] = {0, 0, 2100, 10000};
+    printf("\none note (the strike and %s of ring), the preset's settings, CPU ns per output sample "
+           "(median of %d):\n%-5s %12s %12s %12s %10s\n",
+           quick ? "0.25 s" : "1 s", reps, "order", "strike 20ms", quick ? "note 0.25s" : "note 1s",
+           "x rt (note)", "target");
+    for (int order = 1; order <= 3; order++) {
+        vb_row a, b;
+        int rc = vb_case(&base, order, "auto", 0, reps, 0.02, "truncated", &a, err);
+        if (!rc) rc = vb_case(&base, order, "auto", 0, reps, quick ? 0.25 : 1.0, "truncated", &b, err);
+        if (rc) {
+            fprintf(stderr, "reissner-bench: %s\n", err);
+            return 1;
+        }
+        char tg[32] = "-";
+        if (target_ns[order] > 0 && !strcmp(preset, "steel-e2"))
+            snprintf(tg, sizeof tg, "%s %.0f", b.cpu_ns <= target_ns[order] ? "meets" : "misses",
+                     target_ns[order]);
+        printf("%-5d %12.0f %12.0f %12.3g %10s\n", order, a.cpu_ns, b.cpu_ns,
+               1e9 / (b.cpu_ns * base.sample_rate), tg);
+        if (csv)
+            fprintf(csv, "%s,%d,note,0,%d,%d,%.6g,%.6g,,,,,,,%d,%.6g,%d\n", preset, order, b.modes,
+                    b.dyn, b.ns, b.rt, b.latency, b.cpu_ns, b.feed);
+    }
     printf("\ntargets (default scene, 48 kHz, one core, CPU time): order 2 >= 10x real time "
            "(<= 2.1 us per sample), order 3 >= 2x (<= 10 us)\n");
     return 0;

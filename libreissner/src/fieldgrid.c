@@ -520,16 +520,25 @@ static int row_zero(const double *y, size_t n)
 
 void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double *Rk)
 {
+    rs_grid_project_some(g, P, Q, NULL, Rk);
+}
+
+void rs_grid_project_some(const rs_grid *g, const double *P, const double *Q, const int *live,
+                          double *Rk)
+{
     const size_t np = (size_t)g->np, K1 = g->K1;
     memset(Rk, 0, 6 * K1 * sizeof(double));
     if (g->nint) {
         for (int c = 0; c < 6; c++) {
             if (!g->comp_used[c]) continue;
             const int isc = reissner_component_is_cos(g->twist, c);
-            const double *Pc = &P[c * np], *Qc = Q ? &Q[c * np] : NULL;
+            const double *Pc = live && !live[c] ? NULL : &P[c * np],
+                         *Qc = !Q || (live && !live[6 + c]) ? NULL : &Q[c * np];
+            if (Pc && row_zero(Pc, np)) Pc = NULL;
+            if (Qc && row_zero(Qc, np)) Qc = NULL;
             /* Rk = Σ trig P + ∂X trig · Q:  cos: Σ cos P − q Σ sin Q;  sin: Σ sin P + q Σ cos Q */
-            if (!row_zero(Pc, np)) fft_proj(g, Pc, isc, 1.0, 0, Rk + c * K1);
-            if (Qc && !row_zero(Qc, np)) fft_proj(g, Qc, !isc, 0, isc ? -1.0 : 1.0, Rk + c * K1);
+            if (Pc) fft_proj(g, Pc, isc, 1.0, 0, Rk + c * K1);
+            if (Qc) fft_proj(g, Qc, !isc, 0, isc ? -1.0 : 1.0, Rk + c * K1);
         }
         return;
     }
@@ -538,7 +547,9 @@ void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double 
         int isc = reissner_component_is_cos(g->twist, c);
         const double *Pc = &P[c * np], *Qc = Q ? &Q[c * np] : NULL;
         int zp = 1, zq = 1;
-        for (size_t p = 0; p < np && zp; p++) zp = Pc[p] == 0.0;
+        if (live && !live[c]) Pc = NULL;
+        if (live && !live[6 + c]) Qc = NULL;
+        for (size_t p = 0; Pc && p < np && zp; p++) zp = Pc[p] == 0.0;
         for (size_t p = 0; Qc && p < np && zq; p++) zq = Qc[p] == 0.0;
         if (zq) Qc = NULL;
         if (zp && zq) continue;

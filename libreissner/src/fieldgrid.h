@@ -90,6 +90,10 @@ void rs_grid_fields_rows(const rs_grid *g, const double *a0, const double *a1, c
 /* Projection: Rk[c][k] = Σ_p trig_c(k, p) P[c][p] + ∂X trig_c(k, p) Q[c][p]  (Q may be NULL).
  * Components whose P and Q vanish at every point are skipped (parity zeros cost nothing). */
 void rs_grid_project(const rs_grid *g, const double *P, const double *Q, double *Rk);
+/* The same with live[r] (r < 12: P rows 0..5, Q rows 6..11) saying which rows may be nonzero: the
+ * others are taken as 0 without being read (the rows rs_wpoly_eval_some leaves); live NULL: all. */
+void rs_grid_project_some(const rs_grid *g, const double *P, const double *Q, const int *live,
+                          double *Rk);
 
 /* r_j = Σ_c coef_{j,c} Rk[c][k_j] for every mode. */
 void rs_grid_modal(const rs_grid *g, const reissner_modal *mb, const double *Rk, double *r);

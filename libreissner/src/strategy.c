@@ -44,8 +44,8 @@ static void grid_fields(rs_eval *e, int k, const double *a)
 static void grid_source(rs_eval *e, int n, double *r)
 {
     const size_t np = (size_t)e->grid.np;
-    rs_wpoly_eval(&e->wp[n], e->fld, np, np, e->grid.w, e->PQ);
-    rs_grid_project(&e->grid, e->PQ, e->PQ + 6 * np, e->Rk);
+    rs_wpoly_eval_some(&e->wp[n], e->fld, np, np, e->grid.w, e->PQ);
+    rs_grid_project_some(&e->grid, e->PQ, e->PQ + 6 * np, e->wp[n].outs, e->Rk);
     rs_grid_modal(&e->grid, e->mb, e->Rk, r);
 }
 

@@ -252,7 +252,16 @@ void rs_wpoly_free(rs_wpoly *w)
 void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, const double *wt,
                    double *PQ)
 {
-    for (int r = 0; r < 12; r++) memset(PQ + (size_t)r * np, 0, np * sizeof(double));
+    for (int r = 0; r < 12; r++)
+        if (!w->outs[r]) memset(PQ + (size_t)r * np, 0, np * sizeof(double));
+    rs_wpoly_eval_some(w, fld, ld, np, wt, PQ);
+}
+
+void rs_wpoly_eval_some(const rs_wpoly *w, const double *fld, size_t ld, size_t np,
+                        const double *wt, double *PQ)
+{
+    for (int r = 0; r < 12; r++)
+        if (w->outs[r]) memset(PQ + (size_t)r * np, 0, np * sizeof(double));
     for (int t = 0; t < w->nterm; t++) {
         /* PQ and fld never overlap (the callers' separate work arrays): restrict lets the
          * compiler vectorise the point loops */

@@ -59,4 +59,8 @@ void rs_wpoly_strain(double *fld, size_t ld, size_t np, double lambda);
  * dimension; the u′ rows holding ε1, rs_wpoly_strain).  Rows no term writes are zeroed. */
 void rs_wpoly_eval(const rs_wpoly *w, const double *fld, size_t ld, size_t np, const double *wt,
                    double *PQ);
+/* The same for the rows some term writes only (w->outs[r]); the others are left as they are (the
+ * sources' projection skips them: rs_grid_project_some). */
+void rs_wpoly_eval_some(const rs_wpoly *w, const double *fld, size_t ld, size_t np,
+                        const double *wt, double *PQ);
 #endif
