@@ -406,11 +406,11 @@ END_TEST
 
 
 /* Polyphony: six [reissner~] voices at order 2 in one Pd, inside [clone] (tests/pd/poly.pd with
- * pd_external/reissner-voice.pd: the
- * default string, synth.tolerance = -40, struck in turn every 100 ms), keep up in batch mode with
- * margin: at least 1.5 audio seconds per wall second.  A functional bound (the six voices play
- * live), not a benchmark: the library measures 1.9 µs of CPU per sample and voice at 48 kHz
- * (docs/PERFORMANCE.md), 6 × 1.9 = 11 µs of the 22.7 µs a sample lasts at 44.1 kHz. */
+ * pd_external/reissner-voice.pd: the default string at the default synth.tolerance, struck in
+ * turn every 100 ms), keep up in batch mode with margin: at least 1.5 audio seconds per wall
+ * second.  A functional bound (the six voices play live), not a benchmark: the library measures
+ * 1.85 µs of CPU per sample and voice at 48 kHz (docs/PERFORMANCE.md), 6 × 1.85 = 11 µs of the
+ * 22.7 µs a sample lasts at 44.1 kHz. */
 START_TEST(pd_polyphony)
 {
     if (pd_skip("pd_polyphony")) return;
@@ -426,7 +426,7 @@ START_TEST(pd_polyphony)
     char *log = slurp(r.log);
     ck_assert_msg(strstr(log, "error") == NULL, "pd reported an error:\n%s", log);
     free(log);
-    fprintf(stderr, "test_pd: polyphony: 6 voices of steel-e2 at order 2 (tolerance -40) in "
+    fprintf(stderr, "test_pd: polyphony: 6 voices of steel-e2 at order 2 (default tolerance) in "
                     "[clone], %d Hz, batch mode: %g s of sound in %.3f s (start-up %.3f s): %.2f "
                     "audio seconds per wall second\n", PD_SR, sec, t - t0, t0, rate);
     ck_assert_msg(rate >= 1.5, "six voices keep up only %.2f audio s per wall s", rate);
