@@ -9,6 +9,7 @@
  *    returns REISSNER_ENUM, counts a fault, emits only finite values and leaves silence.
  * Scene-file syntax errors are in test_scene.c (the table `bad`). */
 #define _POSIX_C_SOURCE 200809L
+#include <ctype.h>
 #include <errno.h>
 #include <sndfile.h>
 #include <string.h>
@@ -236,10 +237,26 @@ START_TEST(render_diverged_exit_status)
 }
 END_TEST
 
+/* s with every run of digits (and the points inside it) replaced by one '#': the shape of a line
+ * whose figures are timings. */
+static void mask_numbers(const char *s, char *m, size_t n)
+{
+    size_t j = 0;
+    while (*s && j + 1 < n) {
+        if (isdigit((unsigned char)*s)) {
+            while (isdigit((unsigned char)*s) || (*s == '.' && isdigit((unsigned char)s[1]))) s++;
+            m[j++] = '#';
+        } else
+            m[j++] = *s++;
+    }
+    m[j] = 0;
+}
+
 /* The README's Quick start shows what `make demo` prints: every line of that block but the
  * timing (`compute:`) appears, as it is, in a fresh render's summary (issue 17: the README
- * omitted the faults: line).  Read from README.md at the repository root (the tests' working
- * directory); skipped with a note if it is not there. */
+ * omitted the faults: line), and the `compute:` line has the render's shape, its figures aside.
+ * Read from README.md at the repository root (the tests' working directory); skipped with a note
+ * if it is not there. */
 START_TEST(readme_demo_output)
 {
     FILE *f = fopen("README.md", "r");
@@ -273,7 +290,21 @@ START_TEST(readme_demo_output)
         memcpy(line, l, len);
         line[len] = 0;
         l = e + 1;
-        if (!len || !strncmp(line, "compute:", 8) || !strncmp(line, "build/bin/", 10)) continue;
+        if (!strncmp(line, "compute:", 8)) {
+            const char *c = strstr(out, "compute:");
+            ck_assert_ptr_nonnull(c);
+            char got[512], want[512], mine[512];
+            size_t k = strcspn(c, "\n");
+            k = k < sizeof got - 1 ? k : sizeof got - 1;
+            memcpy(got, c, k);
+            got[k] = 0;
+            mask_numbers(line, want, sizeof want);
+            mask_numbers(got, mine, sizeof mine);
+            ck_assert_msg(!strcmp(want, mine), "README's compute: line has another shape than the "
+                                               "render's:\n%s\n%s", line, got);
+            continue;
+        }
+        if (!len || !strncmp(line, "build/bin/", 10)) continue;
         lines++;
         ck_assert_msg(strstr(out, line) != NULL, "README line not in the render's summary:\n%s\n"
                                                  "summary:\n%s", line, out);
