@@ -39,7 +39,7 @@ static void usage(FILE *f)
             "usage: reissner-render [SCENE.ini | --preset NAME] [--set section.key=value ...]\n"
             "                       -o OUT.{wav,flac,aiff} [--input FORCE.wav]\n"
             "                       [--format float|pcm24|pcm16] [--normalize] [--quiet]\n"
-            "                       [--keep-diverged]\n"
+            "                       [--per-order] [--keep-diverged]\n"
             "  SCENE.ini       scene file (starts from the default preset steel-e2)\n"
             "  --preset NAME   start from a preset:");
     for (const char *const *p = reissner_preset_names(); *p; p++) fprintf(f, " %s", *p);
