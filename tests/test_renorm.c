@@ -4,6 +4,7 @@
  * the exact reference solver, and boundedness. */
 #include <string.h>
 #include "testutil.h"
+#include "reissner/partials.h"
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
 #include "reissner/synth.h"
@@ -234,18 +235,41 @@ START_TEST(renorm_bounded)
 }
 END_TEST
 
-/* Against the exact reference (MATH §10's measurement, shortened for make check): steel-e2,
- * 8 modes, lossless, twist fixed, x2 at 0.3, a 1 N strike over 0.1 s, the reference with 4
- * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −132 dB over
- * 20 ms).  Measured: renormalised order 1 −66 dB, truncated order 1 −17 dB (over 0.3 s: −64.5 and
- * −12 dB).  Asserted: the renormalised engine within −50 dB and at least 30 dB better than the
- * truncated order 1. */
+/* The lowest partial above 0.6 f of y[n0 .. n) within 30 dB of the strongest (the fitted partial
+ * 1 of a gliding string: nothing of the transverse motion lies between 0.6 f1 and f1). */
+static double partial1(const double *y, size_t n, size_t n0, double fs, double f)
+{
+    reissner_partials_config c;
+    reissner_partials_config_default(&c, fs);
+    c.window = 8192, c.fit_length = n - n0, c.max_partials = 16, c.threshold_db = 30;
+    c.fmin = 0.6 * f, c.fmax = 6 * f;
+    char err[REISSNER_ERRLEN];
+    reissner_analyzer *a;
+    ck_assert_msg(reissner_analyzer_create(&c, &a, err) == 0, "%s", err);
+    reissner_partial p[16];
+    int np = 0;
+    ck_assert_msg(reissner_partials_estimate(a, y, n, n0, p, 16, &np, err) == 0, "%s", err);
+    reissner_analyzer_free(a);
+    ck_assert_int_gt(np, 0);
+    return p[0].freq;
+}
+
+/* Against the exact reference (MATH §10's measurement; reissner-bench --domain runs the whole
+ * force range): steel-e2, 8 modes, lossless, twist fixed, x2 at 0.3, strikes of 1 and 3 N over
+ * 0.3 s (0.1 s quick), the reference at its defaults (stiff, automatic substeps) at the output
+ * rate.  Measured over 0.3 s: renormalised order 1 −63.6 / −36.3 dB, truncated order 1 −6.4 / +3 dB;
+ * glide of partial 1 (fitted over [0.05, 0.3] s against the truncated order 1's) 4.14 / 35.6
+ * cents, the renormalised engine's within 0.2 % / 0.1 % of it.  Asserted: within −50 dB at 1 N and
+ * −30 dB at 3 N (the issue's −40 dB edge lies at 2.6 N), at least 30 dB better than the
+ * truncated order 1, and (0.3 s) the glide within 2 % of the reference's (the issue: 5 %). */
 START_TEST(renorm_against_reference)
 {
-    const size_t NS = tu_quick() ? 1200 : 4800;
+    const size_t NS = tu_quick() ? 4800 : 14400;
+    const double F = _i == 0 ? 1.0 : 3.0, lim = _i == 0 ? -50 : -30;
+    char fv[32];
+    snprintf(fv, sizeof fv, "%g", F);
     reissner_scene s = scene("truncated", 0);
-    tu_set(&s, "excite.amplitude", "1");
-    tu_set(&s, "reference.substeps", "4");
+    tu_set(&s, "excite.amplitude", fv);
     double *ref = malloc(NS * sizeof *ref), *y1 = malloc(NS * sizeof *y1),
            *yr = malloc(NS * sizeof *yr), *in = malloc(NS * sizeof *in);
     char err[REISSNER_ERRLEN];
@@ -255,10 +279,10 @@ START_TEST(renorm_against_reference)
     double *op[1] = {ref};
     ck_assert_int_eq(reissner_reference_process(r, in, op, NS), REISSNER_OK);
     reissner_reference_free(r);
-    render(&s, 1.0, NS, y1, NULL);
+    render(&s, F, NS, y1, NULL);
     reissner_scene rs = scene("renormalised", 0);
     reissner_synth_status st;
-    render(&rs, 1.0, NS, yr, &st);
+    render(&rs, F, NS, yr, &st);
     double a = 0, e1 = 0, er = 0;
     for (size_t i = 0; i < NS; i++) {
         a += ref[i] * ref[i];
@@ -266,10 +290,28 @@ START_TEST(renorm_against_reference)
         er += (yr[i] - ref[i]) * (yr[i] - ref[i]);
     }
     const double d1 = 10 * log10(e1 / a), dr = 10 * log10(er / a);
-    TU_REPORT("against the reference, 1 N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
+    TU_REPORT("against the reference, %g N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
               "dB (shift %.2f cents)\n",
-              1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
-    ck_assert_msg(dr < -50 && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+              F, 1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
+    ck_assert_msg(dr < lim && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+    if (!tu_quick()) {
+        const size_t n0 = (size_t)(0.05 * s.sample_rate);
+        reissner_model *m;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        const reissner_modal *mb = reissner_model_modal(m);
+        double w1 = INFINITY; /* the lowest mode: transverse 1 */
+        for (int j = 0; j < mb->n; j++)
+            if (mb->modes[j].omega > 0) w1 = fmin(w1, mb->modes[j].omega);
+        reissner_model_free(m);
+        const double f1 = w1 / (2 * RS_PI);
+        const double fl = partial1(y1, NS, n0, s.sample_rate, f1);
+        const double gref = 1200 * log2(partial1(ref, NS, n0, s.sample_rate, fl) / fl),
+                     gren = 1200 * log2(partial1(yr, NS, n0, s.sample_rate, fl) / fl);
+        TU_REPORT("  glide of partial 1: reference %.3f cents, renormalised %.3f cents\n", gref,
+                  gren);
+        ck_assert_msg(fabs(gren - gref) < 0.02 * gref, "glide %.4g against the reference's %.4g",
+                      gren, gref);
+    }
     free(ref), free(y1), free(yr), free(in);
 }
 END_TEST
@@ -411,7 +453,7 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_linear_limit);
     tcase_add_test(tc, renorm_bounded);
     tcase_add_test(tc, renorm_refused_orders);
-    tcase_add_test(tc, renorm_against_reference);
+    tcase_add_loop_test(tc, renorm_against_reference, 0, 2);
     tcase_add_test(tc, renorm_bar_backbone);
     tcase_add_test(tc, renorm_retune_loss);
     suite_add_tcase(s, tc);

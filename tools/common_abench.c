@@ -30,13 +30,14 @@
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
 
-enum { AB_MAXNS = 4800, AB_MAXROWS = 512 };
+enum { AB_MAXNS = 14400, AB_MAXROWS = 512 };
 
 typedef struct {
     double amp;
     int order, modes, M, foh, fft;
     int hold, D; /* 0 zoh, 1 foh, 2 cubic; synth.source_interval */
     double ns, rt, err, err1, err2, kc, rho, cents;
+    unsigned long clamps;
 } ab_row;
 
 static int ab_set(reissner_scene *s, const char *k, const char *v, char *err)
@@ -143,9 +144,11 @@ static int ab_reference(const reissner_scene *s0, int M, int ns, const char *dir
     return 0;
 }
 
-/* One Volterra run: cost and error against (r0, r1). */
-static int ab_run(const reissner_scene *s, int ns, const double *r0, const double *r1, ab_row *row,
-                  char *err)
+/* One Volterra run: cost (median of `reps` renders) and error against (r0, r1); the two channels
+ * aligned with the reference into o0, o1 (ns samples, the tail past the latency zero) unless
+ * NULL. */
+static int ab_run_out(const reissner_scene *s, int ns, const double *r0, const double *r1,
+                      ab_row *row, int reps, double *o0, double *o1, char *err)
 {
     reissner_model *m;
     reissner_synth *sy;
@@ -156,8 +159,9 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
     }
     static double in[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
     double t[3];
+    if (reps < 1 || reps > 3) reps = 3;
     reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns, in);
-    for (int rep = 0; rep < 3; rep++) {
+    for (int rep = 0; rep < reps; rep++) {
         reissner_synth_reset(sy);
         double a = bu_now();
         for (int pos = 0; pos < ns; pos += 256) {
@@ -167,9 +171,9 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
         }
         t[rep] = bu_now() - a;
     }
-    qsort(t, 3, sizeof t[0], bu_cmp_double);
-    row->ns = 1e9 * t[1] / ns;
-    row->rt = ns / s->sample_rate / t[1];
+    qsort(t, (size_t)reps, sizeof t[0], bu_cmp_double);
+    row->ns = 1e9 * t[reps / 2] / ns;
+    row->rt = ns / s->sample_rate / t[reps / 2];
     /* the synth's latency beyond the reference's decimator (the chunk of a source interval > 1,
      * D12): compare y[i + extra] with r[i] */
     int extra = 0;
@@ -190,6 +194,10 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
         n0 += r0[i] * r0[i];
         n1 += r1[i] * r1[i];
     }
+    for (int i = 0; i < ns && (o0 || o1); i++) {
+        if (o0) o0[i] = i + extra < ns ? y0[i + extra] : 0.0;
+        if (o1) o1[i] = i + extra < ns ? y1[i + extra] : 0.0;
+    }
     row->err = 10 * log10((e0 + e1) / (n0 + n1));
     row->err1 = n0 > 0 ? 10 * log10(e0 / n0) : 0;
     row->err2 = n1 > 0 ? 10 * log10(e1 / n1) : 0;
@@ -198,9 +206,16 @@ static int ab_run(const reissner_scene *s, int ns, const double *r0, const doubl
     row->kc = st.kc_ratio_max;
     row->rho = st.rho31_max;
     row->cents = st.renorm_cents_max;
+    row->clamps = st.renorm_clamps;
     reissner_synth_free(sy);
     reissner_model_free(m);
     return 0;
+}
+
+static int ab_run(const reissner_scene *s, int ns, const double *r0, const double *r1, ab_row *row,
+                  char *err)
+{
+    return ab_run_out(s, ns, r0, r1, row, 3, NULL, NULL, err);
 }
 
 /* ---- plots ---------------------------------------------------------------------------------- */
@@ -640,6 +655,343 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
     return 0;
 }
 
+/* ---- playing dynamics (issue 16): the engines against the reference over strike forces ---- */
+
+enum { AB_NENG = 4, AB_NDYN = 6 };
+static const char *const ab_eng_name[AB_NENG] = {"truncated 1", "truncated 2", "truncated 3",
+                                                 "renormalised 1"};
+static const double ab_eng_col[AB_NENG][3] = {{0.12, 0.47, 0.71}, {0.84, 0.37, 0.05},
+                                              {0.17, 0.63, 0.17}, {0.80, 0.08, 0.10}};
+
+typedef struct {
+    double amp;
+    double ex[AB_NENG], ea[AB_NENG]; /* error [dB]: transverse x2 at 0.3, axial support.f1 */
+    double glide[AB_NENG + 1];       /* partial 1 against the linear f1 [cents]; [AB_NENG]: ref */
+    double cents;                    /* the renormalised engine's largest shift */
+    unsigned long clamps;
+    double ref_secs;                 /* the reference's compute (0: from the cache) */
+} ab_dyn;
+
+/* The frequency of partial 1 of y (ns samples at fs) fitted over [0.05 s, end): the lowest of the
+ * refined partials above 0.6 f_lin within 30 dB of the strongest of them (least squares over the
+ * whole window, reissner_partials; partial 1 glides up, by 19 % at 10 N on steel-e2, and nothing
+ * of the transverse motion lies between 0.6 f1 and f1); NAN when y is not finite. */
+static double ab_partial1(const double *y, int ns, double fs, double f_lin)
+{
+    for (int i = 0; i < ns; i++)
+        if (!isfinite(y[i])) return NAN;
+    const size_t start = (size_t)(0.05 * fs);
+    if ((size_t)ns < start + 4096) return NAN;
+    reissner_partials_config c;
+    reissner_partials_config_default(&c, fs);
+    c.window = 4096;
+    while (c.window * 2 <= (size_t)ns - start) c.window *= 2;
+    c.fit_length = (size_t)ns - start;
+    c.max_partials = 16;
+    c.threshold_db = 30;
+    c.fmin = 0.6 * f_lin;
+    c.fmax = fmin(6 * f_lin, 0.45 * fs);
+    char err[REISSNER_ERRLEN];
+    reissner_analyzer *a;
+    if (reissner_analyzer_create(&c, &a, err)) return NAN;
+    reissner_partial p[16];
+    int np = 0;
+    double f = NAN;
+    if (!reissner_partials_estimate(a, y, (size_t)ns, start, p, 16, &np, err) && np > 0)
+        f = p[0].freq; /* sorted by frequency */
+    reissner_analyzer_free(a);
+    return f;
+}
+
+/* The largest force up to which e ≤ thr (e over the forces F[0..n), increasing): the first
+ * crossing, interpolated in log F; 0 when already F[0] is above, INFINITY when never crossed. */
+static double ab_edge(const double *F, const double *e, int n, double thr)
+{
+    if (!(e[0] <= thr)) return 0;
+    for (int i = 1; i < n; i++)
+        if (!(e[i] <= thr)) {
+            if (!isfinite(e[i])) return F[i - 1];
+            const double u = (thr - e[i - 1]) / (e[i] - e[i - 1]);
+            return exp(log(F[i - 1]) + u * (log(F[i]) - log(F[i - 1])));
+        }
+    return INFINITY;
+}
+
+static void ab_edge_str(double f, double flast, char *b, size_t nb)
+{
+    if (f == 0) snprintf(b, nb, "below range");
+    else if (isinf(f)) snprintf(b, nb, ">= %g N", flast);
+    else snprintf(b, nb, "%.2g N", f);
+}
+
+/* The picture: error against strike force, one line per engine (solid transverse, dashed
+ * axial), the −40 and −20 dB levels and each engine's transverse edges on them. */
+static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, int nd,
+                       char *err)
+{
+    const int W = 900, H = 560;
+    const double x0 = 80, x1 = W - 230, y0 = H - 60, y1 = 45;
+    double F[AB_NDYN], e[AB_NDYN];
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(sf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    const double xlo = 0.1, xhi = 100;
+    double ylo = 0;
+    for (int i = 0; i < nd; i++)
+        for (int k = 0; k < AB_NENG; k++) {
+            if (isfinite(d[i].ex[k])) ylo = fmin(ylo, d[i].ex[k]);
+            if (k == 1 || k == 2) ylo = fmin(ylo, d[i].ea[k]);
+        }
+    ylo = floor(ylo / 20) * 20;
+    const double yhi = 40; /* the truncated series' secular growth beyond: clipped */
+    char title[200];
+    snprintf(title, sizeof title, "error against strike force, %s, 8 modes, lossless, 0.3 s",
+             preset);
+    ab_frame(cr, x0, x1, y0, y1, xlo, xhi, ylo, yhi, "strike force [N] (log)",
+             "error against the exact reference [dB]", title, W, H);
+    /* the domain levels */
+    const double lev[2] = {-40, -20};
+    for (int l = 0; l < 2; l++) {
+        double py = ab_py(lev[l], ylo, yhi, y0, y1), dash[2] = {3, 3};
+        cairo_set_source_rgb(cr, 0.35, 0.35, 0.35);
+        cairo_set_line_width(cr, 1);
+        cairo_set_dash(cr, dash, 2, 0);
+        cairo_move_to(cr, x0, py);
+        cairo_line_to(cr, x1, py);
+        cairo_stroke(cr);
+        cairo_set_dash(cr, NULL, 0, 0);
+    }
+    cairo_save(cr);
+    cairo_rectangle(cr, x0, y1, x1 - x0, y0 - y1);
+    cairo_clip(cr);
+    for (int k = 0; k < AB_NENG; k++)
+        for (int ch = 0; ch < 2; ch++) {
+            if (ch == 1 && (k == 0 || k == 3)) continue; /* order 1: no axial output (0 dB) */
+            const double *c = ab_eng_col[k];
+            cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+            /* truncated 1 and 2 coincide on x2 and 2 and 3 on support.f1 (parity): the lower
+             * order drawn wide beneath the higher */
+            cairo_set_line_width(cr, k == 3 ? 2.5 : (ch == 0 && k == 0) || (ch == 1 && k == 1) ? 6 : 2);
+            double dash[2] = {7, 4};
+            cairo_set_dash(cr, dash, ch ? 2 : 0, 0);
+            cairo_new_path(cr);
+            int first = 1;
+            for (int i = 0; i < nd; i++) {
+                double v = ch ? d[i].ea[k] : d[i].ex[k];
+                if (!isfinite(v)) v = yhi + 40;
+                double px = ab_px(d[i].amp, xlo, xhi, x0, x1), py = ab_py(v, ylo, yhi, y0, y1);
+                if (first) cairo_move_to(cr, px, py);
+                else cairo_line_to(cr, px, py);
+                first = 0;
+            }
+            cairo_stroke(cr);
+            cairo_set_dash(cr, NULL, 0, 0);
+            for (int i = 0; i < nd; i++) {
+                double v = ch ? d[i].ea[k] : d[i].ex[k];
+                if (!isfinite(v)) continue;
+                cairo_new_sub_path(cr);
+                cairo_arc(cr, ab_px(d[i].amp, xlo, xhi, x0, x1), ab_py(v, ylo, yhi, y0, y1),
+                          ch ? 3 : 4, 0, 6.2832);
+                cairo_fill(cr);
+            }
+        }
+    /* the transverse edges: a triangle on each level at the interpolated force */
+    for (int i = 0; i < nd; i++) F[i] = d[i].amp;
+    for (int k = 0; k < AB_NENG; k++) {
+        for (int i = 0; i < nd; i++) e[i] = d[i].ex[k];
+        for (int l = 0; l < 2; l++) {
+            double f = ab_edge(F, e, nd, lev[l]);
+            if (!(f > 0) || isinf(f)) continue;
+            double px = ab_px(f, xlo, xhi, x0, x1), py = ab_py(lev[l], ylo, yhi, y0, y1);
+            const double *c = ab_eng_col[k];
+            cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+            cairo_move_to(cr, px, py);
+            cairo_line_to(cr, px - 6, py - 11);
+            cairo_line_to(cr, px + 6, py - 11);
+            cairo_close_path(cr);
+            cairo_fill(cr);
+        }
+    }
+    cairo_restore(cr);
+    /* legend, with the edges */
+    cairo_set_font_size(cr, 13);
+    double ly = y1 + 20;
+    for (int k = 0; k < AB_NENG; k++) {
+        const double *c = ab_eng_col[k];
+        cairo_set_source_rgb(cr, c[0], c[1], c[2]);
+        cairo_set_line_width(cr, 2.5);
+        cairo_move_to(cr, x1 + 14, ly - 4);
+        cairo_line_to(cr, x1 + 34, ly - 4);
+        cairo_stroke(cr);
+        cairo_set_source_rgb(cr, 0, 0, 0);
+        cairo_move_to(cr, x1 + 40, ly);
+        cairo_show_text(cr, ab_eng_name[k]);
+        for (int i = 0; i < nd; i++) e[i] = d[i].ex[k];
+        char a40[32], a20[32], lab[96];
+        ab_edge_str(ab_edge(F, e, nd, -40), F[nd - 1], a40, sizeof a40);
+        ab_edge_str(ab_edge(F, e, nd, -20), F[nd - 1], a20, sizeof a20);
+        snprintf(lab, sizeof lab, "-40 dB: %s, -20 dB: %s", a40, a20);
+        cairo_set_font_size(cr, 11);
+        cairo_move_to(cr, x1 + 40, ly + 15);
+        cairo_show_text(cr, lab);
+        cairo_set_font_size(cr, 13);
+        ly += 42;
+    }
+    static const char *const notes[] = {"solid: transverse x2 at 0.3", "dashed: axial support.f1",
+                                        "  (orders 2, 3; order 1 has none)",
+                                        "triangles: the -40 / -20 dB", "  edges (transverse)",
+                                        "lines above +40 dB: clipped",
+                                        "truncated 1 = 2 on x2, 2 = 3 on",
+                                        "  support.f1 (wide beneath)"};
+    for (int i = 0; i < 8; i++) {
+        cairo_move_to(cr, x1 + 14, ly + 10 + 18 * i);
+        cairo_show_text(cr, notes[i]);
+    }
+    char path[1024];
+    snprintf(path, sizeof path, "%s-dynamics.png", prefix);
+    cairo_status_t cs = cairo_surface_write_to_png(sf, path);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    if (cs != CAIRO_STATUS_SUCCESS) {
+        snprintf(err, REISSNER_ERRLEN, "--plot '%.300s': %s", path, cairo_status_to_string(cs));
+        return -1;
+    }
+    return 0;
+}
+
+/* The playing-dynamics table (issue 16, MATH §10): the preset with 8 modes, twist fixed,
+ * lossless, its planar strike at 0.1 .. 30 N, listening to x2 at 0.3 (transverse) and support.f1
+ * (axial) over T = 0.3 s; the reference 3× oversampled through the synth's decimator (cached);
+ * per engine (truncated orders 1, 2, 3: oversample 3, the scene's hold and strategy;
+ * renormalised order 1) the relative L2 error per channel and the glide of partial 1 (fitted
+ * over [0.05, 0.3] s) against the truncated order 1's partial 1 (the linear f1, same fit); the
+ * −40 and −20 dB edges of each engine's transverse error. */
+static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                       const char *cache_dir)
+{
+    char err[REISSNER_ERRLEN];
+    static const double forces_full[AB_NDYN] = {0.1, 0.3, 1, 3, 10, 30},
+                        forces_quick[] = {0.3, 1, 3, 10};
+    const double *forces = quick ? forces_quick : forces_full;
+    const int nf = quick ? 4 : AB_NDYN;
+    const double T = 0.3;
+    reissner_scene base;
+    if (reissner_scene_preset(&base, preset, err) || ab_set(&base, "synth.modes", "8", err) ||
+        ab_set(&base, "string.twist", "fixed", err) || ab_set(&base, "loss.sigma0", "0", err) ||
+        ab_set(&base, "loss.sigma1", "0", err) ||
+        ab_set(&base, "listen.quantity", "x2, support.f1", err) ||
+        ab_set(&base, "listen.position", "0.3, 0", err) || ab_setd(&base, "synth.duration", T, err) ||
+        ab_set(&base, "synth.oversample", "3", err) || ab_set(&base, "synth.order", "3", err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    const int ns = (int)(T * base.sample_rate);
+    if (ns > AB_MAXNS) {
+        fprintf(stderr, "reissner-bench: --domain: %d samples exceed %d\n", ns, AB_MAXNS);
+        return 1;
+    }
+    static double r0[AB_MAXNS], r1[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
+    static ab_dyn d[AB_NDYN];
+    printf("\nPlaying dynamics: %s, 8 modes, twist fixed, lossless, its planar strike, the first "
+           "%.1f s;\nrelative L2 error [dB] of x2 at 0.3 (transverse) / support.f1 (axial) "
+           "against the exact reference (3x oversampled, cached);\nglide: partial 1 fitted over "
+           "[0.05, %.1f] s against the truncated order 1's [cents]\n\n",
+           preset, T, T);
+    printf("%6s", "force");
+    for (int k = 0; k < AB_NENG; k++) printf(" %15s", ab_eng_name[k]);
+    printf(" %8s %8s %8s %8s %7s\n", "glide:ref", "renorm", "trunc 3", "shift[c]", "clamps");
+    if (csv)
+        fprintf(csv, "\nforce,engine,order,error_x2_db,error_f1_db,glide_cents,"
+                     "reference_glide_cents,renorm_cents,renorm_clamps\n");
+    int nd = 0;
+    for (int ia = 0; ia < nf; ia++) {
+        ab_dyn *q = &d[nd];
+        memset(q, 0, sizeof *q);
+        q->amp = forces[ia];
+        reissner_scene s = base;
+        if (ab_setd(&s, "excite.amplitude", q->amp, err)) return 1;
+        if (ab_reference(&s, 3, ns, cache_dir, r0, r1, &q->ref_secs, err)) {
+            printf("%6g  (the reference does not converge: %s)\n", q->amp, err);
+            continue;
+        }
+        if (q->ref_secs > 0)
+            fprintf(stderr, "(reference at %g N over %.1f s computed in %.1f s and cached)\n",
+                    q->amp, T, q->ref_secs);
+        double f_lin = NAN;
+        for (int k = 0; k < AB_NENG; k++) {
+            reissner_scene v = s;
+            ab_row row;
+            memset(&row, 0, sizeof row);
+            char o[8];
+            snprintf(o, sizeof o, "%d", k == 3 ? 1 : k + 1);
+            if (ab_set(&v, "synth.order", o, err) ||
+                ab_set(&v, "synth.series", k == 3 ? "renormalised" : "truncated", err) ||
+                ab_run_out(&v, ns, r0, r1, &row, 1, y0, y1, err)) {
+                fprintf(stderr, "reissner-bench: %s\n", err);
+                return 1;
+            }
+            q->ex[k] = isfinite(row.err1) ? row.err1 : INFINITY;
+            q->ea[k] = isfinite(row.err2) ? row.err2 : INFINITY;
+            if (k == 0) {
+                /* the linear f1: mode 1's frequency, refined on the linear run itself */
+                reissner_model *m;
+                if (reissner_model_create(&v, &m, err)) return 1;
+                const reissner_modal *mb = reissner_model_modal(m);
+                double w = INFINITY;
+                for (int j = 0; j < mb->n; j++)
+                    if (mb->modes[j].omega > 0 && mb->modes[j].omega < w) w = mb->modes[j].omega;
+                reissner_model_free(m);
+                f_lin = ab_partial1(y0, ns, s.sample_rate, w / (2 * 3.14159265358979323846));
+                q->glide[AB_NENG] = 1200 * log2(ab_partial1(r0, ns, s.sample_rate, f_lin) / f_lin);
+            }
+            q->glide[k] = 1200 * log2(ab_partial1(y0, ns, s.sample_rate, f_lin) / f_lin);
+            if (k == 3) q->cents = row.cents, q->clamps = row.clamps;
+        }
+        printf("%6g", q->amp);
+        for (int k = 0; k < AB_NENG; k++) {
+            char b[32];
+            if (k == 0 || k == 3) snprintf(b, sizeof b, "%.1f / -", q->ex[k]);
+            else snprintf(b, sizeof b, "%.1f / %.1f", q->ex[k], q->ea[k]);
+            printf(" %15s", b);
+        }
+        printf(" %8.2f %8.2f %8.2f %8.3g %7lu\n", q->glide[AB_NENG], q->glide[3], q->glide[2],
+               q->cents, q->clamps);
+        if (csv)
+            for (int k = 0; k < AB_NENG; k++)
+                fprintf(csv, "%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", q->amp,
+                        k == 3 ? "renormalised" : "truncated", k == 3 ? 1 : k + 1, q->ex[k],
+                        k == 0 || k == 3 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
+                        k == 3 ? q->cents : 0.0, k == 3 ? q->clamps : 0ul);
+        fflush(stdout);
+        nd++;
+    }
+    if (nd == 0) return 0;
+    double F[AB_NDYN], e[AB_NDYN];
+    for (int i = 0; i < nd; i++) F[i] = d[i].amp;
+    printf("\ndomain edges (transverse, interpolated in log force):\n");
+    for (int k = 0; k < AB_NENG; k++) {
+        for (int i = 0; i < nd; i++) e[i] = d[i].ex[k];
+        char a40[32], a20[32];
+        ab_edge_str(ab_edge(F, e, nd, -40), F[nd - 1], a40, sizeof a40);
+        ab_edge_str(ab_edge(F, e, nd, -20), F[nd - 1], a20, sizeof a20);
+        printf("  %-15s within -40 dB up to %-12s within -20 dB up to %s\n", ab_eng_name[k], a40,
+               a20);
+    }
+    printf("glide of partial 1, renormalised against the reference:");
+    for (int i = 0; i < nd; i++)
+        if (d[i].amp >= 1)
+            printf(" %g N %+.1f %%;", d[i].amp,
+                   100 * (d[i].glide[3] - d[i].glide[AB_NENG]) / d[i].glide[AB_NENG]);
+    printf("\n");
+    if (plot_prefix && ab_dyn_plot(plot_prefix, preset, d, nd, err)) {
+        fprintf(stderr, "reissner-bench: %s\n", err);
+        return 1;
+    }
+    return 0;
+}
+
 /* reissner-bench --domain: the convergence domain of the default scene.  Strike amplitudes
  * doubling from 0.25 N, orders 1 and 3 (modes 8, oversample 3, fft, foh) against the cached
  * reference over the first T = 20 ms: the transverse (support.f2) error per order, the gain of
@@ -647,9 +999,11 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
  * Kirchhoff–Carrier ratio δω/σ, the largest ρ31).  The amplitude where order 3 stops improving
  * on order 1 (gain < 0 dB) is the measured edge of the series' domain over this window; the
  * indicators' values there calibrate their thresholds. */
-int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
+int abench_domain(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                  const char *cache_dir);
 
-int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir)
+int abench_domain(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                  const char *cache_dir)
 {
     char err[REISSNER_ERRLEN];
     const double T = 0.02;
@@ -714,5 +1068,5 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_di
     else
         printf("\norder 3 improves on order 1 over the whole range (up to %g N)\n",
                0.25 * pow(2.0, namp - 1));
-    return 0;
+    return ab_dynamics(preset, quick, csv, plot_prefix, cache_dir);
 }

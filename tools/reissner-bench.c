@@ -602,7 +602,8 @@ static void usage(FILE *f)
             "       reissner-bench --orders [--preset NAME] [--quick] [--csv FILE]\n"
             "       reissner-bench --accuracy [--preset NAME] [--quick] [--csv FILE] [--plot PREFIX]\n"
             "                      [--cache DIR] [--truth 8|full]\n"
-            "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE] [--cache DIR]\n"
+            "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE] [--plot PREFIX]\n"
+            "                      [--cache DIR]\n"
             "       reissner-bench --reference [--quick] [--csv FILE]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
@@ -620,7 +621,11 @@ static void usage(FILE *f)
             "                full takes the reference on the scene's full mode set instead of\n"
             "                the K = 8 one (modal truncation included in the error)\n"
             "  --domain      the amplitude where order 3 stops improving on order 1, with the\n"
-            "                convergence indicators there (their thresholds' calibration)\n"
+            "                convergence indicators there (their thresholds' calibration); then\n"
+            "                playing dynamics: truncated orders 1-3 and the renormalised order 1\n"
+            "                against the reference, 0.1-30 N, lossless 0.3 s, x2 and support.f1,\n"
+            "                the glide of partial 1, the -40/-20 dB edges (CSV: a second block);\n"
+            "                --plot PREFIX draws PREFIX-dynamics.png\n"
             "  --reference   the exact reference solver: CPU and wall seconds of compute per\n"
             "                second of sound of both integrators (default and 8-mode scenes,\n"
             "                0.001-10 N), unconverged steps, and the stiff integrator's error\n"
@@ -633,7 +638,8 @@ static void usage(FILE *f)
 int vbench_orders(const char *preset, int quick, FILE *csv); /* common_vbench.c */
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
-int abench_domain(const char *preset, int quick, FILE *csv, const char *cache_dir);
+int abench_domain(const char *preset, int quick, FILE *csv, const char *plot_prefix,
+                  const char *cache_dir);
 int rbench_reference(int quick, FILE *csv); /* common_rbench.c */
 void abench_set_truth_full(int on);         /* common_abench.c */
 
@@ -717,7 +723,7 @@ int main(int argc, char **argv)
             return fail(msg);
         }
         int rc = accuracy ? abench_accuracy(preset, quick, cf, plot, cache)
-                          : abench_domain(preset, quick, cf, cache);
+                          : abench_domain(preset, quick, cf, plot, cache);
         if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
         return rc;
     }
