@@ -107,7 +107,8 @@ END_TEST
 /* D21: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
  * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
  * forms and series) at Ω = √(ω² + Γ_aa A² e^{−σIh}) (A² at the middle of the interval I) and the
- * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x², with the
+ * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x_m², x_m = x +
+ * ẋ I_a h/2 (x at the middle of the active interval I_a), with the
  * hold weights times p (zero- and first-order hold).  The cheap update: its angle within the
  * bound of its series. */
 START_TEST(renorm_coefficients_exact)
@@ -139,7 +140,7 @@ START_TEST(renorm_coefficients_exact)
         rs_renorm *r;
         ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
         for (int cheap = 0; cheap <= 1; cheap++) {
-        rs_renorm_configure(r, RS_RENORM_INTERVAL, cheap);
+        rs_renorm_configure(r, RS_RENORM_INTERVAL, RS_RENORM_AINTERVAL, cheap);
         const int ja = reissner_model_renormalised_mode(m, 2); /* the third gliding mode */
         int ia = -1;
         for (int i = 0; i < nd; i++)
@@ -154,7 +155,8 @@ START_TEST(renorm_coefficients_exact)
             arr[9][ia] = -A * (sig[ja] * cos(ph) + wd0 * sin(ph));
             rs_renorm_reset(r);
             rs_renorm_tick(r, active ? 1.0 : 0.0, 0.0);
-            const double x = arr[8][ia];
+            /* active (D22): q at the middle of the active interval, q + q̇ I_a h/2 */
+            const double x = arr[8][ia] + arr[9][ia] * 0.5 * h * RS_RENORM_AINTERVAL;
             const double W2 =
                 md->omega * md->omega +
                 (active ? 4.0 / 3.0 * G * x * x
@@ -209,6 +211,51 @@ START_TEST(renorm_linear_limit)
 }
 END_TEST
 
+/* D21, D22: the update intervals against exact recomputation.  The synth's defaults (the amplitude
+ * estimate every RS_RENORM_INTERVAL = 256 samples after the input, updated at once when it ends;
+ * the instantaneous coupling at the middle of every RS_RENORM_AINTERVAL = 8 samples while it is
+ * active; the cheap cos/sin) against the same engine with the exact coefficients recomputed every
+ * sample (intervals 1, 1): a 3 N strike (38 cents of glide), lossless over 0.3 s and with the
+ * scene's loss over 2 s.  Measured −67.5 and −68.7 dB (the engine's own error against the
+ * reference is −38 and −28 dB there); asserted −55 dB. */
+START_TEST(renorm_intervals_exact)
+{
+    for (int lossy = 0; lossy <= 1; lossy++) {
+        const size_t NS = lossy ? (tu_quick() ? 24000 : 96000) : 14400;
+        reissner_scene s = scene("renormalised", lossy);
+        tu_set(&s, "excite.amplitude", "3");
+        double *y[2], *in = malloc(NS * sizeof *in);
+        reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+        char err[REISSNER_ERRLEN];
+        for (int exact = 0; exact <= 1; exact++) {
+            reissner_model *m;
+            reissner_synth *sy;
+            ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+            ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+            if (exact) rs_renorm_configure(rs_synth_renorm(sy), 1, 1, 0);
+            y[exact] = malloc(NS * sizeof *y[exact]);
+            for (size_t p = 0; p < NS; p += 100) { /* blocks: the skip carried across calls */
+                double *o[1] = {y[exact] + p};
+                ck_assert_int_eq(reissner_synth_process(sy, in + p, o, NS - p < 100 ? NS - p : 100),
+                                 REISSNER_OK);
+            }
+            reissner_synth_free(sy);
+            reissner_model_free(m);
+        }
+        double e = 0, a = 0;
+        for (size_t i = 0; i < NS; i++) {
+            const double d = y[0][i] - y[1][i];
+            e += d * d, a += y[1][i] * y[1][i];
+        }
+        const double d = 10 * log10(e / a);
+        TU_REPORT("update intervals against exact recomputation, 3 N, %s, %.1f s: %.1f dB\n",
+                  lossy ? "lossy" : "lossless", NS / s.sample_rate, d);
+        ck_assert_msg(d < -55, "%s: %.1f dB", lossy ? "lossy" : "lossless", d);
+        free(y[0]), free(y[1]), free(in);
+    }
+}
+END_TEST
+
 /* Bounded (the issue's criterion): lossless, strikes up to 1e3 N, 2 s: the RMS of the last
  * 0.1 s at most 2× that of 0.05–0.15 s; finite; the clamps counted (a 1 kN strike of this
  * string shifts beyond the stable range). */
@@ -257,7 +304,8 @@ static double partial1(const double *y, size_t n, size_t n0, double fs, double f
 /* Against the exact reference (MATH §10's measurement; reissner-bench --domain runs the whole
  * force range): steel-e2, 8 modes, lossless, twist fixed, x2 at 0.3, strikes of 1 and 3 N over
  * 0.3 s (0.1 s quick), the reference at its defaults (stiff, automatic substeps) at the output
- * rate.  Measured over 0.3 s: renormalised order 1 −63.6 / −36.3 dB, truncated order 1 −6.4 / +3 dB;
+ * rate.  Measured over 0.3 s: renormalised order 1 −64.0 / −37.9 dB, truncated order 1
+ * −6.4 / +3 dB;
  * glide of partial 1 (fitted over [0.05, 0.3] s against the truncated order 1's) 4.14 / 35.6
  * cents, the renormalised engine's within 0.2 % / 0.1 % of it.  Asserted: within −50 dB at 1 N and
  * −30 dB at 3 N (the issue's −40 dB edge lies at 2.6 N), at least 30 dB better than the
@@ -452,6 +500,7 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_coefficients_exact);
     tcase_add_test(tc, renorm_linear_limit);
     tcase_add_test(tc, renorm_bounded);
+    tcase_add_test(tc, renorm_intervals_exact);
     tcase_add_test(tc, renorm_refused_orders);
     tcase_add_loop_test(tc, renorm_against_reference, 0, 2);
     tcase_add_test(tc, renorm_bar_backbone);

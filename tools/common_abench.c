@@ -773,7 +773,8 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
             cairo_set_source_rgb(cr, c[0], c[1], c[2]);
             /* truncated 1 and 2 coincide on x2 and 2 and 3 on support.f1 (parity): the lower
              * order drawn wide beneath the higher */
-            cairo_set_line_width(cr, k == 3 ? 2.5 : (ch == 0 && k == 0) || (ch == 1 && k == 1) ? 6 : 2);
+            const int wide = (ch == 0 && k == 0) || (ch == 1 && k == 1);
+            cairo_set_line_width(cr, k == 3 ? 2.5 : wide ? 6 : 2);
             double dash[2] = {7, 4};
             cairo_set_dash(cr, dash, ch ? 2 : 0, 0);
             cairo_new_path(cr);
@@ -882,7 +883,8 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
         ab_set(&base, "string.twist", "fixed", err) || ab_set(&base, "loss.sigma0", "0", err) ||
         ab_set(&base, "loss.sigma1", "0", err) ||
         ab_set(&base, "listen.quantity", "x2, support.f1", err) ||
-        ab_set(&base, "listen.position", "0.3, 0", err) || ab_setd(&base, "synth.duration", T, err) ||
+        ab_set(&base, "listen.position", "0.3, 0", err) ||
+        ab_setd(&base, "synth.duration", T, err) ||
         ab_set(&base, "synth.oversample", "3", err) || ab_set(&base, "synth.order", "3", err)) {
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;

@@ -204,10 +204,12 @@ struct rs_renorm {
     double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
     double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
     double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
-    double h;
+    double h, ih;       /* the step, 1/h */
+    double hmid;        /* half the active interval, ainterval h/2 */
     int foh;
-    int countdown;
+    int acount;         /* while the input is active: samples to the next update */
     int interval;       /* updates after the input: every `interval` samples */
+    int ainterval;      /* updates while the input is active: every `ainterval` samples */
     int cheap;          /* 1: cos/sin continued from the last exact pair (D21's cheap update) */
     unsigned long clamps;
     double cents;
@@ -245,7 +247,7 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
         c = cos(th), sn = sin(th);
         r->th_e[a] = th, r->c_e[a] = c, r->s_e[a] = sn;
     }
-    const double S = sn / wd;
+    const double S = sn / wd, iW2 = 1.0 / W2;
     const double f00 = rr * (c + sg * S), f01 = rr * S;
     b->p00[i] = f00;
     b->p01[i] = f01;
@@ -255,10 +257,10 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
         /* ZOH: γ = A⁻¹(Φ − I)e2 = ((1 − Φ00)/Ω², Φ01); FOH: γ1 = A⁻¹(γ/h − e2), γ0 = γ − γ1.
          * 1 − Φ00 loses (Ω h)² of relative precision (1e-4 at 82 Hz: 1e-12 relative). */
         const double p = b->proj[j];
-        const double gx = (1.0 - f00) / W2, gv = f01;
+        const double gx = (1.0 - f00) * iW2, gv = f01;
         if (r->foh) {
-            const double y0 = gx / h, y1 = gv / h - 1.0;
-            const double g1x = (-2.0 * sg * y0 - y1) / W2, g1v = y0;
+            const double y0 = gx * r->ih, y1 = gv * r->ih - 1.0;
+            const double g1x = (-2.0 * sg * y0 - y1) * iW2, g1v = y0;
             b->a0x[i] = (gx - g1x) * p, b->a0v[i] = (gv - g1v) * p;
             b->a1x[i] = g1x * p, b->a1v[i] = g1v * p;
         } else {
@@ -293,22 +295,30 @@ void rs_renorm_reset(rs_renorm *r)
         r->om2[a] = r->w02[a];
         coefs(r, a, r->w02[a], 1);
     }
-    r->countdown = 0;
+    r->acount = 0;
     r->cents = 0;
 }
 
-void rs_renorm_tick(rs_renorm *r, double f0, double f1)
+int rs_renorm_tick(rs_renorm *r, double f0, double f1)
 {
     const int active = f0 != 0.0 || f1 != 0.0;
-    if (!active && --r->countdown > 0) return;
-    r->countdown = r->interval;
+    if (active) {
+        if (--r->acount > 0) return 0;
+        r->acount = r->ainterval;
+    } else {
+        r->acount = 0; /* the next input's first sample updates */
+    }
     const rs_bank_view *b = &r->b;
     const int n = r->n;
     double *w = r->w;
     /* the weights of the coupling: q_j² (instantaneous, D22) or A_j² (D21) */
     for (int a = 0; a < n; a++) {
         const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
-        if (active) w[a] = x * x;
+        if (active) {
+            /* q_j² at the middle of the coming interval, q + q̇ I_a h/2 (D22) */
+            const double xm = x + v * r->hmid;
+            w[a] = xm * xm;
+        }
         else {
             /* at the middle of the coming interval: a free mode's A² decays as e^{−2σt}, so
              * e^{−σ I h} (the coefficients are held over I samples: no lag of I/2) */
@@ -339,6 +349,7 @@ void rs_renorm_tick(rs_renorm *r, double f0, double f1)
         if (q < rmin) rmin = q;
     }
     r->cents = 600.0 * fmax(log2(rmax), -log2(rmin));
+    return active ? 0 : r->interval - 1;
 }
 
 reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b, rs_renorm **out,
@@ -359,7 +370,10 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->K = calloc(nn * nn, sizeof *r->K);
     r->w02 = calloc(8 * nn, sizeof *r->w02);
     r->th_e = calloc(4 * nn, sizeof *r->th_e);
+    r->ih = m->fs;
     r->interval = RS_RENORM_INTERVAL;
+    r->ainterval = RS_RENORM_AINTERVAL;
+    r->hmid = 0.5 * r->h * r->ainterval;
     r->cheap = 1;
     if (!r->bi || !r->mj || !r->K || !r->w02 || !r->th_e) {
         rs_renorm_free(r);
@@ -390,10 +404,13 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     return REISSNER_OK;
 }
 
-void rs_renorm_configure(rs_renorm *r, int interval, int cheap)
+void rs_renorm_configure(rs_renorm *r, int interval, int ainterval, int cheap)
 {
     if (!r) return;
     r->interval = interval > 0 ? interval : 1;
+    r->ainterval = ainterval > 0 ? ainterval : 1;
+    r->hmid = 0.5 * r->h * r->ainterval;
+    r->acount = 0;
     r->cheap = cheap != 0;
     for (int a = 0; a < r->n; a++) r->rmid[a] = exp(-r->sg[a] * r->h * r->interval);
 }

@@ -44,21 +44,25 @@ void rs_renorm_rebase(rs_renorm *r);
 /* Back to rest: Ω = ω, coefficients of the linear bank, the countdown restarted. */
 void rs_renorm_reset(rs_renorm *r);
 /* Before the step from t_n to t_{n+1} with inputs f0 = F[n], f1 = F[n+1]: while the input is
- * active (either nonzero) the instantaneous coupling every sample (D22), else the amplitude
- * estimate every RS_RENORM_INTERVAL samples (D21), and the coefficients recomputed.  No
- * allocation. */
-void rs_renorm_tick(rs_renorm *r, double f0, double f1);
+ * active (either nonzero) the instantaneous coupling (D22) every RS_RENORM_AINTERVAL samples
+ * (call it every active sample), else the amplitude estimate (D21), and the coefficients
+ * recomputed.  Returns the number of following samples for which, as long as the input stays
+ * zero, the caller may skip the call: 0 while active (so that the first sample after the input
+ * updates at once), RS_RENORM_INTERVAL − 1 after an update on a zero input.  No allocation. */
+int rs_renorm_tick(rs_renorm *r, double f0, double f1);
 /* Counters: shifts clamped to the stable range since creation (or reset), and the largest
  * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
 unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
 /* The update interval after the input (samples), and the largest angle step ω_d h the cheap
  * update continues from the last exact cos/sin (beyond it: recomputed exactly, D21). */
-#define RS_RENORM_INTERVAL 32
+#define RS_RENORM_INTERVAL 256
+#define RS_RENORM_AINTERVAL 8
 #define RS_RENORM_DTH 0.05
-/* For measurements (tests, bench): updates every `interval` samples after the input, and the
- * cheap (1) or exact (0) coefficients; the defaults are RS_RENORM_INTERVAL and cheap. */
-void rs_renorm_configure(rs_renorm *r, int interval, int cheap);
+/* For measurements (tests, bench): updates every `interval` samples after the input and every
+ * `ainterval` samples while it is active, and the cheap (1) or exact (0) coefficients; the
+ * defaults are RS_RENORM_INTERVAL, RS_RENORM_AINTERVAL and cheap. */
+void rs_renorm_configure(rs_renorm *r, int interval, int ainterval, int cheap);
 /* The renormalised runtime of a synth (NULL for the truncated series), for measurements; synth.c */
 struct reissner_synth;
 rs_renorm *rs_synth_renorm(struct reissner_synth *s);

@@ -38,6 +38,7 @@ struct reissner_synth {
     double *sw;
     unsigned char *feeds;
     rs_renorm *rn;                   /* synth.series = renormalised: the gliding bank (MATH §10) */
+    int rn_skip;                     /* samples of zero input before its next tick */
     unsigned char acc[REISSNER_MAX_OUTPUTS]; /* channel o reads η̈ (its weights hold −Ω² c) */
 };
 
@@ -235,6 +236,7 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.renorm_cents = s->status.renorm_cents_max = 0;
     bank_rest(s);
     if (s->rn) rs_renorm_reset(s->rn);
+    s->rn_skip = 0;
 }
 
 void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st)
@@ -307,7 +309,10 @@ reissner_status reissner_synth_retune(reissner_synth *s, const reissner_scene *s
     s->light = t;
     if (s->vol && (st = rs_volterra_retune(s->vol, &t, s->proj, s->outc, s->sig, err))) return st;
     st = bank_fill(s, NULL, err); /* the fast bank: its resonators at fs, every coefficient */
-    if (!st && s->rn) rs_renorm_rebase(s->rn); /* the gliding coefficients at the new loss */
+    if (!st && s->rn) { /* the gliding coefficients at the new loss */
+        rs_renorm_rebase(s->rn);
+        s->rn_skip = 0;
+    }
     return st;
 }
 
@@ -574,6 +579,7 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
      * are loaded once per call rather than once per sample */
     const reissner_synth bank = *s;
     double fprev = s->fprev;
+    int rn_skip = s->rn_skip;
     unsigned long bad_input = 0;
     for (size_t t = 0; t < n; t++) {
         double f = in ? in[t] : 0.0;
@@ -585,7 +591,10 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
             s->status.faults++;
             bad_input++;
         }
-        if (s->rn) rs_renorm_tick(s->rn, fprev, f);
+        if (s->rn) { /* the gliding coefficients: every sample of input, then at intervals */
+            if (f != 0.0 || fprev != 0.0 || rn_skip <= 0) rn_skip = rs_renorm_tick(s->rn, fprev, f);
+            else rn_skip--;
+        }
         double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
         fprev = f;
         if (n_out > 0) out[0][t] = y0 + s->dfeed[0] * f;
@@ -594,6 +603,7 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
                         s->dfeed[o] * f;
     }
     s->fprev = fprev;
+    s->rn_skip = rn_skip;
     s->status.samples += n;
     reissner_status vst = REISSNER_OK;
     if (s->vol && n > 0) { /* orders 2..N, added to the delayed order 1 */
