@@ -30,7 +30,7 @@
 int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                     const char *cache_dir);
 
-enum { AB_MAXNS = 14400, AB_MAXROWS = 512 };
+enum { AB_MAXNS = 96000, AB_MAXROWS = 512 };
 
 typedef struct {
     double amp;
@@ -672,21 +672,20 @@ typedef struct {
     double ref_secs;                 /* the reference's compute (0: from the cache) */
 } ab_dyn;
 
-/* The frequency of partial 1 of y (ns samples at fs) fitted over [0.05 s, end): the lowest of the
- * refined partials above 0.6 f_lin within 30 dB of the strongest of them (least squares over the
- * whole window, reissner_partials; partial 1 glides up, by 19 % at 10 N on steel-e2, and nothing
- * of the transverse motion lies between 0.6 f1 and f1); NAN when y is not finite. */
-static double ab_partial1(const double *y, int ns, double fs, double f_lin)
+/* The frequency of partial 1 of y fitted over y[start .. start + len): the lowest of the refined
+ * partials above 0.6 f_lin within 30 dB of the strongest of them (least squares over the whole
+ * window, reissner_partials; partial 1 glides up, by 19 % at 10 N on steel-e2, and nothing of
+ * the transverse motion lies between 0.6 f1 and f1); NAN when y is not finite there. */
+static double ab_partial1(const double *y, size_t start, size_t len, double fs, double f_lin)
 {
-    for (int i = 0; i < ns; i++)
+    for (size_t i = start; i < start + len; i++)
         if (!isfinite(y[i])) return NAN;
-    const size_t start = (size_t)(0.05 * fs);
-    if ((size_t)ns < start + 4096) return NAN;
+    if (len < 4096) return NAN;
     reissner_partials_config c;
     reissner_partials_config_default(&c, fs);
     c.window = 4096;
-    while (c.window * 2 <= (size_t)ns - start) c.window *= 2;
-    c.fit_length = (size_t)ns - start;
+    while (c.window * 2 <= len) c.window *= 2;
+    c.fit_length = len;
     c.max_partials = 16;
     c.threshold_db = 30;
     c.fmin = 0.6 * f_lin;
@@ -697,7 +696,7 @@ static double ab_partial1(const double *y, int ns, double fs, double f_lin)
     reissner_partial p[16];
     int np = 0;
     double f = NAN;
-    if (!reissner_partials_estimate(a, y, (size_t)ns, start, p, 16, &np, err) && np > 0)
+    if (!reissner_partials_estimate(a, y, start + len, start, p, 16, &np, err) && np > 0)
         f = p[0].freq; /* sorted by frequency */
     reissner_analyzer_free(a);
     return f;
@@ -862,26 +861,29 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
     return 0;
 }
 
-/* The playing-dynamics table (issue 16, MATH §10): the preset with 8 modes, twist fixed,
- * lossless, its planar strike at 0.1 .. 30 N, listening to x2 at 0.3 (transverse) and support.f1
- * (axial) over T = 0.3 s; the reference 3× oversampled through the synth's decimator (cached);
- * per engine (truncated orders 1, 2, 3: oversample 3, the scene's hold and strategy;
- * renormalised order 1) the relative L2 error per channel and the glide of partial 1 (fitted
- * over [0.05, 0.3] s) against the truncated order 1's partial 1 (the linear f1, same fit); the
- * −40 and −20 dB edges of each engine's transverse error. */
-static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plot_prefix,
-                       const char *cache_dir)
+/* The playing-dynamics table (issue 16, MATH §10): the preset with 8 modes, twist fixed, its
+ * planar strike at 0.1 .. 30 N, listening to x2 at 0.3 (transverse) and support.f1 (axial),
+ * lossless over T = 0.3 s or (lossy) with the preset's loss over 2 s; the reference 3×
+ * oversampled through the synth's decimator (cached); per engine (truncated orders 1, 2, 3:
+ * oversample 3, the scene's hold and strategy; renormalised order 1) the relative L2 error per
+ * channel and the glide of partial 1: lossless, fitted over [0.05, 0.3] s against the truncated
+ * order 1's partial 1 (the linear f1, same fit); lossy, its change between the windows [0, 0.2]
+ * and [1.8, 2] s (centred at 0.1 and 1.9 s); the −40 and −20 dB edges of each engine's
+ * transverse error. */
+static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
+                       const char *plot_prefix, const char *cache_dir)
 {
     char err[REISSNER_ERRLEN];
     static const double forces_full[AB_NDYN] = {0.1, 0.3, 1, 3, 10, 30},
                         forces_quick[] = {0.3, 1, 3, 10};
     const double *forces = quick ? forces_quick : forces_full;
     const int nf = quick ? 4 : AB_NDYN;
-    const double T = 0.3;
+    const double T = lossy ? 2.0 : 0.3;
     reissner_scene base;
     if (reissner_scene_preset(&base, preset, err) || ab_set(&base, "synth.modes", "8", err) ||
-        ab_set(&base, "string.twist", "fixed", err) || ab_set(&base, "loss.sigma0", "0", err) ||
-        ab_set(&base, "loss.sigma1", "0", err) ||
+        ab_set(&base, "string.twist", "fixed", err) ||
+        (!lossy && (ab_set(&base, "loss.sigma0", "0", err) ||
+                    ab_set(&base, "loss.sigma1", "0", err))) ||
         ab_set(&base, "listen.quantity", "x2, support.f1", err) ||
         ab_set(&base, "listen.position", "0.3, 0", err) ||
         ab_setd(&base, "synth.duration", T, err) ||
@@ -896,16 +898,17 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
     }
     static double r0[AB_MAXNS], r1[AB_MAXNS], y0[AB_MAXNS], y1[AB_MAXNS];
     static ab_dyn d[AB_NDYN];
-    printf("\nPlaying dynamics: %s, 8 modes, twist fixed, lossless, its planar strike, the first "
+    printf("\nPlaying dynamics: %s, 8 modes, twist fixed, %s, its planar strike, the first "
            "%.1f s;\nrelative L2 error [dB] of x2 at 0.3 (transverse) / support.f1 (axial) "
-           "against the exact reference (3x oversampled, cached);\nglide: partial 1 fitted over "
-           "[0.05, %.1f] s against the truncated order 1's [cents]\n\n",
-           preset, T, T);
+           "against the exact reference (3x oversampled, cached);\nglide: %s [cents]\n\n",
+           preset, lossy ? "the preset's loss" : "lossless", T,
+           lossy ? "partial 1 fitted over [0, 0.2] s against [1.8, 2] s"
+                 : "partial 1 fitted over [0.05, 0.3] s against the truncated order 1's");
     printf("%6s", "force");
     for (int k = 0; k < AB_NENG; k++) printf(" %15s", ab_eng_name[k]);
     printf(" %8s %8s %8s %8s %7s\n", "glide:ref", "renorm", "trunc 3", "shift[c]", "clamps");
     if (csv)
-        fprintf(csv, "\nforce,engine,order,error_x2_db,error_f1_db,glide_cents,"
+        fprintf(csv, "\nlossy,seconds,force,engine,order,error_x2_db,error_f1_db,glide_cents,"
                      "reference_glide_cents,renorm_cents,renorm_clamps\n");
     int nd = 0;
     for (int ia = 0; ia < nf; ia++) {
@@ -936,6 +939,7 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
             }
             q->ex[k] = isfinite(row.err1) ? row.err1 : INFINITY;
             q->ea[k] = isfinite(row.err2) ? row.err2 : INFINITY;
+            const size_t n0 = (size_t)(0.05 * s.sample_rate), nw = (size_t)(0.2 * s.sample_rate);
             if (k == 0) {
                 /* the linear f1: mode 1's frequency, refined on the linear run itself */
                 reissner_model *m;
@@ -945,10 +949,16 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
                 for (int j = 0; j < mb->n; j++)
                     if (mb->modes[j].omega > 0 && mb->modes[j].omega < w) w = mb->modes[j].omega;
                 reissner_model_free(m);
-                f_lin = ab_partial1(y0, ns, s.sample_rate, w / (2 * 3.14159265358979323846));
-                q->glide[AB_NENG] = 1200 * log2(ab_partial1(r0, ns, s.sample_rate, f_lin) / f_lin);
+                f_lin = ab_partial1(y0, n0, (size_t)ns - n0, s.sample_rate,
+                                    w / (2 * 3.14159265358979323846));
             }
-            q->glide[k] = 1200 * log2(ab_partial1(y0, ns, s.sample_rate, f_lin) / f_lin);
+            for (int rf = k == 0; rf >= 0; rf--) { /* the reference's (with k = 0), the engine's */
+                const double *yy = rf ? r0 : y0, fs = s.sample_rate;
+                double g = lossy ? ab_partial1(yy, 0, nw, fs, f_lin) /
+                                       ab_partial1(yy, (size_t)ns - nw, nw, fs, f_lin)
+                                 : ab_partial1(yy, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
+                q->glide[rf ? AB_NENG : k] = 1200 * log2(g);
+            }
             if (k == 3) q->cents = row.cents, q->clamps = row.clamps;
         }
         printf("%6g", q->amp);
@@ -962,7 +972,7 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
                q->cents, q->clamps);
         if (csv)
             for (int k = 0; k < AB_NENG; k++)
-                fprintf(csv, "%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", q->amp,
+                fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", lossy, T, q->amp,
                         k == 3 ? "renormalised" : "truncated", k == 3 ? 1 : k + 1, q->ex[k],
                         k == 0 || k == 3 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
                         k == 3 ? q->cents : 0.0, k == 3 ? q->clamps : 0ul);
@@ -987,7 +997,7 @@ static int ab_dynamics(const char *preset, int quick, FILE *csv, const char *plo
             printf(" %g N %+.1f %%;", d[i].amp,
                    100 * (d[i].glide[3] - d[i].glide[AB_NENG]) / d[i].glide[AB_NENG]);
     printf("\n");
-    if (plot_prefix && ab_dyn_plot(plot_prefix, preset, d, nd, err)) {
+    if (!lossy && plot_prefix && ab_dyn_plot(plot_prefix, preset, d, nd, err)) {
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;
     }
@@ -1070,5 +1080,6 @@ int abench_domain(const char *preset, int quick, FILE *csv, const char *plot_pre
     else
         printf("\norder 3 improves on order 1 over the whole range (up to %g N)\n",
                0.25 * pow(2.0, namp - 1));
-    return ab_dynamics(preset, quick, csv, plot_prefix, cache_dir);
+    if (ab_dynamics(preset, quick, 0, csv, plot_prefix, cache_dir)) return 1;
+    return quick ? 0 : ab_dynamics(preset, quick, 1, csv, plot_prefix, cache_dir);
 }
