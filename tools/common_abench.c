@@ -289,19 +289,49 @@ static double ab_py(double v, double lo, double hi, double a, double b)
     return a + (v - lo) / (hi - lo) * (b - a);
 }
 
+/* The next vertex of a polyline: a move for the first (then *first = 0), a line after. */
+static void ab_vertex(cairo_t *cr, int *first, double px, double py)
+{
+    if (*first) cairo_move_to(cr, px, py);
+    else cairo_line_to(cr, px, py);
+    *first = 0;
+}
+
+/* A white W × H canvas with the plots' font (cr on *sf). */
+static cairo_t *ab_canvas(int W, int H, cairo_surface_t **sf)
+{
+    *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(*sf);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    return cr;
+}
+
+/* Write the canvas to PREFIX-NAME.png and free it; 0, or −1 with the error. */
+static int ab_png(cairo_t *cr, cairo_surface_t *sf, const char *prefix, const char *name,
+                  char *err)
+{
+    char path[1024];
+    snprintf(path, sizeof path, "%s-%s.png", prefix, name);
+    cairo_status_t cs = cairo_surface_write_to_png(sf, path);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    if (cs != CAIRO_STATUS_SUCCESS) {
+        snprintf(err, REISSNER_ERRLEN, "--plot '%.300s': %s", path, cairo_status_to_string(cs));
+        return -1;
+    }
+    return 0;
+}
+
 static int ab_plots(const char *prefix, const char *preset, const ab_row *r, int nr,
                     double amp_pareto, char *err)
 {
     const int W = 900, H = 560;
     const double x0 = 80, x1 = W - 190, y0 = H - 60, y1 = 45;
-    char path[1024];
     for (int pl = 0; pl < 2; pl++) {
-        cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-        cairo_t *cr = cairo_create(sf);
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_paint(cr);
-        cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL,
-                               CAIRO_FONT_WEIGHT_NORMAL);
+        cairo_surface_t *sf;
+        cairo_t *cr = ab_canvas(W, H, &sf);
         double xlo = INFINITY, xhi = 0, ylo = INFINITY, yhi = -INFINITY;
         for (int i = 0; i < nr; i++) {
             if (pl == 0 && r[i].amp != amp_pareto) continue;
@@ -385,10 +415,8 @@ static int ab_plots(const char *prefix, const char *preset, const ab_row *r, int
                             (N > 1 && (!q->fft || !q->foh)))
                             continue;
                         double e = ch ? q->err1 : q->err2;
-                        double px = ab_px(q->amp, xlo, xhi, x0, x1), py = ab_py(e, ylo, yhi, y0, y1);
-                        if (first) cairo_move_to(cr, px, py);
-                        else cairo_line_to(cr, px, py);
-                        first = 0;
+                        ab_vertex(cr, &first, ab_px(q->amp, xlo, xhi, x0, x1),
+                                  ab_py(e, ylo, yhi, y0, y1));
                     }
                     cairo_stroke(cr);
                     cairo_set_dash(cr, NULL, 0, 0);
@@ -437,14 +465,7 @@ static int ab_plots(const char *prefix, const char *preset, const ab_row *r, int
             cairo_move_to(cr, x1 + 18, y1 + 185);
             cairo_show_text(cr, "  (axial)");
         }
-        snprintf(path, sizeof path, "%s-%s.png", prefix, pl == 0 ? "pareto" : "amplitude");
-        cairo_status_t cs = cairo_surface_write_to_png(sf, path);
-        cairo_destroy(cr);
-        cairo_surface_destroy(sf);
-        if (cs != CAIRO_STATUS_SUCCESS) {
-            snprintf(err, REISSNER_ERRLEN, "--plot '%.300s': %s", path, cairo_status_to_string(cs));
-            return -1;
-        }
+        if (ab_png(cr, sf, prefix, pl == 0 ? "pareto" : "amplitude", err)) return -1;
     }
     return 0;
 }
@@ -731,11 +752,8 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
     const int W = 900, H = 560;
     const double x0 = 80, x1 = W - 230, y0 = H - 60, y1 = 45;
     double F[AB_NDYN], e[AB_NDYN];
-    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-    cairo_t *cr = cairo_create(sf);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    cairo_select_font_face(cr, "sans-serif", CAIRO_FONT_SLANT_NORMAL, CAIRO_FONT_WEIGHT_NORMAL);
+    cairo_surface_t *sf;
+    cairo_t *cr = ab_canvas(W, H, &sf);
     const double xlo = 0.1, xhi = 100;
     double ylo = 0;
     for (int i = 0; i < nd; i++)
@@ -781,10 +799,7 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
             for (int i = 0; i < nd; i++) {
                 double v = ch ? d[i].ea[k] : d[i].ex[k];
                 if (!isfinite(v)) v = yhi + 40;
-                double px = ab_px(d[i].amp, xlo, xhi, x0, x1), py = ab_py(v, ylo, yhi, y0, y1);
-                if (first) cairo_move_to(cr, px, py);
-                else cairo_line_to(cr, px, py);
-                first = 0;
+                ab_vertex(cr, &first, ab_px(d[i].amp, xlo, xhi, x0, x1), ab_py(v, ylo, yhi, y0, y1));
             }
             cairo_stroke(cr);
             cairo_set_dash(cr, NULL, 0, 0);
@@ -849,16 +864,7 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
         cairo_move_to(cr, x1 + 14, ly + 10 + 18 * i);
         cairo_show_text(cr, notes[i]);
     }
-    char path[1024];
-    snprintf(path, sizeof path, "%s-dynamics.png", prefix);
-    cairo_status_t cs = cairo_surface_write_to_png(sf, path);
-    cairo_destroy(cr);
-    cairo_surface_destroy(sf);
-    if (cs != CAIRO_STATUS_SUCCESS) {
-        snprintf(err, REISSNER_ERRLEN, "--plot '%.300s': %s", path, cairo_status_to_string(cs));
-        return -1;
-    }
-    return 0;
+    return ab_png(cr, sf, prefix, "dynamics", err);
 }
 
 /* The playing-dynamics table (issue 16, MATH §10): the preset with 8 modes, twist fixed, its
