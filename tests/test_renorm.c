@@ -4,6 +4,7 @@
  * the exact reference solver, and boundedness. */
 #include <string.h>
 #include "testutil.h"
+#include "reissner/partials.h"
 #include "reissner/reference.h"
 #include "reissner/resonator.h"
 #include "reissner/synth.h"
@@ -106,7 +107,8 @@ END_TEST
 /* D21: after one update on a free oscillation of mode a alone (amplitude A, any phase), the
  * bank's coefficients are the exact resonator (D8, reissner_resonator_design: its own closed
  * forms and series) at Ω = √(ω² + Γ_aa A² e^{−σIh}) (A² at the middle of the interval I) and the
- * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x², with the
+ * mode's σ, to 1e-12 relative; during an active input (D22) at Ω² = ω² + (4/3)Γ_aa x_m², x_m = x +
+ * ẋ I_a h/2 (x at the middle of the active interval I_a), with the
  * hold weights times p (zero- and first-order hold).  The cheap update: its angle within the
  * bound of its series. */
 START_TEST(renorm_coefficients_exact)
@@ -138,7 +140,7 @@ START_TEST(renorm_coefficients_exact)
         rs_renorm *r;
         ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
         for (int cheap = 0; cheap <= 1; cheap++) {
-        rs_renorm_configure(r, RS_RENORM_INTERVAL, cheap);
+        rs_renorm_configure(r, RS_RENORM_INTERVAL, RS_RENORM_AINTERVAL, cheap);
         const int ja = reissner_model_renormalised_mode(m, 2); /* the third gliding mode */
         int ia = -1;
         for (int i = 0; i < nd; i++)
@@ -153,7 +155,8 @@ START_TEST(renorm_coefficients_exact)
             arr[9][ia] = -A * (sig[ja] * cos(ph) + wd0 * sin(ph));
             rs_renorm_reset(r);
             rs_renorm_tick(r, active ? 1.0 : 0.0, 0.0);
-            const double x = arr[8][ia];
+            /* active (D22): q at the middle of the active interval, q + q̇ I_a h/2 */
+            const double x = arr[8][ia] + arr[9][ia] * 0.5 * h * RS_RENORM_AINTERVAL;
             const double W2 =
                 md->omega * md->omega +
                 (active ? 4.0 / 3.0 * G * x * x
@@ -208,6 +211,51 @@ START_TEST(renorm_linear_limit)
 }
 END_TEST
 
+/* D21, D22: the update intervals against exact recomputation.  The synth's defaults (the amplitude
+ * estimate every RS_RENORM_INTERVAL = 256 samples after the input, updated at once when it ends;
+ * the instantaneous coupling at the middle of every RS_RENORM_AINTERVAL = 8 samples while it is
+ * active; the cheap cos/sin) against the same engine with the exact coefficients recomputed every
+ * sample (intervals 1, 1): a 3 N strike (38 cents of glide), lossless over 0.3 s and with the
+ * scene's loss over 2 s.  Measured −67.5 and −68.7 dB (the engine's own error against the
+ * reference is −38 and −28 dB there); asserted −55 dB. */
+START_TEST(renorm_intervals_exact)
+{
+    for (int lossy = 0; lossy <= 1; lossy++) {
+        const size_t NS = lossy ? (tu_quick() ? 24000 : 96000) : 14400;
+        reissner_scene s = scene("renormalised", lossy);
+        tu_set(&s, "excite.amplitude", "3");
+        double *y[2], *in = malloc(NS * sizeof *in);
+        reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+        char err[REISSNER_ERRLEN];
+        for (int exact = 0; exact <= 1; exact++) {
+            reissner_model *m;
+            reissner_synth *sy;
+            ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+            ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+            if (exact) rs_renorm_configure(rs_synth_renorm(sy), 1, 1, 0);
+            y[exact] = malloc(NS * sizeof *y[exact]);
+            for (size_t p = 0; p < NS; p += 100) { /* blocks: the skip carried across calls */
+                double *o[1] = {y[exact] + p};
+                ck_assert_int_eq(reissner_synth_process(sy, in + p, o, NS - p < 100 ? NS - p : 100),
+                                 REISSNER_OK);
+            }
+            reissner_synth_free(sy);
+            reissner_model_free(m);
+        }
+        double e = 0, a = 0;
+        for (size_t i = 0; i < NS; i++) {
+            const double d = y[0][i] - y[1][i];
+            e += d * d, a += y[1][i] * y[1][i];
+        }
+        const double d = 10 * log10(e / a);
+        TU_REPORT("update intervals against exact recomputation, 3 N, %s, %.1f s: %.1f dB\n",
+                  lossy ? "lossy" : "lossless", NS / s.sample_rate, d);
+        ck_assert_msg(d < -55, "%s: %.1f dB", lossy ? "lossy" : "lossless", d);
+        free(y[0]), free(y[1]), free(in);
+    }
+}
+END_TEST
+
 /* Bounded (the issue's criterion): lossless, strikes up to 1e3 N, 2 s: the RMS of the last
  * 0.1 s at most 2× that of 0.05–0.15 s; finite; the clamps counted (a 1 kN strike of this
  * string shifts beyond the stable range). */
@@ -234,18 +282,42 @@ START_TEST(renorm_bounded)
 }
 END_TEST
 
-/* Against the exact reference (MATH §10's measurement, shortened for make check): steel-e2,
- * 8 modes, lossless, twist fixed, x2 at 0.3, a 1 N strike over 0.1 s, the reference with 4
- * substeps per sample (the automatic choice is far slower here; 4 and 8 agree to −132 dB over
- * 20 ms).  Measured: renormalised order 1 −66 dB, truncated order 1 −17 dB (over 0.3 s: −64.5 and
- * −12 dB).  Asserted: the renormalised engine within −50 dB and at least 30 dB better than the
- * truncated order 1. */
+/* The lowest partial above 0.6 f of y[n0 .. n) within 30 dB of the strongest (the fitted partial
+ * 1 of a gliding string: nothing of the transverse motion lies between 0.6 f1 and f1). */
+static double partial1(const double *y, size_t n, size_t n0, double fs, double f)
+{
+    reissner_partials_config c;
+    reissner_partials_config_default(&c, fs);
+    c.window = 8192, c.fit_length = n - n0, c.max_partials = 16, c.threshold_db = 30;
+    c.fmin = 0.6 * f, c.fmax = 6 * f;
+    char err[REISSNER_ERRLEN];
+    reissner_analyzer *a;
+    ck_assert_msg(reissner_analyzer_create(&c, &a, err) == 0, "%s", err);
+    reissner_partial p[16];
+    int np = 0;
+    ck_assert_msg(reissner_partials_estimate(a, y, n, n0, p, 16, &np, err) == 0, "%s", err);
+    reissner_analyzer_free(a);
+    ck_assert_int_gt(np, 0);
+    return p[0].freq;
+}
+
+/* Against the exact reference (MATH §10's measurement; reissner-bench --domain runs the whole
+ * force range): steel-e2, 8 modes, lossless, twist fixed, x2 at 0.3, strikes of 1 and 3 N over
+ * 0.3 s (0.1 s quick), the reference at its defaults (stiff, automatic substeps) at the output
+ * rate.  Measured over 0.3 s: renormalised order 1 −64.0 / −37.9 dB, truncated order 1
+ * −6.4 / +3 dB;
+ * glide of partial 1 (fitted over [0.05, 0.3] s against the truncated order 1's) 4.14 / 35.6
+ * cents, the renormalised engine's within 0.2 % / 0.1 % of it.  Asserted: within −50 dB at 1 N and
+ * −30 dB at 3 N (the issue's −40 dB edge lies at 2.6 N), at least 30 dB better than the
+ * truncated order 1, and (0.3 s) the glide within 2 % of the reference's (the issue: 5 %). */
 START_TEST(renorm_against_reference)
 {
-    const size_t NS = tu_quick() ? 1200 : 4800;
+    const size_t NS = tu_quick() ? 4800 : 14400;
+    const double F = _i == 0 ? 1.0 : 3.0, lim = _i == 0 ? -50 : -30;
+    char fv[32];
+    snprintf(fv, sizeof fv, "%g", F);
     reissner_scene s = scene("truncated", 0);
-    tu_set(&s, "excite.amplitude", "1");
-    tu_set(&s, "reference.substeps", "4");
+    tu_set(&s, "excite.amplitude", fv);
     double *ref = malloc(NS * sizeof *ref), *y1 = malloc(NS * sizeof *y1),
            *yr = malloc(NS * sizeof *yr), *in = malloc(NS * sizeof *in);
     char err[REISSNER_ERRLEN];
@@ -255,10 +327,10 @@ START_TEST(renorm_against_reference)
     double *op[1] = {ref};
     ck_assert_int_eq(reissner_reference_process(r, in, op, NS), REISSNER_OK);
     reissner_reference_free(r);
-    render(&s, 1.0, NS, y1, NULL);
+    render(&s, F, NS, y1, NULL);
     reissner_scene rs = scene("renormalised", 0);
     reissner_synth_status st;
-    render(&rs, 1.0, NS, yr, &st);
+    render(&rs, F, NS, yr, &st);
     double a = 0, e1 = 0, er = 0;
     for (size_t i = 0; i < NS; i++) {
         a += ref[i] * ref[i];
@@ -266,10 +338,28 @@ START_TEST(renorm_against_reference)
         er += (yr[i] - ref[i]) * (yr[i] - ref[i]);
     }
     const double d1 = 10 * log10(e1 / a), dr = 10 * log10(er / a);
-    TU_REPORT("against the reference, 1 N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
+    TU_REPORT("against the reference, %g N, %.0f ms: truncated order 1 %.1f dB, renormalised %.1f "
               "dB (shift %.2f cents)\n",
-              1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
-    ck_assert_msg(dr < -50 && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+              F, 1e3 * NS / s.sample_rate, d1, dr, st.renorm_cents_max);
+    ck_assert_msg(dr < lim && dr < d1 - 30, "renormalised %.1f dB, truncated %.1f dB", dr, d1);
+    if (!tu_quick()) {
+        const size_t n0 = (size_t)(0.05 * s.sample_rate);
+        reissner_model *m;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        const reissner_modal *mb = reissner_model_modal(m);
+        double w1 = INFINITY; /* the lowest mode: transverse 1 */
+        for (int j = 0; j < mb->n; j++)
+            if (mb->modes[j].omega > 0) w1 = fmin(w1, mb->modes[j].omega);
+        reissner_model_free(m);
+        const double f1 = w1 / (2 * RS_PI);
+        const double fl = partial1(y1, NS, n0, s.sample_rate, f1);
+        const double gref = 1200 * log2(partial1(ref, NS, n0, s.sample_rate, fl) / fl),
+                     gren = 1200 * log2(partial1(yr, NS, n0, s.sample_rate, fl) / fl);
+        TU_REPORT("  glide of partial 1: reference %.3f cents, renormalised %.3f cents\n", gref,
+                  gren);
+        ck_assert_msg(fabs(gren - gref) < 0.02 * gref, "glide %.4g against the reference's %.4g",
+                      gren, gref);
+    }
     free(ref), free(y1), free(yr), free(in);
 }
 END_TEST
@@ -410,8 +500,9 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_coefficients_exact);
     tcase_add_test(tc, renorm_linear_limit);
     tcase_add_test(tc, renorm_bounded);
+    tcase_add_test(tc, renorm_intervals_exact);
     tcase_add_test(tc, renorm_refused_orders);
-    tcase_add_test(tc, renorm_against_reference);
+    tcase_add_loop_test(tc, renorm_against_reference, 0, 2);
     tcase_add_test(tc, renorm_bar_backbone);
     tcase_add_test(tc, renorm_retune_loss);
     suite_add_tcase(s, tc);
