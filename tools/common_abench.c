@@ -935,7 +935,7 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
             reissner_scene v = s;
             ab_row row;
             memset(&row, 0, sizeof row);
-            char o[8];
+            char o[16];
             snprintf(o, sizeof o, "%d", k == 3 ? 1 : k + 1);
             if (ab_set(&v, "synth.order", o, err) ||
                 ab_set(&v, "synth.series", k == 3 ? "renormalised" : "truncated", err) ||
