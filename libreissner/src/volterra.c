@@ -794,16 +794,21 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
     }
 }
 
+/* The derivative order an output's linear term reads (η, η̇, η̈; a support output η). */
+static int out_deriv(const rs_volterra *v, int o)
+{
+    const reissner_output *ou = &v->sc->outputs[o];
+    return ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+}
+
 /* The linear term of order k of every output at the current state (η_k, or its rates for .vel,
  * .acc; a support output reads η_k): yl[o]. */
 static void out_lin(const rs_volterra *v, int k, double *yl)
 {
     const int n = v->n_modes; /* the modes active at order k carry its state */
-    const reissner_scene *s = v->sc;
     for (int o = 0; o < v->n_out; o++) {
-        const reissner_output *ou = &s->outputs[o];
         const double *c = v->outc + (size_t)o * n;
-        const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+        const int d = out_deriv(v, o);
         const double *src = (d == 0 ? v->x : d == 1 ? v->v : v->acc) + (size_t)(k - 1) * n;
         const int *act = v->act[k];
         double a = 0;
@@ -1017,13 +1022,6 @@ static void hist_push(double *h, size_t len, const double *now)
 {
     memmove(h, h + len, 3 * len * sizeof(double));
     memcpy(h + 3 * len, now, len * sizeof(double));
-}
-
-/* The derivative order an output's linear term reads (η, η̇, η̈; a support output η). */
-static int out_deriv(const rs_volterra *v, int o)
-{
-    const reissner_output *ou = &v->sc->outputs[o];
-    return ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
 }
 
 /* The output sums of order k's quasi-static and asymptotic modes (kinds 1, 3) for a source g:
