@@ -546,7 +546,7 @@ static void reissner_tick(t_reissner *x)
         x->ev_kc = 0;
         post("reissner~: warning: convergence: Kirchhoff-Carrier pitch-glide ratio %g > 1: the "
              "Volterra series is outside its domain (set synth.series renormalised at order "
-             "1, strike softer, or raise the loss)",
+             "1 or 2, strike softer, or raise the loss)",
              x->ev_kc_ratio);
         reissner_synth_status st;
         reissner_synth_get_status(x->cur->synth, &st);

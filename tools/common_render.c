@@ -176,7 +176,7 @@ void rt_warn_status(const reissner_synth *syn, const reissner_scene *sc, double 
         fprintf(stderr,
                 "%s: warning: the input leaves the Volterra series' domain: the "
                 "Kirchhoff-Carrier pitch-glide ratio reached %.3g (> 1)%s; use "
-                "synth.series = renormalised (at synth.order = 1: the resonators glide), "
+                "synth.series = renormalised (at synth.order = 1 or 2: the resonators glide), "
                 "lower excite.amplitude, add loss, or check against synth.engine = "
                 "reference\n",
                 prog, ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");

@@ -136,21 +136,22 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
         fprintf(csv, "scene,order,strategy,modes_cap,modes,dynamic,ns_per_sample,rt_factor,"
                      "resonators_ns,fields_ns,sources_ns,outputs_ns,decimation_ns,ops_per_sample,"
                      "latency,cpu_ns_per_sample,feeding_modes\n");
-    /* order 1 twice: the bank (si 0) and the renormalised bank (si 1, synth.series, MATH §10) */
+    /* order 1 twice: the bank (si 0) and the renormalised bank (si 1, synth.series, MATH §10);
+     * order 2 a third time: the renormalised series with quadrature (si 2) */
     for (int order = 1; order <= 3; order++)
-        for (int si = 0; si < 2; si++) {
+        for (int si = 0; si < (order == 2 ? 3 : 2); si++) {
+            const int rn = (order == 1 && si == 1) || si == 2;
             for (size_t ci = 0; ci < sizeof caps / sizeof caps[0]; ci++) {
                 vb_row r;
-                int rc = vb_case(&base, order, order == 1 ? "auto" : strategies[si], caps[ci],
-                                 reps, dur, order == 1 && si == 1 ? "renormalised" : "truncated",
-                                 &r, err);
+                int rc = vb_case(&base, order, order == 1 ? "auto" : strategies[si % 2],
+                                 caps[ci], reps, dur, rn ? "renormalised" : "truncated", &r, err);
                 if (rc < 0) {
                     fprintf(stderr, "reissner-bench: %s\n", err);
                     return 1;
                 }
                 if (rc > 0) {
                     printf("%-5d %-10s %5d  (not available: %s)\n", order,
-                           order == 1 ? (si ? "renorm" : "bank") : strategies[si],
+                           rn ? "renorm" : order == 1 ? "bank" : strategies[si],
                            caps[ci], err);
                     break;
                 }

@@ -212,6 +212,7 @@ struct rs_renorm {
     int ainterval;      /* updates while the input is active: every `ainterval` samples */
     int cheap;          /* 1: cos/sin continued from the last exact pair (D21's cheap update) */
     unsigned long clamps;
+    unsigned long updates; /* ticks that rewrote the coefficients */
     double cents;
 };
 
@@ -224,6 +225,8 @@ void rs_renorm_free(rs_renorm *r)
 
 unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
 double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
+const double *rs_renorm_omega2(const rs_renorm *r) { return r->om2; }
+unsigned long rs_renorm_updates(const rs_renorm *r) { return r->updates; }
 
 /* The exact coefficients of mode a at Ω² (D21): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
  * c = cos ω_d h, S = sin(ω_d h)/ω_d; the hold weights (inputs = 1) when `inputs`. */
@@ -287,6 +290,7 @@ void rs_renorm_rebase(rs_renorm *r)
         if (r->om2[a] > r->hi2[a]) r->om2[a] = r->hi2[a];
         coefs(r, a, r->om2[a], 1);
     }
+    r->updates++;
 }
 
 void rs_renorm_reset(rs_renorm *r)
@@ -295,6 +299,7 @@ void rs_renorm_reset(rs_renorm *r)
         r->om2[a] = r->w02[a];
         coefs(r, a, r->w02[a], 1);
     }
+    r->updates++;
     r->acount = 0;
     r->cents = 0;
 }
@@ -349,6 +354,7 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
         if (q < rmin) rmin = q;
     }
     r->cents = 600.0 * fmax(log2(rmax), -log2(rmin));
+    r->updates++;
     return active ? 0 : r->interval - 1;
 }
 

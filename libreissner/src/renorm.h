@@ -54,6 +54,10 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1);
  * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
 unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
+/* Ω² in force per renormalised mode a (the model's mode m->rn_mode[a]), and how many updates
+ * (ticks that rewrote the coefficients) since creation: a caller polls it to follow Ω². */
+const double *rs_renorm_omega2(const rs_renorm *r);
+unsigned long rs_renorm_updates(const rs_renorm *r);
 /* The update interval after the input (samples), and the largest angle step ω_d h the cheap
  * update continues from the last exact cos/sin (beyond it: recomputed exactly, D21). */
 #define RS_RENORM_INTERVAL 256

@@ -39,6 +39,10 @@ struct reissner_synth {
     unsigned char *feeds;
     rs_renorm *rn;                   /* synth.series = renormalised: the gliding bank (MATH §10) */
     int rn_skip;                     /* samples of zero input before its next tick */
+    unsigned long rn_seen;           /* with orders ≥ 2: the schedule's updates passed on to the
+                                        runtime (rs_volterra_set_omega1) */
+    double *rn_om2;                  /* with orders ≥ 2: Ω² over the model's modes (ω² where
+                                        nothing glides), for the runtime */
     unsigned char acc[REISSNER_MAX_OUTPUTS]; /* channel o reads η̈ (its weights hold −Ω² c) */
 };
 
@@ -47,6 +51,7 @@ void reissner_synth_free(reissner_synth *s)
     if (!s) return;
     rs_volterra_free(s->vol);
     rs_renorm_free(s->rn);
+    free(s->rn_om2);
     free(s->dl);
     free(s->sw);
     free(s->feeds);
@@ -209,6 +214,16 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
         if (st) {
             reissner_synth_free(s);
             return st;
+        }
+        s->rn_seen = rs_renorm_updates(s->rn);
+        if (s->vol) { /* the runtime's order-1 resonators glide with the bank (MATH §10) */
+            s->rn_om2 = calloc((size_t)(n > 0 ? n : 1), sizeof *s->rn_om2);
+            if (!s->rn_om2) {
+                reissner_synth_free(s);
+                return rs_error(err, REISSNER_ENOMEM, "synth: out of memory (%d modes)", n);
+            }
+            for (int j = 0; j < n; j++)
+                s->rn_om2[j] = m->modal.modes[j].omega * m->modal.modes[j].omega;
         }
     }
     *out = s;
@@ -568,6 +583,16 @@ static void delay_outputs(reissner_synth *s, double *const *out, size_t n)
     s->dpos = (int)((s->dpos + n) % (size_t)D);
 }
 
+/* The schedule's Ω² to the runtime of orders ≥ 2 (applied at its next chunk's start). */
+static void rn_push(reissner_synth *s)
+{
+    const double *w2 = rs_renorm_omega2(s->rn);
+    const reissner_model *m = s->m;
+    for (int a = 0; a < m->rn_n; a++) s->rn_om2[m->rn_mode[a]] = w2[a];
+    rs_volterra_set_omega1(s->vol, s->rn_om2);
+    s->rn_seen = rs_renorm_updates(s->rn);
+}
+
 static reissner_status process_block(reissner_synth *s, const double *in, double *const *out,
                                      double *const *out_orders, size_t n)
 {
@@ -581,41 +606,70 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
     double fprev = s->fprev;
     int rn_skip = s->rn_skip;
     unsigned long bad_input = 0;
-    for (size_t t = 0; t < n; t++) {
-        double f = in ? in[t] : 0.0;
-        if (!isfinite(f)) { /* synth.h: reset to silence, count, report REISSNER_ENUM (the
-                               runtime of orders ≥ 2 sees the same sample and resets itself) */
-            memset(s->x, 0, (size_t)s->nd * sizeof(double));
-            memset(s->v, 0, (size_t)s->nd * sizeof(double));
-            fprev = f = 0.0;
-            s->status.faults++;
-            bad_input++;
+    reissner_status vst = REISSNER_OK;
+    /* With the runtime of orders ≥ 2 on the renormalised series, the block is cut where the
+     * schedule rewrites Ω² (MATH §10): the runtime runs up to that sample with the Ω² before it,
+     * then takes the new ones (rs_volterra_set_omega1).  Otherwise one segment. */
+    const int rn_vol = s->rn && s->vol;
+    int ticked = 0; /* the tick of sample t (the segment's first) was done already */
+    for (size_t seg = 0, t = 0; seg < n; seg = t) {
+        unsigned long bad_seg = 0;
+        for (t = seg; t < n; t++) {
+            double f = in ? in[t] : 0.0;
+            const int bad = !isfinite(f);
+            if (bad) { /* synth.h: reset to silence, count (below), report REISSNER_ENUM (the
+                          runtime of orders ≥ 2 sees the same sample and resets itself) */
+                memset(s->x, 0, (size_t)s->nd * sizeof(double));
+                memset(s->v, 0, (size_t)s->nd * sizeof(double));
+                fprev = f = 0.0;
+            }
+            if (s->rn) { /* the gliding coefficients: every sample of input, then at intervals */
+                if (ticked) ticked = 0;
+                else if (f != 0.0 || fprev != 0.0 || rn_skip <= 0) {
+                    rn_skip = rs_renorm_tick(s->rn, fprev, f);
+                    if (rn_vol && rs_renorm_updates(s->rn) != s->rn_seen) {
+                        if (t > seg) { /* the runtime first runs up to t (t again, next) */
+                            ticked = 1;
+                            break;
+                        }
+                        rn_push(s);
+                    }
+                } else rn_skip--;
+            }
+            if (bad) s->status.faults++, bad_input++, bad_seg++;
+            double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
+            fprev = f;
+            if (n_out > 0) out[0][t] = y0 + s->dfeed[0] * f;
+            for (int o = 1; o < n_out; o++)
+                out[o][t] = dot2(s->cx + (size_t)o * nn, s->x, s->cv + (size_t)o * nn, s->v,
+                                 s->nd) +
+                            s->dfeed[o] * f;
         }
-        if (s->rn) { /* the gliding coefficients: every sample of input, then at intervals */
-            if (f != 0.0 || fprev != 0.0 || rn_skip <= 0) rn_skip = rs_renorm_tick(s->rn, fprev, f);
-            else rn_skip--;
+        if (s->vol && t > seg) { /* orders 2..N, added to the delayed order 1 */
+            const size_t len = t - seg;
+            const int N = s->m->scene.order;
+            double *op[REISSNER_MAX_OUTPUTS], *oq[REISSNER_MAX_OUTPUTS * 3];
+            for (int o = 0; o < n_out; o++) op[o] = out[o] + seg;
+            if (out_orders)
+                for (int q = 0; q < n_out * N; q++) oq[q] = out_orders[q] + seg;
+            delay_outputs(s, op, len);
+            unsigned long vf = 0; /* its faults, less the input samples counted above */
+            reissner_status r = rs_volterra_process(s->vol, in ? in + seg : NULL,
+                                                    out_orders ? NULL : op,
+                                                    out_orders ? oq : NULL, len, &vf);
+            if (r != REISSNER_OK) vst = r;
+            if (vf > bad_seg) { /* the runtime recovered from a fault: the whole synth does */
+                s->status.faults += vf - bad_seg;
+                bank_rest(s);
+                fprev = 0.0;
+                for (int o = 0; o < n_out; o++) memset(op[o], 0, len * sizeof(double));
+            }
         }
-        double y0 = bank_step_any(&bank, fprev, f, foh, n_out > 0);
-        fprev = f;
-        if (n_out > 0) out[0][t] = y0 + s->dfeed[0] * f;
-        for (int o = 1; o < n_out; o++)
-            out[o][t] = dot2(s->cx + (size_t)o * nn, s->x, s->cv + (size_t)o * nn, s->v, s->nd) +
-                        s->dfeed[o] * f;
+        if (ticked) rn_push(s); /* the new Ω² from sample t on */
     }
     s->fprev = fprev;
     s->rn_skip = rn_skip;
     s->status.samples += n;
-    reissner_status vst = REISSNER_OK;
-    if (s->vol && n > 0) { /* orders 2..N, added to the delayed order 1 */
-        delay_outputs(s, out, n);
-        unsigned long vf = 0; /* its faults, less the input samples counted above */
-        vst = rs_volterra_process(s->vol, in, out_orders ? NULL : out, out_orders, n, &vf);
-        if (vf > bad_input) { /* the runtime recovered from a fault: the whole synth does */
-            s->status.faults += vf - bad_input;
-            bank_rest(s);
-            for (int o = 0; o < s->n_out; o++) memset(out[o], 0, n * sizeof(double));
-        }
-    }
     /* Per block: detect non-finite states (recover to silence) and flush states that decayed
      * far below any audible level, so that they never become denormal. */
     const double sum = rs_flush_tiny(s->x, s->v, NULL, (size_t)s->nd, 1e-200);

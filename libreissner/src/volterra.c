@@ -81,7 +81,11 @@ struct rs_volterra {
     double *c1s;            /* 3 × nact[1]: the order-1 states at a lazy chunk's start */
     int lazy;               /* every step of the chunk so far was silent (silent_step): its slots
                                are not saved but regenerated from c1s if a replay needs them */
-    double *w2m;           /* n_modes: ω² (the runtime's modes) */
+    double *w2m;           /* n_modes: the order-1 resonators' Ω² in force (ω² unless
+                              rs_volterra_set_omega1 renormalised them, MATH §10) */
+    double *om1;           /* n_modes: Ω = √Ω², the frequency res1 is designed at (ω) */
+    double *w2p;           /* n_modes: Ω² pending for the next chunk's start */
+    int w1pending;         /* w2p holds values not yet applied */
     int *dyn1, ndyn1;       /* the order-1 resonators (runtime indices) */
     /* per order k, its amplitudes by target (amp_plan): target i is amp index at_t[k][i], the sum
      * of at_c·x[at_j] over entries at_o[k][i] .. at_o[k][i + 1] (in the grid's entry order) */
@@ -184,7 +188,8 @@ void rs_volterra_free(rs_volterra *v)
     void *p[] = {v->res1, v->resn, v->proj, v->sig,  v->x,    v->v,    v->acc,
                  v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc, v->c1, v->cF, v->gh,
-                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2m, v->dyn1};
+                 v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2m, v->dyn1,
+                 v->om1,  v->w2p};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
 }
@@ -256,7 +261,7 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd)
         if (!md->dynamic) continue;
         v->x[i] = x[j];
         v->v[i] = xd[j];
-        v->acc[i] = -2.0 * v->sig[i] * xd[j] - md->omega * md->omega * x[j];
+        v->acc[i] = -2.0 * v->sig[i] * xd[j] - v->w2m[i] * x[j];
     }
 }
 
@@ -440,6 +445,8 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
         v->c1 = calloc((size_t)v->D * 3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
         v->c1s = calloc(3 * (size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(double));
         v->w2m = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+        v->om1 = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+        v->w2p = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
         v->dyn1 = calloc((size_t)(v->nact[1] > 0 ? v->nact[1] : 1), sizeof(int));
         v->cF = calloc(2 * (size_t)v->D, sizeof(double));
         v->gh = calloc(N1 * 4 * (size_t)n, sizeof(double));
@@ -453,7 +460,8 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     if (!v->res1 || !v->resn || !v->proj || !v->sig || !v->x || !v->v || !v->acc || !v->gs ||
         !v->g1 || !v->amp || !ev->fld || !v->lfld || !v->ofld || !v->PQ || !v->Rk || !v->r ||
         !v->ybuf || !v->ydec || !v->outc || !v->c1 || !v->cF || !v->gh || !v->yh || !v->ypoly ||
-        !v->W || !v->ylin || !v->fifo || !v->fb || !v->c1s || !v->w2m || !v->dyn1) {
+        !v->W || !v->ylin || !v->fifo || !v->fb || !v->c1s || !v->w2m || !v->dyn1 ||
+        !v->om1 || !v->w2p) {
         st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory (%d modes, %d points)", n, np);
         goto fail;
     }
@@ -479,7 +487,10 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     if (v->cubic) cubic_tables(v);
     for (int k = 1; k <= N; k++)
         if ((st = amp_plan(v, k, err))) goto fail;
-    for (int j = 0; j < n; j++) v->w2m[j] = v->mb->modes[j].omega * v->mb->modes[j].omega;
+    for (int j = 0; j < n; j++) {
+        v->w2m[j] = v->w2p[j] = v->mb->modes[j].omega * v->mb->modes[j].omega;
+        v->om1[j] = v->mb->modes[j].omega;
+    }
     for (int q = 0; q < v->nact[1]; q++)
         if (v->mb->modes[v->act[1][q]].dynamic) v->dyn1[v->ndyn1++] = v->act[1][q];
     /* The cubic chunks' per-mode tables (D12): a resonator of an order ≥ 2 above the sources'
@@ -718,7 +729,7 @@ reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, con
         for (int o = 0; o < v->n_out; o++) v->outc[(size_t)o * n + j] = outc[(size_t)o * nm + jm];
         if (!md->dynamic) continue;
         reissner_status st;
-        if ((st = reissner_resonator_design(md->omega, sig[jm], v->hi, v->sc->excite_hold,
+        if ((st = reissner_resonator_design(v->om1[j], sig[jm], v->hi, v->sc->excite_hold,
                                             &v->res1[j], err)) ||
             (st = reissner_resonator_design(md->omega, sig[jm], v->hi,
                                             v->sc->synth_hold == REISSNER_HOLD_CUBIC ? REISSNER_HOLD_FOH : v->sc->synth_hold,
@@ -771,7 +782,9 @@ static void bank_advance(rs_volterra *v, int k, const reissner_resonator *res, c
         const reissner_mode *md = &v->mb->modes[j];
         if (md->dynamic) {
             reissner_resonator_step(&res[j], &x[j], &xd[j], g0[j], g1[j]);
-            xa[j] = g1[j] - 2.0 * v->sig[j] * xd[j] - md->omega * md->omega * x[j];
+            /* order 1 at the Ω² in force (renormalised: rs_volterra_set_omega1), ω² above */
+            const double w2 = k == 1 ? v->w2m[j] : md->omega * md->omega;
+            xa[j] = g1[j] - 2.0 * v->sig[j] * xd[j] - w2 * x[j];
         } else if (md->omega > 0 && !v->sc->no_quasistatic) {
             /* quasi-static: η = g/ω², and at orders ≥ 2 (whose axial modes carry most of the
              * stretching) its rates from the held source: η̇ = ġ/ω² with ġ the FOH slope
@@ -1213,6 +1226,38 @@ static void chunk_run(rs_volterra *v, double *prof_t)
     }
 }
 
+void rs_volterra_set_omega1(rs_volterra *v, const double *om2)
+{
+    for (int q = 0; q < v->ndyn1; q++) {
+        const int j = v->dyn1[q];
+        const double W2 = om2[v->full[j]];
+        if (W2 > 0 && isfinite(W2)) v->w2p[j] = W2;
+    }
+    v->w1pending = 1;
+}
+
+/* The pending Ω² at a chunk's start (ph = 0): the order-1 resonators redesigned at h/M (D8) where
+ * Ω² changed, so that the chunk's replay and its lazy regeneration (silent_step, which read res1
+ * and w2m) step with the coefficients the real-time steps used.  No allocation. */
+static void omega1_apply(rs_volterra *v)
+{
+    for (int q = 0; q < v->ndyn1; q++) {
+        const int j = v->dyn1[q];
+        const double W2 = v->w2p[j];
+        if (W2 == v->w2m[j]) continue;
+        const reissner_mode *md = &v->mb->modes[j];
+        const double om = W2 == md->omega * md->omega ? md->omega : sqrt(W2);
+        reissner_resonator r;
+        /* finite, Ω > 0, σ ≥ 0: the design cannot fail; if it did, the old one is kept */
+        if (reissner_resonator_design(om, v->sig[j], v->hi, v->sc->excite_hold, &r, NULL))
+            continue;
+        v->res1[j] = r;
+        v->w2m[j] = W2;
+        v->om1[j] = om;
+    }
+    v->w1pending = 0;
+}
+
 reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *const *out,
                                     double *const *out_orders, size_t n_samples,
                                     unsigned long *faults)
@@ -1240,6 +1285,7 @@ reissner_status rs_volterra_process(rs_volterra *v, const double *in, double *co
             /* order 1, in real time; its state before the jump saved for the chunk (a chunk
              * silent so far saves only its start: lazy_fill) */
             const int silent = Fa == 0 && Fb == 0 && Fout == 0 && v->quiet > 0;
+            if (v->ph == 0 && v->w1pending) omega1_apply(v);
             if (v->ph == 0 && v->cubic && silent && !v->nolazy) {
                 v->lazy = 1;
                 order1_start(v, 1);

@@ -56,4 +56,10 @@ void rs_volterra_get_state(const rs_volterra *v, int order, double *x, double *x
  * non-feeding entries ignored) and zero orders ≥ 2 (their sources restart from the new order-1
  * state). */
 void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd);
+/* The renormalised series (MATH §10): Ω² over the model's modes (om2, n_model entries; only the
+ * order-1 resonators read, a non-positive or non-finite entry ignored) for the order-1 resonators
+ * of the feeding modes, applied at the next chunk's start (res1 redesigned at h/M, and the ω² of
+ * the order-1 accelerations), so that a chunk's replay reproduces its real-time steps.  The
+ * truncated series never calls it.  No allocation. */
+void rs_volterra_set_omega1(rs_volterra *v, const double *om2);
 #endif
