@@ -166,12 +166,12 @@ START_TEST(process_never_allocates)
                         fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
                     }
                 }
-    /* the renormalised series (orders 1 and 2: MATH §10): the strike (coefficients every sample) and
-     * the ring-out (every 32), 24 blocks of 64 samples; a cap of 16 modes keeps the plan's Γ
-     * cheap (the process path is the same at any count) */
+    /* the renormalised series (every order: MATH §10): the strike (the coupling every 8 samples:
+     * D22) and the ring-out (every 256: D21), 24 blocks of 64 samples; a cap of 16 modes keeps
+     * the plan's Γ cheap (the process path is the same at any count) */
     series = "renormalised";
     for (int p = 0; presets[p]; p++)
-        for (int order = 1; order <= 2; order++) { /* order 2: the runtime's resonators glide */
+        for (int order = 1; order <= 3; order++) { /* orders 2, 3: the runtime's resonators glide */
             long c = process_heap_calls(presets[p], order, "auto", 16, 24, what, sizeof what);
             ck_assert_msg(c >= 0, "%s: refused", what);
             runs++;

@@ -481,21 +481,20 @@ START_TEST(renorm_retune_loss)
 }
 END_TEST
 
-/* Order 3 on the renormalised state is not built: refused, naming both keys (order 2 is
- * accepted); a misspelt value names the accepted ones. */
-START_TEST(renorm_refused_orders)
+/* The key at every order: orders 2 and 3 plan on the renormalised state (D24, D25); a
+ * misspelt value is refused naming both accepted ones. */
+START_TEST(renorm_orders_accepted)
 {
-    reissner_scene s = scene("renormalised", 1);
-    tu_set(&s, "synth.order", "3");
     char err[REISSNER_ERRLEN];
-    reissner_model *m = NULL;
-    ck_assert_int_eq(reissner_model_create(&s, &m, err), REISSNER_EUNSUP);
-    ck_assert_ptr_null(m);
-    ck_assert_msg(strstr(err, "synth.series") && strstr(err, "synth.order = 3"), "%s", err);
-    s = scene("renormalised", 1);
-    tu_set(&s, "synth.order", "2");
-    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
-    reissner_model_free(m);
+    for (int order = 2; order <= 3; order++) {
+        reissner_scene s = scene("renormalised", 1);
+        tu_set(&s, "synth.order", order == 2 ? "2" : "3");
+        reissner_model *m = NULL;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        ck_assert_int_eq(reissner_model_renormalised(m), 8);
+        reissner_model_free(m);
+    }
+    reissner_scene s = scene("renormalised", 1);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.series", "renormalized", err), REISSNER_EINVAL);
     ck_assert_msg(strstr(err, "truncated") && strstr(err, "renormalised"), "%s", err);
 }
@@ -514,6 +513,8 @@ static reissner_scene scene2(const char *series, int lossy, const char *q)
     tu_set(&s, "listen.quantity", q);
     return s;
 }
+
+static reissner_scene scene3(const char *series, int lossy);
 
 /* The linear limit at order 2: at 1 mN the glide (∝ F²) is negligible, so the renormalised
  * order 2 is the truncated order 2 on support.f1 (the axial phantoms) within 1e-5 of its peak
@@ -535,13 +536,14 @@ START_TEST(renorm2_linear_limit)
 END_TEST
 
 /* The block cuts at the schedule's updates do not depend on the caller's blocks: a 3 N strike
- * at order 2 (x2 and support.f1, 0.1 s, the scene's loss) in one block and in blocks of 1 and
- * 37 samples gives the same samples exactly. */
+ * at order 2 (x2 and support.f1, 0.1 s, the scene's loss) and at order 3 (x2 and support.f2) in
+ * one block and in blocks of 1 and 37 samples gives the same samples exactly. */
 START_TEST(renorm2_blocks_exact)
 {
     enum { NS = 4800 };
     static double y[3][2][NS], in[NS];
-    reissner_scene s = scene2("renormalised", 1, "x2, support.f1");
+    reissner_scene s = _i == 0 ? scene2("renormalised", 1, "x2, support.f1")
+                               : scene3("renormalised", 1);
     tu_set(&s, "excite.amplitude", "3");
     reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
     const size_t bs[3] = {NS, 1, 37};
@@ -796,6 +798,180 @@ START_TEST(renorm2_bounded)
 }
 END_TEST
 
+/* ---------------------------------------------------------------------------------------------
+ * Order 3 on the renormalised state (MATH §10, D25): the order-3 source takes back the shift the
+ * order-1 resonators carry, g3 + (Ω² − ω²) η1, so that order 3 is the fast, non-resonant
+ * correction (and the outputs' own cubic terms) on the gliding state.
+ * ------------------------------------------------------------------------------------------- */
+
+/* The order-3 scene: scene() at synth.order = 3 listening to x2 at 0.3 and the support's
+ * transverse force support.f2 (whose own cubic term, the tension modulation times the slope at
+ * the support, an order-1 run does not read). */
+static reissner_scene scene3(const char *series, int lossy)
+{
+    reissner_scene s = scene(series, lossy);
+    tu_set(&s, "synth.order", "3");
+    tu_set(&s, "listen.quantity", "x2, support.f2");
+    tu_set(&s, "listen.position", "0.3, 0");
+    return s;
+}
+
+/* The synth of s for a strike of F over n samples, every output (y: n_out × n), and its status. */
+static void render_all(const reissner_scene *s0, double F, size_t n, double *y,
+                       reissner_synth_status *st, int *latency)
+{
+    reissner_scene s = *s0;
+    char err[REISSNER_ERRLEN], v[32];
+    snprintf(v, sizeof v, "%.17g", F);
+    tu_set(&s, "excite.amplitude", v);
+    reissner_model *m;
+    reissner_synth *sy;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+    double *in = malloc(n * sizeof *in), *out[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < s.n_outputs; o++) out[o] = y + (size_t)o * n;
+    reissner_scene_excitation(&s, s.sample_rate, 0, n, in);
+    ck_assert_int_eq(reissner_synth_process(sy, in, out, n), REISSNER_OK);
+    if (st) reissner_synth_get_status(sy, st);
+    if (latency) *latency = reissner_synth_latency(sy);
+    free(in);
+    reissner_synth_free(sy);
+    reissner_model_free(m);
+}
+
+/* The reference of s (its strike of F) over n samples, every output (y: n_out × n); its latency. */
+static int reference_all(const reissner_scene *s0, double F, size_t n, double *y)
+{
+    reissner_scene s = *s0;
+    char err[REISSNER_ERRLEN], v[32];
+    snprintf(v, sizeof v, "%.17g", F);
+    tu_set(&s, "excite.amplitude", v);
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    double *in = malloc(n * sizeof *in), *op[REISSNER_MAX_OUTPUTS];
+    for (int o = 0; o < s.n_outputs; o++) op[o] = y + (size_t)o * n;
+    reissner_scene_excitation(&s, s.sample_rate, 0, n, in);
+    ck_assert_int_eq(reissner_reference_process(r, in, op, n), REISSNER_OK);
+    const int lat = reissner_reference_latency(r);
+    reissner_reference_free(r);
+    free(in);
+    return lat;
+}
+
+/* The relative L2 error in dB of y against ref, y late by `lag` samples (ref late when lag < 0),
+ * over the aligned samples. */
+static double err_db(const double *y, const double *ref, size_t n, int lag)
+{
+    const size_t ly = lag > 0 ? (size_t)lag : 0, lr = lag < 0 ? (size_t)-lag : 0;
+    double a = 0, e = 0;
+    for (size_t i = 0; i + ly < n && i + lr < n; i++) {
+        const double d = y[i + ly] - ref[i + lr];
+        a += ref[i + lr] * ref[i + lr], e += d * d;
+    }
+    return 10 * log10(e / a);
+}
+
+/* The linear limit at order 3: at 1 mN the glide (∝ F²) and the term the order-3 source takes
+ * back ((Ω² − ω²) η1, ∝ F³) are negligible, so the renormalised order 3 is the truncated order 3
+ * on x2 and support.f2 within 1e-5 of the peak (measured in the report), and not identical. */
+START_TEST(renorm3_linear_limit)
+{
+    enum { NS = 9600 };
+    static double a[2 * NS], b[2 * NS];
+    reissner_scene t = scene3("truncated", 1), r = scene3("renormalised", 1);
+    render_all(&t, 1e-3, NS, a, NULL, NULL);
+    render_all(&r, 1e-3, NS, b, NULL, NULL);
+    for (int c = 0; c < 2; c++) {
+        double e = 0, pk = 0;
+        for (int i = c * NS; i < (c + 1) * NS; i++)
+            e = fmax(e, fabs(a[i] - b[i])), pk = fmax(pk, fabs(a[i]));
+        TU_REPORT("renormalised against truncated order 3 at 1 mN, %s: %.3g of the peak\n",
+                  c ? "support.f2" : "x2", e / pk);
+        ck_assert_msg(pk > 0 && e <= 1e-5 * pk && e > 0, "channel %d: %g of %g", c, e, pk);
+    }
+}
+END_TEST
+
+/* Against the exact reference (the issue's targets hold at order 3 as at order 1): steel-e2,
+ * 8 modes, twist fixed, lossless, 0.3 s, strikes of 0.3, 1 and 3 N; x2 at 0.3 and support.f2;
+ * the reference at its defaults, aligned by the latencies; the renormalised order 3 with every
+ * mode feeding (synth.tolerance = 0: the correction itself; at the default tolerance the plan
+ * feeds only what the tolerance needs, and at 0.3 N on x2 that is k ≤ 1).  Measured (the report), x2 renormalised
+ * order 1 / order 3 / truncated order 3 at 0.3, 1, 3 N: −85.3 / −112.1 / −53.1, −64.0 / −71.0 /
+ * −11.8, −37.9 / −38.5 / +13.6 dB; support.f2 −66.7 / −107.2 / −46.8, −45.9 / −66.4 / −5.7,
+ * −26.7 / −34.3 / +17.4 dB.  Asserted (2–7 dB of margin): renormalised order 3 on x2 within
+ * −105 / −68 / −36 dB and no worse than order 1 by more than 0.5 dB (at 0.3 N at least 20 dB
+ * better: the fast cubic part it adds), on support.f2 at least 15 dB better than the renormalised
+ * order 1 at 0.3 and 1 N and 5 dB at 3 N (the output's own cubic term). */
+START_TEST(renorm3_against_reference)
+{
+    const size_t NS = 14400;
+    static const double Fs[3] = {0.3, 1.0, 3.0}, lim[3] = {-105, -68, -36};
+    const double F = Fs[_i];
+    double *ref = malloc(2 * NS * sizeof *ref), *y1 = malloc(2 * NS * sizeof *y1),
+           *y3 = malloc(2 * NS * sizeof *y3), *t3 = malloc(2 * NS * sizeof *t3);
+    reissner_scene s3 = scene3("renormalised", 0), s1 = s3, st3 = scene3("truncated", 0);
+    tu_set(&s1, "synth.order", "1");
+    tu_set(&s3, "synth.tolerance", "0");
+    const int rl = reference_all(&s3, F, NS, ref);
+    int l1, l3, lt;
+    reissner_synth_status st;
+    render_all(&s1, F, NS, y1, NULL, &l1);
+    render_all(&s3, F, NS, y3, &st, &l3);
+    render_all(&st3, F, NS, t3, NULL, &lt);
+    double e[3][2];
+    for (int c = 0; c < 2; c++) {
+        const size_t o = (size_t)c * NS;
+        e[0][c] = err_db(y1 + o, ref + o, NS, l1 - rl);
+        e[1][c] = err_db(y3 + o, ref + o, NS, l3 - rl);
+        e[2][c] = err_db(t3 + o, ref + o, NS, lt - rl);
+        TU_REPORT("order 3 against the reference, %g N, %s: renormalised 1 %.1f dB, renormalised "
+                  "3 %.1f dB, truncated 3 %.1f dB (rho31 %.3g; latencies %d %d %d, reference "
+                  "%d)\n",
+                  F, c ? "support.f2" : "x2", e[0][c], e[1][c], e[2][c], st.rho31_max, l1, l3,
+                  lt, rl);
+    }
+    ck_assert_msg(e[1][0] < lim[_i] && e[1][0] < e[0][0] + 0.5, "x2: %.1f dB (order 1 %.1f)",
+                  e[1][0], e[0][0]);
+    if (_i == 0) ck_assert_msg(e[1][0] < e[0][0] - 20, "x2: %.1f, %.1f", e[1][0], e[0][0]);
+    ck_assert_msg(e[1][1] < e[0][1] - (_i < 2 ? 15 : 5), "support.f2: %.1f dB (order 1 %.1f)",
+                  e[1][1], e[0][1]);
+    ck_assert_uint_eq(st.renorm_clamps, 0);
+    free(ref), free(y1), free(y3), free(t3);
+}
+END_TEST
+
+/* Bounded at order 3 (the issue's criterion): lossless, strikes up to 1e3 N, 2 s, x2 at 0.3 and
+ * support.f2: the RMS of the last 0.1 s at most 2× that of 0.05–0.15 s, finite, no fault (the
+ * truncated order 3 grows 10⁵-fold at 100 N). */
+START_TEST(renorm3_bounded)
+{
+    const size_t NS = 96000;
+    double *y = malloc(2 * NS * sizeof *y);
+    const double forces[] = {1, 10, 100, 1000};
+    for (int f = 0; f < 4; f++) {
+        reissner_scene s = scene3("renormalised", 0);
+        reissner_synth_status st;
+        render_all(&s, forces[f], NS, y, &st, NULL);
+        for (int c = 0; c < 2; c++) {
+            const double *yc = y + (size_t)c * NS;
+            double e0 = 0, e1 = 0;
+            for (size_t i = 2400; i < 7200; i++) e0 += yc[i] * yc[i];
+            for (size_t i = NS - 4800; i < NS; i++) e1 += yc[i] * yc[i];
+            const double ratio = sqrt(e1 / e0);
+            TU_REPORT("order 3 bounded: %g N, %s: RMS ratio %.3f, glide max %.1f cents, rho31 "
+                      "max %.3g, %lu clamps\n",
+                      forces[f], c ? "support.f2" : "x2", ratio, st.renorm_cents_max,
+                      st.rho31_max, st.renorm_clamps);
+            ck_assert_msg(ratio <= 2.0 && isfinite(ratio), "%g N, channel %d: RMS ratio %g",
+                          forces[f], c, ratio);
+        }
+        ck_assert_uint_eq(st.faults, 0);
+    }
+    free(y);
+}
+END_TEST
+
 Suite *renorm_suite(void)
 {
     Suite *s = suite_create("renorm");
@@ -806,14 +982,17 @@ Suite *renorm_suite(void)
     tcase_add_test(tc, renorm_linear_limit);
     tcase_add_test(tc, renorm_bounded);
     tcase_add_test(tc, renorm_intervals_exact);
-    tcase_add_test(tc, renorm_refused_orders);
+    tcase_add_test(tc, renorm_orders_accepted);
     tcase_add_loop_test(tc, renorm_against_reference, 0, 2);
     tcase_add_test(tc, renorm_bar_backbone);
     tcase_add_test(tc, renorm_retune_loss);
     tcase_add_test(tc, renorm2_linear_limit);
-    tcase_add_test(tc, renorm2_blocks_exact);
+    tcase_add_loop_test(tc, renorm2_blocks_exact, 0, 2);
     tcase_add_loop_test(tc, renorm2_phantoms_reference, 0, 2);
     tcase_add_test(tc, renorm2_bounded);
+    tcase_add_test(tc, renorm3_linear_limit);
+    tcase_add_loop_test(tc, renorm3_against_reference, 0, 3);
+    tcase_add_test(tc, renorm3_bounded);
     suite_add_tcase(s, tc);
     return s;
 }

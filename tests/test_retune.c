@@ -232,12 +232,11 @@ static void every_key_case(int order)
         reissner_model *m2 = NULL;
         reissner_scene_key_name(i, key, sizeof key);
         if (!changed_scene(&s1, i, &s2, &m2, val, sizeof val)) {
-            /* only string.area/inertia/polar: nonzero needs radius = 0, a change of two keys;
-             * and synth.series above order 1 (renormalised is refused there, MATH §10) */
+            /* only string.area/inertia/polar: nonzero needs radius = 0, a change of two keys
+             * (synth.series plans at every order: MATH §10) */
             REPORT("  %-22s skipped: no valid different value plans\n", key);
             ck_assert_msg(strcmp(key, "string.area") == 0 || strcmp(key, "string.inertia") == 0 ||
-                              strcmp(key, "string.polar") == 0 ||
-                              (order > 1 && strcmp(key, "synth.series") == 0),
+                              strcmp(key, "string.polar") == 0,
                           "%s: no candidate value (the test's candidates need extending)", key);
             n_skip++;
             continue;

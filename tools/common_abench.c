@@ -678,11 +678,16 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
 
 /* ---- playing dynamics (issue 16): the engines against the reference over strike forces ---- */
 
-enum { AB_NENG = 4, AB_NDYN = 6 };
-static const char *const ab_eng_name[AB_NENG] = {"truncated 1", "truncated 2", "truncated 3",
-                                                 "renormalised 1"};
+enum { AB_NENG = 6, AB_NDYN = 6 };
+static const char *const ab_eng_name[AB_NENG] = {"truncated 1",    "truncated 2",
+                                                 "truncated 3",    "renormalised 1",
+                                                 "renormalised 2", "renormalised 3"};
+static const int ab_eng_order[AB_NENG] = {1, 2, 3, 1, 2, 3};
+static const int ab_eng_rn[AB_NENG] = {0, 0, 0, 1, 1, 1};
 static const double ab_eng_col[AB_NENG][3] = {{0.12, 0.47, 0.71}, {0.84, 0.37, 0.05},
-                                              {0.17, 0.63, 0.17}, {0.80, 0.08, 0.10}};
+                                              {0.17, 0.63, 0.17}, {0.80, 0.08, 0.10},
+                                              {0.58, 0.40, 0.74}, {0.10, 0.10, 0.10}};
+enum { AB_RN1 = 3 }; /* the engine whose shift and clamps the table reports */
 
 typedef struct {
     double amp;
@@ -759,7 +764,7 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
     for (int i = 0; i < nd; i++)
         for (int k = 0; k < AB_NENG; k++) {
             if (isfinite(d[i].ex[k])) ylo = fmin(ylo, d[i].ex[k]);
-            if (k == 1 || k == 2) ylo = fmin(ylo, d[i].ea[k]);
+            if (ab_eng_order[k] >= 2) ylo = fmin(ylo, d[i].ea[k]);
         }
     ylo = floor(ylo / 20) * 20;
     const double yhi = 40; /* the truncated series' secular growth beyond: clipped */
@@ -785,13 +790,13 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
     cairo_clip(cr);
     for (int k = 0; k < AB_NENG; k++)
         for (int ch = 0; ch < 2; ch++) {
-            if (ch == 1 && (k == 0 || k == 3)) continue; /* order 1: no axial output (0 dB) */
+            if (ch == 1 && ab_eng_order[k] == 1) continue; /* order 1: no axial output (0 dB) */
             const double *c = ab_eng_col[k];
             cairo_set_source_rgb(cr, c[0], c[1], c[2]);
             /* truncated 1 and 2 coincide on x2 and 2 and 3 on support.f1 (parity): the lower
              * order drawn wide beneath the higher */
             const int wide = (ch == 0 && k == 0) || (ch == 1 && k == 1);
-            cairo_set_line_width(cr, k == 3 ? 2.5 : wide ? 6 : 2);
+            cairo_set_line_width(cr, ab_eng_rn[k] ? 2.5 : wide ? 6 : 2);
             double dash[2] = {7, 4};
             cairo_set_dash(cr, dash, ch ? 2 : 0, 0);
             cairo_new_path(cr);
@@ -852,7 +857,7 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
         cairo_move_to(cr, x1 + 40, ly + 15);
         cairo_show_text(cr, lab);
         cairo_set_font_size(cr, 13);
-        ly += 42;
+        ly += 36;
     }
     static const char *const notes[] = {"solid: transverse x2 at 0.3", "dashed: axial support.f1",
                                         "  (orders 2, 3; order 1 has none)",
@@ -912,7 +917,8 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                  : "partial 1 fitted over [0.05, 0.3] s against the truncated order 1's");
     printf("%6s", "force");
     for (int k = 0; k < AB_NENG; k++) printf(" %15s", ab_eng_name[k]);
-    printf(" %8s %8s %8s %8s %7s\n", "glide:ref", "renorm", "trunc 3", "shift[c]", "clamps");
+    printf(" %8s %8s %8s %8s %8s %7s\n", "glide:ref", "renorm 1", "renorm 3", "trunc 3",
+           "shift[c]", "clamps");
     if (csv)
         fprintf(csv, "\nlossy,seconds,force,engine,order,error_x2_db,error_f1_db,glide_cents,"
                      "reference_glide_cents,renorm_cents,renorm_clamps\n");
@@ -936,9 +942,9 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
             ab_row row;
             memset(&row, 0, sizeof row);
             char o[16];
-            snprintf(o, sizeof o, "%d", k == 3 ? 1 : k + 1);
+            snprintf(o, sizeof o, "%d", ab_eng_order[k]);
             if (ab_set(&v, "synth.order", o, err) ||
-                ab_set(&v, "synth.series", k == 3 ? "renormalised" : "truncated", err) ||
+                ab_set(&v, "synth.series", ab_eng_rn[k] ? "renormalised" : "truncated", err) ||
                 ab_run_out(&v, ns, r0, r1, &row, 1, y0, y1, err)) {
                 fprintf(stderr, "reissner-bench: %s\n", err);
                 return 1;
@@ -965,23 +971,23 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                                  : ab_partial1(yy, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
                 q->glide[rf ? AB_NENG : k] = 1200 * log2(g);
             }
-            if (k == 3) q->cents = row.cents, q->clamps = row.clamps;
+            if (k == AB_RN1) q->cents = row.cents, q->clamps = row.clamps;
         }
         printf("%6g", q->amp);
         for (int k = 0; k < AB_NENG; k++) {
             char b[32];
-            if (k == 0 || k == 3) snprintf(b, sizeof b, "%.1f / -", q->ex[k]);
+            if (ab_eng_order[k] == 1) snprintf(b, sizeof b, "%.1f / -", q->ex[k]);
             else snprintf(b, sizeof b, "%.1f / %.1f", q->ex[k], q->ea[k]);
             printf(" %15s", b);
         }
-        printf(" %8.2f %8.2f %8.2f %8.3g %7lu\n", q->glide[AB_NENG], q->glide[3], q->glide[2],
-               q->cents, q->clamps);
+        printf(" %8.2f %8.2f %8.2f %8.2f %8.3g %7lu\n", q->glide[AB_NENG], q->glide[AB_RN1],
+               q->glide[5], q->glide[2], q->cents, q->clamps);
         if (csv)
             for (int k = 0; k < AB_NENG; k++)
                 fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", lossy, T, q->amp,
-                        k == 3 ? "renormalised" : "truncated", k == 3 ? 1 : k + 1, q->ex[k],
-                        k == 0 || k == 3 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
-                        k == 3 ? q->cents : 0.0, k == 3 ? q->clamps : 0ul);
+                        ab_eng_rn[k] ? "renormalised" : "truncated", ab_eng_order[k], q->ex[k],
+                        ab_eng_order[k] == 1 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
+                        k == AB_RN1 ? q->cents : 0.0, k == AB_RN1 ? q->clamps : 0ul);
         fflush(stdout);
         nd++;
     }
@@ -997,12 +1003,14 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
         printf("  %-15s within -40 dB up to %-12s within -20 dB up to %s\n", ab_eng_name[k], a40,
                a20);
     }
-    printf("glide of partial 1, renormalised against the reference:");
-    for (int i = 0; i < nd; i++)
-        if (d[i].amp >= 1)
-            printf(" %g N %+.1f %%;", d[i].amp,
-                   100 * (d[i].glide[3] - d[i].glide[AB_NENG]) / d[i].glide[AB_NENG]);
-    printf("\n");
+    for (int k = AB_RN1; k < AB_NENG; k += 2) {
+        printf("glide of partial 1, %s against the reference:", ab_eng_name[k]);
+        for (int i = 0; i < nd; i++)
+            if (d[i].amp >= 1)
+                printf(" %g N %+.1f %%;", d[i].amp,
+                       100 * (d[i].glide[k] - d[i].glide[AB_NENG]) / d[i].glide[AB_NENG]);
+        printf("\n");
+    }
     if (!lossy && plot_prefix && ab_dyn_plot(plot_prefix, preset, d, nd, err)) {
         fprintf(stderr, "reissner-bench: %s\n", err);
         return 1;

@@ -137,9 +137,9 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
                      "resonators_ns,fields_ns,sources_ns,outputs_ns,decimation_ns,ops_per_sample,"
                      "latency,cpu_ns_per_sample,feeding_modes\n");
     /* order 1 twice: the bank (si 0) and the renormalised bank (si 1, synth.series, MATH §10);
-     * order 2 a third time: the renormalised series with quadrature (si 2) */
+     * orders 2 and 3 a third time: the renormalised series with quadrature (si 2) */
     for (int order = 1; order <= 3; order++)
-        for (int si = 0; si < (order == 2 ? 3 : 2); si++) {
+        for (int si = 0; si < (order >= 2 ? 3 : 2); si++) {
             const int rn = (order == 1 && si == 1) || si == 2;
             for (size_t ci = 0; ci < sizeof caps / sizeof caps[0]; ci++) {
                 vb_row r;
@@ -179,27 +179,31 @@ int vbench_orders(const char *preset, int quick, FILE *csv)
      * while the input is active: MATH §6, D12) */
     static const double target_ns[4] = {0, 0, 2100, 10000};
     printf("\none note (the strike and %s of ring), the preset's settings, CPU ns per output sample "
-           "(median of %d):\n%-5s %12s %12s %12s %10s\n",
-           quick ? "0.25 s" : "1 s", reps, "order", "strike 20ms", quick ? "note 0.25s" : "note 1s",
-           "x rt (note)", "target");
-    for (int order = 1; order <= 3; order++) {
-        vb_row a, b;
-        int rc = vb_case(&base, order, "auto", 0, reps, 0.02, "truncated", &a, err);
-        if (!rc) rc = vb_case(&base, order, "auto", 0, reps, quick ? 0.25 : 1.0, "truncated", &b, err);
-        if (rc) {
-            fprintf(stderr, "reissner-bench: %s\n", err);
-            return 1;
+           "(median of %d):\n%-5s %-12s %12s %12s %12s %10s\n",
+           quick ? "0.25 s" : "1 s", reps, "order", "series", "strike 20ms",
+           quick ? "note 0.25s" : "note 1s", "x rt (note)", "target");
+    for (int order = 1; order <= 3; order++)
+        for (int rn = 0; rn <= 1; rn++) {
+            const char *series = rn ? "renormalised" : "truncated";
+            vb_row a, b;
+            int rc = vb_case(&base, order, "auto", 0, reps, 0.02, series, &a, err);
+            if (!rc)
+                rc = vb_case(&base, order, "auto", 0, reps, quick ? 0.25 : 1.0, series, &b, err);
+            if (rc) {
+                fprintf(stderr, "reissner-bench: %s\n", err);
+                return 1;
+            }
+            char tg[32] = "-";
+            if (target_ns[order] > 0 && !strcmp(preset, "steel-e2"))
+                snprintf(tg, sizeof tg, "%s %.0f",
+                         b.cpu_ns <= target_ns[order] ? "meets" : "misses", target_ns[order]);
+            printf("%-5d %-12s %12.0f %12.0f %12.3g %10s\n", order, series, a.cpu_ns, b.cpu_ns,
+                   1e9 / (b.cpu_ns * base.sample_rate), tg);
+            if (csv)
+                fprintf(csv, "%s,%d,note%s,0,%d,%d,%.6g,%.6g,,,,,,,%d,%.6g,%d\n", preset, order,
+                        rn ? "-renormalised" : "", b.modes, b.dyn, b.ns, b.rt, b.latency,
+                        b.cpu_ns, b.feed);
         }
-        char tg[32] = "-";
-        if (target_ns[order] > 0 && !strcmp(preset, "steel-e2"))
-            snprintf(tg, sizeof tg, "%s %.0f", b.cpu_ns <= target_ns[order] ? "meets" : "misses",
-                     target_ns[order]);
-        printf("%-5d %12.0f %12.0f %12.3g %10s\n", order, a.cpu_ns, b.cpu_ns,
-               1e9 / (b.cpu_ns * base.sample_rate), tg);
-        if (csv)
-            fprintf(csv, "%s,%d,note,0,%d,%d,%.6g,%.6g,,,,,,,%d,%.6g,%d\n", preset, order, b.modes,
-                    b.dyn, b.ns, b.rt, b.latency, b.cpu_ns, b.feed);
-    }
     printf("\ntargets (default scene, 48 kHz, one core, CPU time): order 2 >= 10x real time "
            "(<= 2.1 us per sample), order 3 >= 2x (<= 10 us)\n");
     return 0;

@@ -174,16 +174,12 @@ static reissner_status model_arrays(reissner_model *m, char *err)
 }
 
 /* synth.series = renormalised (MATH §10): the order-1 resonators of the input families that can
- * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D20).  Order 2 runs on
- * the renormalised state (the runtime's order-1 resonators glide with the bank, D24); order 3
- * is not built on it yet: refused. */
+ * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D20).  Orders 2 and 3
+ * run on the renormalised state (the runtime's order-1 resonators glide with the bank, D24; order
+ * 3 is the non-resonant correction, D25). */
 static reissner_status renorm_plan(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;
-    if (s->order > 2)
-        return rs_error(err, REISSNER_EUNSUP,
-                        "synth.series = renormalised with synth.order = %d: not built yet "
-                        "(accepted: synth.order = 1 or 2, or synth.series = truncated)", s->order);
     /* (at order 1 an oversampled run only delays the bank's outputs by the decimator's latency,
      * to compare with an oversampled reference: the renormalised bank itself runs at fs) */
     const reissner_modal *mb = &m->modal;

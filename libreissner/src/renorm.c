@@ -203,6 +203,8 @@ struct rs_renorm {
     double *K;          /* n × n: the instantaneous coupling, 2Γ_kj (j ≠ k), 4/3 Γ_kk (D22) */
     double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
     double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
+    int *fidx, nfeed;   /* the renormalised modes that feed orders ≥ 2 (k ≤ Kfeed) */
+    double *om2f;       /* per mode: ω² + the shift's share from the feeding modes (D25) */
     double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
     double h, ih;       /* the step, 1/h */
     double hmid;        /* half the active interval, ainterval h/2 */
@@ -219,13 +221,14 @@ struct rs_renorm {
 void rs_renorm_free(rs_renorm *r)
 {
     if (!r) return;
-    free(r->bi), free(r->mj), free(r->K), free(r->w02), free(r->th_e);
+    free(r->bi), free(r->mj), free(r->K), free(r->w02), free(r->th_e), free(r->fidx);
     free(r);
 }
 
 unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
 double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
 const double *rs_renorm_omega2(const rs_renorm *r) { return r->om2; }
+const double *rs_renorm_omega2_feeding(const rs_renorm *r) { return r->om2f; }
 unsigned long rs_renorm_updates(const rs_renorm *r) { return r->updates; }
 
 /* The exact coefficients of mode a at Ω² (D21): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
@@ -288,6 +291,7 @@ void rs_renorm_rebase(rs_renorm *r)
         r->hi2[a] = sg * sg + wmax * wmax;
         if (r->om2[a] < r->lo2[a]) r->om2[a] = r->lo2[a];
         if (r->om2[a] > r->hi2[a]) r->om2[a] = r->hi2[a];
+        if (r->nfeed == r->n) r->om2f[a] = r->om2[a];
         coefs(r, a, r->om2[a], 1);
     }
     r->updates++;
@@ -296,7 +300,7 @@ void rs_renorm_rebase(rs_renorm *r)
 void rs_renorm_reset(rs_renorm *r)
 {
     for (int a = 0; a < r->n; a++) {
-        r->om2[a] = r->w02[a];
+        r->om2[a] = r->om2f[a] = r->w02[a];
         coefs(r, a, r->w02[a], 1);
     }
     r->updates++;
@@ -348,6 +352,15 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
         if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
         else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
         r->om2[a] = W2;
+        /* the feeding modes' share of the shift in force (D25: what the order-3 source of the
+         * feeding modes holds, and takes back) */
+        if (r->nfeed < n) {
+            double df = 0;
+            for (int q = 0; q < r->nfeed; q++) df += g[r->fidx[q]] * w[r->fidx[q]];
+            r->om2f[a] = d != 0 ? r->w02[a] + df * ((W2 - r->w02[a]) / d) : r->w02[a];
+        } else {
+            r->om2f[a] = W2;
+        }
         coefs(r, a, W2, active);
         const double q = W2 / r->w02[a];
         if (q > rmax) rmax = q;
@@ -374,19 +387,20 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->bi = calloc(nn, sizeof *r->bi);
     r->mj = calloc(nn, sizeof *r->mj);
     r->K = calloc(nn * nn, sizeof *r->K);
-    r->w02 = calloc(8 * nn, sizeof *r->w02);
+    r->w02 = calloc(9 * nn, sizeof *r->w02);
+    r->fidx = calloc(nn, sizeof *r->fidx);
     r->th_e = calloc(4 * nn, sizeof *r->th_e);
     r->ih = m->fs;
     r->interval = RS_RENORM_INTERVAL;
     r->ainterval = RS_RENORM_AINTERVAL;
     r->hmid = 0.5 * r->h * r->ainterval;
     r->cheap = 1;
-    if (!r->bi || !r->mj || !r->K || !r->w02 || !r->th_e) {
+    if (!r->bi || !r->mj || !r->K || !r->w02 || !r->th_e || !r->fidx) {
         rs_renorm_free(r);
         return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
     }
     r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
-    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
+    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn, r->om2f = r->hi2 + nn;
     r->c_e = r->th_e + nn, r->s_e = r->c_e + nn, r->rmid = r->s_e + nn;
     for (int a = 0; a < n; a++) r->th_e[a] = -1.0; /* no exact pair yet */
     for (int a = 0; a < n; a++) {
@@ -400,7 +414,8 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
             return rs_error(err, REISSNER_EINVAL, "renormalised series: mode %d is not a resonator", j);
         }
         r->w02[a] = m->modal.modes[j].omega * m->modal.modes[j].omega;
-        r->om2[a] = r->w02[a];
+        r->om2[a] = r->om2f[a] = r->w02[a];
+        if (m->modal.modes[j].k <= m->modal.set.Kfeed) r->fidx[r->nfeed++] = a;
         for (int c = 0; c < n; c++)
             r->K[(size_t)a * n + c] = (a == c ? 4.0 / 3.0 : 2.0) * m->rn_gamma[(size_t)a * n + c];
     }

@@ -374,7 +374,7 @@ static const keydef keys[K_COUNT] = {
      "0 = auto (the fewest within synth.tolerance); K: the input families' modes k <= K feed "
      "orders >= 2, not measured", W_HEAVY},
     {K_SY_SERIES, S_SYNTH, "series", T_ENUM, 0, 0, 0, 0, nm_series, "",
-     "renormalised: resonators that glide (MATH 10); order 1 only", W_HEAVY},
+     "renormalised: resonators that glide (MATH 10); every order (orders 2, 3 on the gliding state)", W_HEAVY},
 
     {K_RF_ORDER, S_REFERENCE, "order", T_INT, OFF(ref_order), 1, 5, 0, NULL, "", NULL, W_LIGHT},
     {K_RF_CAP, S_REFERENCE, "cap", T_INT, OFF(ref_cap), 0, 100000, 0, NULL, "", "0 = default",

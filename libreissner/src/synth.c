@@ -42,7 +42,8 @@ struct reissner_synth {
     unsigned long rn_seen;           /* with orders ≥ 2: the schedule's updates passed on to the
                                         runtime (rs_volterra_set_omega1) */
     double *rn_om2;                  /* with orders ≥ 2: Ω² over the model's modes (ω² where
-                                        nothing glides), for the runtime */
+                                        nothing glides), then ω² + the feeding modes' share of
+                                        the shift (D25), for the runtime */
     unsigned char acc[REISSNER_MAX_OUTPUTS]; /* channel o reads η̈ (its weights hold −Ω² c) */
 };
 
@@ -217,13 +218,14 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
         }
         s->rn_seen = rs_renorm_updates(s->rn);
         if (s->vol) { /* the runtime's order-1 resonators glide with the bank (MATH §10) */
-            s->rn_om2 = calloc((size_t)(n > 0 ? n : 1), sizeof *s->rn_om2);
+            s->rn_om2 = calloc(2 * (size_t)(n > 0 ? n : 1), sizeof *s->rn_om2);
             if (!s->rn_om2) {
                 reissner_synth_free(s);
                 return rs_error(err, REISSNER_ENOMEM, "synth: out of memory (%d modes)", n);
             }
             for (int j = 0; j < n; j++)
-                s->rn_om2[j] = m->modal.modes[j].omega * m->modal.modes[j].omega;
+                s->rn_om2[j] = s->rn_om2[n + j] =
+                    m->modal.modes[j].omega * m->modal.modes[j].omega;
         }
     }
     *out = s;
@@ -586,10 +588,12 @@ static void delay_outputs(reissner_synth *s, double *const *out, size_t n)
 /* The schedule's Ω² to the runtime of orders ≥ 2 (applied at its next chunk's start). */
 static void rn_push(reissner_synth *s)
 {
-    const double *w2 = rs_renorm_omega2(s->rn);
+    const double *w2 = rs_renorm_omega2(s->rn), *w2f = rs_renorm_omega2_feeding(s->rn);
     const reissner_model *m = s->m;
-    for (int a = 0; a < m->rn_n; a++) s->rn_om2[m->rn_mode[a]] = w2[a];
-    rs_volterra_set_omega1(s->vol, s->rn_om2);
+    const int nm = m->modal.n;
+    for (int a = 0; a < m->rn_n; a++)
+        s->rn_om2[m->rn_mode[a]] = w2[a], s->rn_om2[nm + m->rn_mode[a]] = w2f[a];
+    rs_volterra_set_omega1(s->vol, s->rn_om2, s->rn_om2 + nm);
     s->rn_seen = rs_renorm_updates(s->rn);
 }
 

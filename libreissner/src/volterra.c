@@ -86,6 +86,11 @@ struct rs_volterra {
     double *om1;           /* n_modes: Ω = √Ω², the frequency res1 is designed at (ω) */
     double *w2p;           /* n_modes: Ω² pending for the next chunk's start */
     int w1pending;         /* w2p holds values not yet applied */
+    int *rn3, nrn3;        /* synth.series = renormalised, N ≥ 3: the order-1 resonators active at
+                              order 3, whose order-3 source takes back the shift the bank moved into
+                              their frequencies, + (Ω_F² − ω²) η1 (D25) */
+    double *tb, *tbp;      /* n_modes: Ω_F² − ω² in force and pending (the feeding modes' share
+                              of the shift: rs_volterra_set_omega1's om2f) */
     int *dyn1, ndyn1;       /* the order-1 resonators (runtime indices) */
     /* per order k, its amplitudes by target (amp_plan): target i is amp index at_t[k][i], the sum
      * of at_c·x[at_j] over entries at_o[k][i] .. at_o[k][i + 1] (in the grid's entry order) */
@@ -189,7 +194,7 @@ void rs_volterra_free(rs_volterra *v)
                  v->gs,   v->g1,   v->amp,  v->ev.fld, v->lfld, v->ofld, v->PQ,
                  v->Rk,   v->r,    v->ybuf, v->ydec, v->outc, v->c1, v->cF, v->gh,
                  v->yh,   v->ypoly, v->W, v->ylin, v->fifo, v->fb, v->qh, v->c1s, v->w2m, v->dyn1,
-                 v->om1,  v->w2p};
+                 v->om1,  v->w2p, v->rn3, v->tb, v->tbp};
     for (size_t i = 0; i < sizeof p / sizeof p[0]; i++) free(p[i]);
     free(v);
 }
@@ -493,6 +498,26 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     }
     for (int q = 0; q < v->nact[1]; q++)
         if (v->mb->modes[v->act[1][q]].dynamic) v->dyn1[v->ndyn1++] = v->act[1][q];
+    if (N >= 3 && s->series == REISSNER_SERIES_RENORMALISED) {
+        /* the order-1 resonators that order 3 reaches too (D25) */
+        v->rn3 = malloc((size_t)(v->ndyn1 > 0 ? v->ndyn1 : 1) * sizeof(int));
+        if (!v->rn3) {
+            st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+            goto fail;
+        }
+        unsigned char *on3 = calloc((size_t)(n > 0 ? n : 1), 1);
+        v->tb = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+        v->tbp = calloc((size_t)(n > 0 ? n : 1), sizeof(double));
+        if (!on3 || !v->tb || !v->tbp) {
+            free(on3);
+            st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
+            goto fail;
+        }
+        for (int q = 0; q < v->nact[3]; q++) on3[v->act[3][q]] = 1;
+        for (int q = 0; q < v->ndyn1; q++)
+            if (on3[v->dyn1[q]]) v->rn3[v->nrn3++] = v->dyn1[q];
+        free(on3);
+    }
     /* The cubic chunks' per-mode tables (D12): a resonator of an order ≥ 2 above the sources'
      * Nyquist frequency (ω > π fsi/D: its source, sampled every D steps, has no content there, or
      * D fails its measurement) follows the source asymptotically in the chunks, kind 3 (D23). */
@@ -713,6 +738,14 @@ static void source(rs_volterra *v, int nord, double F)
         for (int j = 0; j < v->n_modes; j++) v->r[j] += rl[j];
     }
     for (int j = 0; j < v->n_modes; j++) v->r[j] = -v->r[j];
+    /* The renormalised order 3 (D25): η̈3 + 2σ η̇3 + ω² η3 = g3(η1, η2) + (Ω_F² − ω²) η1, the
+     * resonant part of g3 (−Σ_{j feeds} Γ_kj A_j² η1_k, which the order-1 resonators carry as
+     * their glide) taken back, so that order 3 is the fast, non-resonant correction. */
+    if (nord == 3)
+        for (int q = 0; q < v->nrn3; q++) {
+            const int j = v->rn3[q];
+            v->r[j] += v->tb[j] * v->x[j];
+        }
 }
 
 reissner_status rs_volterra_retune(rs_volterra *v, const reissner_scene *s2, const double *proj,
@@ -1224,12 +1257,18 @@ static void chunk_run(rs_volterra *v, double *prof_t)
     }
 }
 
-void rs_volterra_set_omega1(rs_volterra *v, const double *om2)
+void rs_volterra_set_omega1(rs_volterra *v, const double *om2, const double *om2f)
 {
     for (int q = 0; q < v->ndyn1; q++) {
         const int j = v->dyn1[q];
         const double W2 = om2[v->full[j]];
         if (W2 > 0 && isfinite(W2)) v->w2p[j] = W2;
+    }
+    if (!om2f) om2f = om2;
+    for (int q = 0; q < v->nrn3; q++) {
+        const int j = v->rn3[q];
+        const double W2 = om2f[v->full[j]];
+        if (isfinite(W2)) v->tbp[j] = W2 - v->mb->modes[j].omega * v->mb->modes[j].omega;
     }
     v->w1pending = 1;
 }
@@ -1253,6 +1292,7 @@ static void omega1_apply(rs_volterra *v)
         v->w2m[j] = W2;
         v->om1[j] = om;
     }
+    for (int q = 0; q < v->nrn3; q++) v->tb[v->rn3[q]] = v->tbp[v->rn3[q]];
     v->w1pending = 0;
 }
 

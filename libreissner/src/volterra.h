@@ -60,6 +60,8 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd);
  * order-1 resonators read, a non-positive or non-finite entry ignored) for the order-1 resonators
  * of the feeding modes, applied at the next chunk's start (res1 redesigned at h/M, and the ω² of
  * the order-1 accelerations), so that a chunk's replay reproduces its real-time steps.  The
- * truncated series never calls it.  No allocation. */
-void rs_volterra_set_omega1(rs_volterra *v, const double *om2);
+ * truncated series never calls it.  om2f (NULL: om2): ω² plus the share of the shift that the
+ * order-3 source, which reads the feeding modes only, holds of the resonant part; at order 3 it
+ * takes (om2f − ω²) η1 back (D25), applied with om2.  No allocation. */
+void rs_volterra_set_omega1(rs_volterra *v, const double *om2, const double *om2f);
 #endif
