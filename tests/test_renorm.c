@@ -481,7 +481,7 @@ START_TEST(renorm_retune_loss)
 }
 END_TEST
 
-/* The key at every order: orders 2 and 3 plan on the renormalised state (D24, D25); a
+/* The key at every order: orders 2 and 3 plan on the renormalised state (D24, D27); a
  * misspelt value is refused naming both accepted ones. */
 START_TEST(renorm_orders_accepted)
 {
@@ -799,7 +799,7 @@ START_TEST(renorm2_bounded)
 END_TEST
 
 /* ---------------------------------------------------------------------------------------------
- * Order 3 on the renormalised state (MATH §10, D25): the order-3 source takes back the shift the
+ * Order 3 on the renormalised state (MATH §10, D27): the order-3 source takes back the shift the
  * order-1 resonators carry, g3 + (Ω² − ω²) η1, so that order 3 is the fast, non-resonant
  * correction (and the outputs' own cubic terms) on the gliding state.
  * ------------------------------------------------------------------------------------------- */

@@ -694,6 +694,7 @@ typedef struct {
     double ex[AB_NENG], ea[AB_NENG]; /* error [dB]: transverse x2 at 0.3, axial support.f1 */
     double glide[AB_NENG + 1];       /* partial 1 against the linear f1 [cents]; [AB_NENG]: ref */
     double cents;                    /* the renormalised engine's largest shift */
+    double rho[AB_NENG];             /* ρ31 = |u3|/|u1| of the order-3 engines (max) */
     unsigned long clamps;
     double ref_secs;                 /* the reference's compute (0: from the cache) */
 } ab_dyn;
@@ -793,10 +794,10 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
             if (ch == 1 && ab_eng_order[k] == 1) continue; /* order 1: no axial output (0 dB) */
             const double *c = ab_eng_col[k];
             cairo_set_source_rgb(cr, c[0], c[1], c[2]);
-            /* truncated 1 and 2 coincide on x2 and 2 and 3 on support.f1 (parity): the lower
+            /* orders 1 and 2 coincide on x2 and 2 and 3 on support.f1 (parity): the lower
              * order drawn wide beneath the higher */
-            const int wide = (ch == 0 && k == 0) || (ch == 1 && k == 1);
-            cairo_set_line_width(cr, ab_eng_rn[k] ? 2.5 : wide ? 6 : 2);
+            const int wide = (ch == 0 && (k == 0 || k == 3)) || (ch == 1 && (k == 1 || k == 4));
+            cairo_set_line_width(cr, wide ? 6 : ab_eng_rn[k] ? 2.5 : 2);
             double dash[2] = {7, 4};
             cairo_set_dash(cr, dash, ch ? 2 : 0, 0);
             cairo_new_path(cr);
@@ -863,9 +864,10 @@ static int ab_dyn_plot(const char *prefix, const char *preset, const ab_dyn *d, 
                                         "  (orders 2, 3; order 1 has none)",
                                         "triangles: the -40 / -20 dB", "  edges (transverse)",
                                         "lines above +40 dB: clipped",
-                                        "truncated 1 = 2 on x2, 2 = 3 on",
-                                        "  support.f1 (wide beneath)"};
-    for (int i = 0; i < 8; i++) {
+                                        "orders 1 = 2 on x2, 2 = 3 on",
+                                        "  support.f1 (wide beneath),",
+                                        "  in either series"};
+    for (int i = 0; i < 9; i++) {
         cairo_move_to(cr, x1 + 14, ly + 10 + 18 * i);
         cairo_show_text(cr, notes[i]);
     }
@@ -917,11 +919,11 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                  : "partial 1 fitted over [0.05, 0.3] s against the truncated order 1's");
     printf("%6s", "force");
     for (int k = 0; k < AB_NENG; k++) printf(" %15s", ab_eng_name[k]);
-    printf(" %8s %8s %8s %8s %8s %7s\n", "glide:ref", "renorm 1", "renorm 3", "trunc 3",
-           "shift[c]", "clamps");
+    printf(" %8s %8s %8s %8s %8s %7s %8s %8s\n", "glide:ref", "renorm 1", "renorm 3", "trunc 3",
+           "shift[c]", "clamps", "rho31:t3", "rn3");
     if (csv)
         fprintf(csv, "\nlossy,seconds,force,engine,order,error_x2_db,error_f1_db,glide_cents,"
-                     "reference_glide_cents,renorm_cents,renorm_clamps\n");
+                     "reference_glide_cents,renorm_cents,renorm_clamps,rho31\n");
     int nd = 0;
     for (int ia = 0; ia < nf; ia++) {
         ab_dyn *q = &d[nd];
@@ -972,6 +974,7 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                 q->glide[rf ? AB_NENG : k] = 1200 * log2(g);
             }
             if (k == AB_RN1) q->cents = row.cents, q->clamps = row.clamps;
+            q->rho[k] = row.rho;
         }
         printf("%6g", q->amp);
         for (int k = 0; k < AB_NENG; k++) {
@@ -980,14 +983,16 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
             else snprintf(b, sizeof b, "%.1f / %.1f", q->ex[k], q->ea[k]);
             printf(" %15s", b);
         }
-        printf(" %8.2f %8.2f %8.2f %8.2f %8.3g %7lu\n", q->glide[AB_NENG], q->glide[AB_RN1],
-               q->glide[5], q->glide[2], q->cents, q->clamps);
+        printf(" %8.2f %8.2f %8.2f %8.2f %8.3g %7lu %8.3g %8.3g\n", q->glide[AB_NENG],
+               q->glide[AB_RN1], q->glide[5], q->glide[2], q->cents, q->clamps, q->rho[2],
+               q->rho[5]);
         if (csv)
             for (int k = 0; k < AB_NENG; k++)
-                fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", lossy, T, q->amp,
-                        ab_eng_rn[k] ? "renormalised" : "truncated", ab_eng_order[k], q->ex[k],
-                        ab_eng_order[k] == 1 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
-                        k == AB_RN1 ? q->cents : 0.0, k == AB_RN1 ? q->clamps : 0ul);
+                fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu,%.6g\n", lossy, T,
+                        q->amp, ab_eng_rn[k] ? "renormalised" : "truncated", ab_eng_order[k],
+                        q->ex[k], ab_eng_order[k] == 1 ? 0.0 : q->ea[k], q->glide[k],
+                        q->glide[AB_NENG], k == AB_RN1 ? q->cents : 0.0,
+                        k == AB_RN1 ? q->clamps : 0ul, q->rho[k]);
         fflush(stdout);
         nd++;
     }

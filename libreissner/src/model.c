@@ -176,7 +176,7 @@ static reissner_status model_arrays(reissner_model *m, char *err)
 /* synth.series = renormalised (MATH §10): the order-1 resonators of the input families that can
  * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D20).  Orders 2 and 3
  * run on the renormalised state (the runtime's order-1 resonators glide with the bank, D24; order
- * 3 is the non-resonant correction, D25). */
+ * 3 is the non-resonant correction, D27). */
 static reissner_status renorm_plan(reissner_model *m, char *err)
 {
     const reissner_scene *s = &m->scene;

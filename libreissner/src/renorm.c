@@ -204,7 +204,7 @@ struct rs_renorm {
     double *w02, *sg, *r, *om2, *w, *lo2, *hi2; /* per mode: ω², σ, e^{−σh}, Ω², work, limits */
     double *rmid;       /* per mode: e^{−σ I h}, A²'s decay to the middle of an interval */
     int *fidx, nfeed;   /* the renormalised modes that feed orders ≥ 2 (k ≤ Kfeed) */
-    double *om2f;       /* per mode: ω² + the shift's share from the feeding modes (D25) */
+    double *om2f;       /* per mode: ω² + the shift's share from the feeding modes (D27) */
     double *th_e, *c_e, *s_e; /* per mode: the angle ω_d h of the last exact cos/sin, and them */
     double h, ih;       /* the step, 1/h */
     double hmid;        /* half the active interval, ainterval h/2 */
@@ -352,7 +352,7 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
         if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
         else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
         r->om2[a] = W2;
-        /* the feeding modes' share of the shift in force (D25: what the order-3 source of the
+        /* the feeding modes' share of the shift in force (D27: what the order-3 source of the
          * feeding modes holds, and takes back) */
         if (r->nfeed < n) {
             double df = 0;

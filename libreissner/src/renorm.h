@@ -60,7 +60,7 @@ const double *rs_renorm_omega2(const rs_renorm *r);
 /* ω_a² plus the share of mode a's shift that comes from the modes feeding orders ≥ 2 (k ≤ Kfeed:
  * Σ_{j feeds} Γ_aj A_j², or the instantaneous K_aj q̄_j², scaled like a clamped shift): what the
  * order-3 source of the runtime, which reads only the feeding modes, holds of the resonant part
- * and takes back (D25).  Equal to rs_renorm_omega2 when every mode feeds. */
+ * and takes back (D27).  Equal to rs_renorm_omega2 when every mode feeds. */
 const double *rs_renorm_omega2_feeding(const rs_renorm *r);
 unsigned long rs_renorm_updates(const rs_renorm *r);
 /* The update interval after the input (samples), and the largest angle step ω_d h the cheap

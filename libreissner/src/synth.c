@@ -43,7 +43,7 @@ struct reissner_synth {
                                         runtime (rs_volterra_set_omega1) */
     double *rn_om2;                  /* with orders ≥ 2: Ω² over the model's modes (ω² where
                                         nothing glides), then ω² + the feeding modes' share of
-                                        the shift (D25), for the runtime */
+                                        the shift (D27), for the runtime */
     unsigned char acc[REISSNER_MAX_OUTPUTS]; /* channel o reads η̈ (its weights hold −Ω² c) */
 };
 

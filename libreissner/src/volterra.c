@@ -88,7 +88,7 @@ struct rs_volterra {
     int w1pending;         /* w2p holds values not yet applied */
     int *rn3, nrn3;        /* synth.series = renormalised, N ≥ 3: the order-1 resonators active at
                               order 3, whose order-3 source takes back the shift the bank moved into
-                              their frequencies, + (Ω_F² − ω²) η1 (D25) */
+                              their frequencies, + (Ω_F² − ω²) η1 (D27) */
     double *tb, *tbp;      /* n_modes: Ω_F² − ω² in force and pending (the feeding modes' share
                               of the shift: rs_volterra_set_omega1's om2f) */
     int *dyn1, ndyn1;       /* the order-1 resonators (runtime indices) */
@@ -499,7 +499,7 @@ reissner_status rs_volterra_create(const reissner_model *m, rs_volterra **out, c
     for (int q = 0; q < v->nact[1]; q++)
         if (v->mb->modes[v->act[1][q]].dynamic) v->dyn1[v->ndyn1++] = v->act[1][q];
     if (N >= 3 && s->series == REISSNER_SERIES_RENORMALISED) {
-        /* the order-1 resonators that order 3 reaches too (D25) */
+        /* the order-1 resonators that order 3 reaches too (D27) */
         v->rn3 = malloc((size_t)(v->ndyn1 > 0 ? v->ndyn1 : 1) * sizeof(int));
         if (!v->rn3) {
             st = rs_error(err, REISSNER_ENOMEM, "volterra: out of memory");
@@ -738,7 +738,7 @@ static void source(rs_volterra *v, int nord, double F)
         for (int j = 0; j < v->n_modes; j++) v->r[j] += rl[j];
     }
     for (int j = 0; j < v->n_modes; j++) v->r[j] = -v->r[j];
-    /* The renormalised order 3 (D25): η̈3 + 2σ η̇3 + ω² η3 = g3(η1, η2) + (Ω_F² − ω²) η1, the
+    /* The renormalised order 3 (D27): η̈3 + 2σ η̇3 + ω² η3 = g3(η1, η2) + (Ω_F² − ω²) η1, the
      * resonant part of g3 (−Σ_{j feeds} Γ_kj A_j² η1_k, which the order-1 resonators carry as
      * their glide) taken back, so that order 3 is the fast, non-resonant correction. */
     if (nord == 3)

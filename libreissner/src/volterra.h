@@ -62,6 +62,6 @@ void rs_volterra_set_order1(rs_volterra *v, const double *x, const double *xd);
  * the order-1 accelerations), so that a chunk's replay reproduces its real-time steps.  The
  * truncated series never calls it.  om2f (NULL: om2): ω² plus the share of the shift that the
  * order-3 source, which reads the feeding modes only, holds of the resonant part; at order 3 it
- * takes (om2f − ω²) η1 back (D25), applied with om2.  No allocation. */
+ * takes (om2f − ω²) η1 back (D27), applied with om2.  No allocation. */
 void rs_volterra_set_omega1(rs_volterra *v, const double *om2, const double *om2f);
 #endif
