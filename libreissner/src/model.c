@@ -177,7 +177,64 @@ static reissner_status model_arrays(reissner_model *m, char *err)
  * glide (ω > σ: under-damped, the rigid spin ω = 0 excluded) and their Γ (D20).  Order 2 runs on
  * the renormalised state (the runtime's order-1 resonators glide with the bank, D24); order 3
  * is not built on it yet: refused. */
-static reissner_status renorm_plan(reissner_model *m, char *err)
+/* D26: the design strike's weights for skipping pairs (rs_renorm_select) of the renormalised
+ * modes, into w (3 + n_out + 1 arrays of rn_n): A_a² of the design strike (its amplitude,
+ * duration, position: p_a |F̂(ω_a)|/ω_a), the horizon τ_a = 1/√(2σ_a² + 3/H²) (the RMS time of
+ * a phase error's weight e^{−2σt} over the mode's decay, and over the first H = 2 s of a
+ * lossless one), and per channel the mode's share of its power: each output's linear term
+ * (|c_oa| A_a ω_a^d, d its derivative order) and the slope energy (feed_weight: what orders ≥ 2
+ * and a support force see, and what does not depend on the listening position). */
+#define RN_HORIZON 2.0
+static void renorm_weights(const reissner_model *m, double *w, rs_renorm_select *sel)
+{
+    const reissner_scene *s = &m->scene;
+    const reissner_modal *mb = &m->modal;
+    const int n = m->rn_n, nch = m->n_out + 1;
+    double *a2 = w, *tau = w + n, *sh = w + 2 * (size_t)n;
+    for (int a = 0; a < n; a++) {
+        const int j = m->rn_mode[a];
+        const reissner_mode *md = &mb->modes[j];
+        const double A = s->excite_amplitude * m->proj[j] *
+                         strike_spectrum(md->omega, s->excite_duration) / md->omega;
+        a2[a] = A * A;
+        tau[a] = 1.0 / sqrt(2.0 * md->sigma * md->sigma + 3.0 / (RN_HORIZON * RN_HORIZON));
+        for (int o = 0; o < m->n_out; o++) {
+            const reissner_output *ou = &s->outputs[o];
+            const int d = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+            const double y = m->outc[(size_t)o * mb->n + j] * A * pow(md->omega, d);
+            sh[(size_t)o * n + a] = y * y;
+        }
+        sh[(size_t)m->n_out * n + a] = feed_weight(mb, j, m->proj[j], s->excite_duration);
+    }
+    for (int c = 0; c < nch; c++) {
+        double t = 0;
+        for (int a = 0; a < n; a++) t += isfinite(sh[(size_t)c * n + a]) ? sh[(size_t)c * n + a] : 0;
+        for (int a = 0; a < n; a++) {
+            double *x = &sh[(size_t)c * n + a];
+            *x = !isfinite(*x) ? 1.0 : t > 0 ? *x / t : 0.0;
+        }
+    }
+    sel->n_ch = nch;
+    sel->a2 = a2, sel->tau = tau, sel->share = sh;
+    sel->budget = pow(10.0, rs_gamma_budget_db(s->tolerance) / 20.0);
+}
+
+/* Γ from prev when its renormalised modes are m's (family, branch, k, in order): 1, else 0. */
+static int renorm_take(reissner_model *m, const reissner_model *prev)
+{
+    if (!prev || !prev->rn_gamma || prev->rn_n != m->rn_n) return 0;
+    for (int a = 0; a < m->rn_n; a++) {
+        const reissner_mode *p = &prev->modal.modes[prev->rn_mode[a]];
+        const reissner_mode *q = &m->modal.modes[m->rn_mode[a]];
+        if (p->family != q->family || p->branch != q->branch || p->k != q->k) return 0;
+    }
+    memcpy(m->rn_gamma, prev->rn_gamma, (size_t)m->rn_n * (size_t)m->rn_n * sizeof *m->rn_gamma);
+    m->rn_pairs = prev->rn_pairs;
+    m->rn_budget_db = prev->rn_budget_db;
+    return 1;
+}
+
+static reissner_status renorm_plan(reissner_model *m, const reissner_model *prev, char *err)
 {
     const reissner_scene *s = &m->scene;
     if (s->order > 2)
@@ -199,11 +256,33 @@ static reissner_status renorm_plan(reissner_model *m, char *err)
     const size_t nn = (size_t)(m->rn_n > 0 ? m->rn_n : 1);
     m->rn_gamma = calloc(nn * nn, sizeof *m->rn_gamma);
     if (!m->rn_gamma) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
-    return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, err);
+    m->rn_pairs = m->rn_n * (m->rn_n - 1) / 2;
+    m->rn_budget_db = -INFINITY;
+    if (renorm_take(m, prev)) return REISSNER_OK;
+    /* D26: pairs skipped within synth.tolerance's share for the design strike; every pair at
+     * synth.tolerance = 0 and for a continuous input (excite.kind = signal: no design strike,
+     * any mode may be driven at resonance) */
+    if (s->tolerance == 0 || s->excite_kind != REISSNER_EXCITE_STRIKE)
+        return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, err);
+    double *w = malloc((3 + (size_t)m->n_out) * nn * sizeof *w);
+    if (!w) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    rs_renorm_select sel;
+    renorm_weights(m, w, &sel);
+    m->rn_budget_db = rs_gamma_budget_db(s->tolerance);
+    reissner_status st = rs_renorm_gamma_select(s, mb, m->rn_n, m->rn_mode, &sel, m->rn_gamma,
+                                                &m->rn_pairs, err);
+    free(w);
+    return st;
 }
 
 reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
                                reissner_model **out, char *err)
+{
+    return rs_model_rebuild(scene, kfeed, M, NULL, out, err);
+}
+
+reissner_status rs_model_rebuild(const reissner_scene *scene, int kfeed, int M,
+                                 const reissner_model *prev, reissner_model **out, char *err)
 {
     reissner_status st;
     if (!scene || !out) return rs_error(err, REISSNER_EINVAL, "model: NULL argument");
@@ -249,7 +328,7 @@ reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
         if ((st = reissner_modal_build(&m->modal, &beam, &set, err))) goto fail;
     }
     if ((st = model_arrays(m, err))) goto fail;
-    if (s->series == REISSNER_SERIES_RENORMALISED && (st = renorm_plan(m, err))) goto fail;
+    if (s->series == REISSNER_SERIES_RENORMALISED && (st = renorm_plan(m, prev, err))) goto fail;
     m->feed_err_db = -INFINITY;
     feeding_share(m);
     *out = m;
@@ -322,6 +401,14 @@ void reissner_model_print_summary(const reissner_model *m, FILE *f)
                 continue;
             fprintf(f, "%s %s k=%d", shown++ ? "," : ":", reissner_family_name(md->family), md->k);
         }
+        const int tp = m->rn_n * (m->rn_n - 1) / 2;
+        if (isfinite(m->rn_budget_db))
+            fprintf(f, "; Gamma_kj of %d of %d pairs (the others' estimated error within %.1f dB "
+                       "re the output for the design strike: synth.tolerance = %g dB less 6 dB)",
+                    m->rn_pairs, tp, m->rn_budget_db, m->scene.tolerance);
+        else
+            fprintf(f, "; Gamma_kj of every pair (%d: %s)", tp,
+                    m->scene.tolerance == 0 ? "synth.tolerance = 0" : "excite.kind = signal");
         fprintf(f, "\n");
     }
     if (m->scene.order > 1) {

@@ -30,6 +30,8 @@ struct reissner_model {
     int rn_n, rn_linear;
     int *rn_mode;
     double *rn_gamma;
+    int rn_pairs;       /* pairs j < k whose Γ_kj, Γ_jk were computed (D26), of rn_n(rn_n − 1)/2 */
+    double rn_budget_db; /* the skipped pairs' budget (D26), dB re the output; -INF: every pair */
     int D;         /* internal steps between source evaluations (synth.source_interval, or auto) */
     double time_err_db; /* the measured error of (M, D) against M = N, D = 1 (plan.c), dB re the
                            output; -INF when not measured */
@@ -41,6 +43,12 @@ struct reissner_model {
  * reissner_model_create (plan.c) chooses kfeed, M and D. */
 reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,
                                reissner_model **out, char *err);
+/* rs_model_build, taking Γ (D20, D26) from prev (a model of the same scene, NULL: none) instead
+ * of computing it when prev's renormalised modes are this plan's (family, branch, k, in order):
+ * Γ does not depend on the feeding set (it is computed on the every-mode-feeding order-3 plan)
+ * nor on M, so plan.c computes it once per plan. */
+reissner_status rs_model_rebuild(const reissner_scene *scene, int kfeed, int M,
+                                 const reissner_model *prev, reissner_model **out, char *err);
 
 /* The slope weight of a mode, (q max_c |coef_c|)²: its slope energy per squared amplitude (the
  * feeding share, MATH §6). */
@@ -52,6 +60,9 @@ double rs_mode_slope_weight(const reissner_mode *md);
 double rs_interval_budget_db(double tolerance_db, double feed_err_db);
 /* The feeding set's share of synth.tolerance, dB re the output (plan.c): tolerance − 3 dB. */
 double rs_feeding_budget_db(double tolerance_db);
+/* The renormalised series' skipped pairs' share of synth.tolerance (plan.c, D26), dB re the
+ * output: tolerance − 6 dB (a quarter of its error power). */
+double rs_gamma_budget_db(double tolerance_db);
 
 /* Kirchhoff–Carrier ratio max_j δω_j/σ_j (MATH §5) from a modal state: count entries x[i], v[i]
  * of mode idx[i] (idx = NULL: mode i, the model's order), with the coefficient kc_c. */

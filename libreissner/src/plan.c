@@ -82,6 +82,12 @@ static reissner_status design_window(const reissner_model *m, size_t *ns, double
  * and D = 1 — four times the cost of the D = 4 beside it. */
 double rs_feeding_budget_db(double tolerance_db) { return tolerance_db - 3.0; }
 
+/* The renormalised series' share of synth.tolerance for the pairs whose Γ it does not compute
+ * (D26): a quarter of its error power (−6 dB).  With the feeding set's measured error f ≤ 1/2
+ * (its budget) and the interval's (1 − f)/2 (what the feeding set leaves, less 3 dB), the three
+ * add in power to at most f + (1 − f)/2 + 1/4 = 3/4 + f/2 ≤ 1 of the tolerance's. */
+double rs_gamma_budget_db(double tolerance_db) { return tolerance_db - 6.0; }
+
 /* Choose the feeding set from synth.tolerance by measurement (MATH §6): the smallest Kfeed whose
  * error on the outputs, against every mode feeding, is within its budget (rs_feeding_budget_db:
  * half of synth.tolerance's error power) over the design
@@ -191,8 +197,12 @@ reissner_status reissner_model_create(const reissner_scene *scene, reissner_mode
     }
     const double measured = m->feed_err_db;
     if (!given && kf < m->modal.set.K) {
+        /* the chosen set's model, with the first build's Γ (computed once per plan) */
+        reissner_model *m2;
+        st = rs_model_rebuild(scene, kf, 0, m, &m2, err);
         reissner_model_free(m);
-        if ((st = rs_model_build(scene, kf, 0, &m, err))) return st;
+        if (st) return st;
+        m = m2;
     }
     m->feed_err_db = measured;
     if (m->scene.synth_hold == REISSNER_HOLD_CUBIC && m->scene.source_interval == 0 &&

@@ -131,10 +131,91 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
     return -1;
 }
 
-/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
- * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
+/* D26: a pair (a, b) of the cost order (qsort) */
+typedef struct {
+    double c;
+    int a, b;
+} rn_pair;
+
+static int pair_cmp(const void *x, const void *y)
+{
+    const rn_pair *p = x, *q = y;
+    if (p->c != q->c) return p->c < q->c ? -1 : 1;
+    return p->a != q->a ? p->a - q->a : p->b - q->b; /* a total order: the same set everywhere */
+}
+
+/* D26: mark in skip[a·n + b] (a < b) the pairs whose Γ need not be computed.  Leaving out Γ_ab
+ * shifts mode a's Ω by δω_a = Γ_ab A_b²/(2ω_a), so its phase by δω_a t: the error of mode a's
+ * signal, relative to it, is φ_ab = min(2, |Γ̂_ab| A_b² τ_a/(2ω_a)) with Γ̂ = RS_RENORM_GEST
+ * √|Γ_aa Γ_bb| (2: a phase error never costs more than twice the signal), and channel c's
+ * relative error power is Σ_a s_ca Φ_a², Φ_a = Σ_b φ_ab over a's skipped partners ≤ (n − 1)
+ * Σ_b φ_ab² (Cauchy–Schwarz).  The pairs are taken cheapest first (the largest over the channels
+ * of s_ca φ_ab² + s_cb φ_ba²) while every channel's sum stays within budget²/(n − 1).  Returns
+ * the pairs to compute, or -1 out of memory. */
+static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int n,
+                      const int *modes, const double *gamma, unsigned char *skip)
+{
+    const size_t np = (size_t)n * (size_t)(n - 1) / 2;
+    rn_pair *P = malloc((np > 0 ? np : 1) * sizeof *P);
+    double *S = calloc((size_t)(sel->n_ch > 0 ? sel->n_ch : 1), sizeof *S);
+    if (!P || !S) {
+        free(P), free(S);
+        return -1;
+    }
+    size_t q = 0;
+    for (int a = 0; a < n; a++)
+        for (int b = a + 1; b < n; b++) {
+            const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
+                                                         gamma[(size_t)b * n + b]));
+            const double wa = mb->modes[modes[a]].omega, wb = mb->modes[modes[b]].omega;
+            const double pab = fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
+            const double pba = fmin(2.0, ge * sel->a2[a] * sel->tau[b] / (2.0 * wb));
+            double c = 0;
+            for (int ch = 0; ch < sel->n_ch; ch++) {
+                const double *sh = sel->share + (size_t)ch * n;
+                c = fmax(c, sh[a] * pab * pab + sh[b] * pba * pba);
+            }
+            P[q].c = isfinite(c) ? c : INFINITY, P[q].a = a, P[q].b = b;
+            q++;
+        }
+    qsort(P, np, sizeof *P, pair_cmp);
+    const double lim = n > 1 ? sel->budget * sel->budget / (n - 1) : 0;
+    size_t k = 0;
+    for (; k < np; k++) {
+        const int a = P[k].a, b = P[k].b;
+        const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
+                                                     gamma[(size_t)b * n + b]));
+        const double wa = mb->modes[modes[a]].omega, wb = mb->modes[modes[b]].omega;
+        const double pab = fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
+        const double pba = fmin(2.0, ge * sel->a2[a] * sel->tau[b] / (2.0 * wb));
+        int fits = isfinite(P[k].c);
+        for (int ch = 0; ch < sel->n_ch && fits; ch++) {
+            const double *sh = sel->share + (size_t)ch * n;
+            fits = S[ch] + sh[a] * pab * pab + sh[b] * pba * pba <= lim;
+        }
+        if (!fits) break;
+        for (int ch = 0; ch < sel->n_ch; ch++) {
+            const double *sh = sel->share + (size_t)ch * n;
+            S[ch] += sh[a] * pab * pab + sh[b] * pba * pba;
+        }
+        skip[(size_t)a * n + b] = 1;
+    }
+    free(P), free(S);
+    return (int)(np - k);
+}
+
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err)
+{
+    return rs_renorm_gamma_select(scene, mb, n, modes, NULL, gamma, NULL, err);
+}
+
+/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
+ * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes); D26: with sel, the
+ * pairs that cannot matter to the design strike's rendering are left at 0 (skip_pairs). */
+reissner_status rs_renorm_gamma_select(const reissner_scene *scene, const reissner_modal *mb,
+                                       int n, const int *modes, const rs_renorm_select *sel,
+                                       double *gamma, int *pairs, char *err)
 {
     reissner_status st;
     reissner_scene s3 = *scene;
@@ -146,7 +227,9 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     hb_work w;
     memset(&w, 0, sizeof w);
     int *idx = NULL;
+    unsigned char *skip = NULL;
     memset(gamma, 0, (size_t)n * (size_t)n * sizeof *gamma);
+    if (pairs) *pairs = 0;
     if (n <= 0) return REISSNER_OK;
     if ((st = rs_model_build(&s3, 0, 1, &m3, err))) return st;
     if ((st = rs_volterra_create(m3, &w.v, err))) goto done;
@@ -173,9 +256,18 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
         hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, -1, 0, &c, NULL);
         gamma[(size_t)a * n + a] = -c;
     }
+    int np = n * (n - 1) / 2;
+    if (sel) {
+        skip = calloc((size_t)n * (size_t)n, 1);
+        if (!skip || (np = skip_pairs(sel, mb, n, modes, gamma, skip)) < 0) {
+            st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+            goto done;
+        }
+    }
+    if (pairs) *pairs = np;
     for (int a = 0; a < n; a++)
         for (int b = a + 1; b < n; b++) {
-            if (idx[a] < 0 || idx[b] < 0) continue;
+            if (idx[a] < 0 || idx[b] < 0 || (skip && skip[(size_t)a * n + b])) continue;
             double ca, cb;
             hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, idx[b], w.mb->modes[idx[b]].omega,
                      &ca, &cb);
@@ -184,6 +276,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
         }
 done:
     free(idx);
+    free(skip);
     free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2), free(w.act);
     rs_volterra_free(w.v);
     reissner_model_free(m3);

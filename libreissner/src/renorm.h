@@ -14,6 +14,31 @@
  * order-3 model (FFTW plans, rule): O(n² · 50) source evaluations. */
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err);
+
+/* The design strike's weights for skipping pairs (D26), per renormalised mode a (n of them):
+ * a2[a] = A_a² (its free amplitude after the design strike, η²), tau[a] the horizon of its phase
+ * error (s, the RMS time of the error's weight, 1/√(2σ² + 3/H²)), share[c·n + a] its share of
+ * channel c's power (the outputs' linear terms and the slope energy, n_ch channels), and the
+ * budget: the relative L2 error (amplitude) the skipped pairs may cost any channel. */
+typedef struct {
+    int n_ch;
+    const double *share, *a2, *tau;
+    double budget;
+} rs_renorm_select;
+
+/* The estimate of |Γ_kj| for a pair not computed (D26): RS_RENORM_GEST √|Γ_kk Γ_jj|.  The
+ * Kirchhoff–Carrier Γ gives 2/3 (equal b2 coefficients); the largest ratio measured over the
+ * full Γ of steel-e2 (64 modes), nylon-g3 and steel-bar (32, 16 modes) is 32.7 (nylon-g3, near an
+ * internal resonance through an axial mode): twice that. */
+#define RS_RENORM_GEST 64.0
+
+/* rs_renorm_gamma with pairs skipped (D26): Γ_kk for every mode, then, for sel non-NULL, the pairs
+ * whose estimated rendering error (RS_RENORM_GEST, sel's weights) fits sel->budget, cheapest first,
+ * get Γ_kj = Γ_jk = 0 and are not computed.  sel NULL: every pair (exactly rs_renorm_gamma).
+ * *pairs (if non-NULL) receives the pairs computed, of n(n−1)/2. */
+reissner_status rs_renorm_gamma_select(const reissner_scene *scene, const reissner_modal *mb,
+                                       int n, const int *modes, const rs_renorm_select *sel,
+                                       double *gamma, int *pairs, char *err);
 #endif
 
 /* The runtime of the renormalised order-1 bank (D21, D22): it rewrites the Ω-dependent
