@@ -49,6 +49,14 @@ static double strike_spectrum(double omega, double T)
     return fabs(sin(0.5 * omega * T)) * W * W / (omega * fabs(omega * omega - W * W));
 }
 
+/* The envelope of |F̂(ω)| (strike_spectrum without its zeros |sin(ωT/2)| = 0), bounded by
+ * ∫F dt = T/2: min(T/2, Ω²/(ω |ω² − Ω²|)). */
+static double strike_envelope(double omega, double T)
+{
+    const double W = 2.0 * RS_PI / T, d = omega * fabs(omega * omega - W * W);
+    return d > W * W / (0.5 * T) ? W * W / d : 0.5 * T;
+}
+
 double rs_mode_slope_weight(const reissner_mode *md)
 {
     double c = 0;
@@ -179,11 +187,13 @@ static reissner_status model_arrays(reissner_model *m, char *err)
  * is not built on it yet: refused. */
 /* D26: the design strike's weights for skipping pairs (rs_renorm_select) of the renormalised
  * modes, into w (3 + n_out + 1 arrays of rn_n): A_a² of the design strike (its amplitude,
- * duration, position: p_a |F̂(ω_a)|/ω_a), the horizon τ_a = 1/√(2σ_a² + 3/H²) (the RMS time of
+ * duration, position: p_a |F̂|/ω_a, with the strike spectrum's envelope: a mode near one of its
+ * zeros glides off it, and the duration is a light change), the horizon τ_a = 1/√(2σ_a² + 3/H²) (the RMS time of
  * a phase error's weight e^{−2σt} over the mode's decay, and over the first H = 2 s of a
  * lossless one), and per channel the mode's share of its power: each output's linear term
- * (|c_oa| A_a ω_a^d, d its derivative order) and the slope energy (feed_weight: what orders ≥ 2
- * and a support force see, and what does not depend on the listening position). */
+ * (|c_oa| A_a ω_a^d, d its derivative order) and the slope energy (A_a² times the slope
+ * weight, as feed_weight: what orders ≥ 2 and a support force see, and what does not depend on
+ * the listening position). */
 #define RN_HORIZON 2.0
 static void renorm_weights(const reissner_model *m, double *w, rs_renorm_select *sel)
 {
@@ -195,7 +205,7 @@ static void renorm_weights(const reissner_model *m, double *w, rs_renorm_select 
         const int j = m->rn_mode[a];
         const reissner_mode *md = &mb->modes[j];
         const double A = s->excite_amplitude * m->proj[j] *
-                         strike_spectrum(md->omega, s->excite_duration) / md->omega;
+                         strike_envelope(md->omega, s->excite_duration) / md->omega;
         a2[a] = A * A;
         tau[a] = 1.0 / sqrt(2.0 * md->sigma * md->sigma + 3.0 / (RN_HORIZON * RN_HORIZON));
         for (int o = 0; o < m->n_out; o++) {
@@ -204,7 +214,7 @@ static void renorm_weights(const reissner_model *m, double *w, rs_renorm_select 
             const double y = m->outc[(size_t)o * mb->n + j] * A * pow(md->omega, d);
             sh[(size_t)o * n + a] = y * y;
         }
-        sh[(size_t)m->n_out * n + a] = feed_weight(mb, j, m->proj[j], s->excite_duration);
+        sh[(size_t)m->n_out * n + a] = A * A * rs_mode_slope_weight(md);
     }
     for (int c = 0; c < nch; c++) {
         double t = 0;

@@ -144,34 +144,42 @@ static int pair_cmp(const void *x, const void *y)
     return p->a != q->a ? p->a - q->a : p->b - q->b; /* a total order: the same set everywhere */
 }
 
+/* D26: φ_ab, the relative error of mode a's signal for Γ_ab left out (skip_pairs) */
+static double pair_phase(const rs_renorm_select *sel, const reissner_modal *mb, const int *modes,
+                         const double *gamma, int n, int a, int b)
+{
+    const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
+                                                 gamma[(size_t)b * n + b]));
+    return fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * mb->modes[modes[a]].omega));
+}
+
 /* D26: mark in skip[a·n + b] (a < b) the pairs whose Γ need not be computed.  Leaving out Γ_ab
  * shifts mode a's Ω by δω_a = Γ_ab A_b²/(2ω_a), so its phase by δω_a t: the error of mode a's
  * signal, relative to it, is φ_ab = min(2, |Γ̂_ab| A_b² τ_a/(2ω_a)) with Γ̂ = RS_RENORM_GEST
- * √|Γ_aa Γ_bb| (2: a phase error never costs more than twice the signal), and channel c's
- * relative error power is Σ_a s_ca Φ_a², Φ_a = Σ_b φ_ab over a's skipped partners ≤ (n − 1)
- * Σ_b φ_ab² (Cauchy–Schwarz).  The pairs are taken cheapest first (the largest over the channels
- * of s_ca φ_ab² + s_cb φ_ba²) while every channel's sum stays within budget²/(n − 1).  Returns
- * the pairs to compute, or -1 out of memory. */
+ * √|Γ_aa Γ_bb| (2: a phase error never costs more than twice the signal); the phase errors of
+ * one mode's skipped partners add (Φ_a = Σ_b φ_ab, the worst case: all of one sign), the modes'
+ * errors add in power, so channel c's relative error power is E_c = Σ_a s_ca Φ_a².  The pairs are
+ * taken cheapest first (by the largest over the channels of s_ca φ_ab² + s_cb φ_ba²), each while
+ * every E_c, updated exactly, stays within budget²; the first that does not fit ends the list.
+ * Returns the pairs to compute, or -1 out of memory. */
 static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int n,
                       const int *modes, const double *gamma, unsigned char *skip)
 {
     const size_t np = (size_t)n * (size_t)(n - 1) / 2;
+    const int nch = sel->n_ch;
     rn_pair *P = malloc((np > 0 ? np : 1) * sizeof *P);
-    double *S = calloc((size_t)(sel->n_ch > 0 ? sel->n_ch : 1), sizeof *S);
-    if (!P || !S) {
-        free(P), free(S);
+    double *E = calloc((size_t)(nch > 0 ? nch : 1) + (size_t)n, sizeof *E), *Phi = E + nch;
+    if (!P || !E) {
+        free(P), free(E);
         return -1;
     }
     size_t q = 0;
     for (int a = 0; a < n; a++)
         for (int b = a + 1; b < n; b++) {
-            const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
-                                                         gamma[(size_t)b * n + b]));
-            const double wa = mb->modes[modes[a]].omega, wb = mb->modes[modes[b]].omega;
-            const double pab = fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
-            const double pba = fmin(2.0, ge * sel->a2[a] * sel->tau[b] / (2.0 * wb));
+            const double pab = pair_phase(sel, mb, modes, gamma, n, a, b);
+            const double pba = pair_phase(sel, mb, modes, gamma, n, b, a);
             double c = 0;
-            for (int ch = 0; ch < sel->n_ch; ch++) {
+            for (int ch = 0; ch < nch; ch++) {
                 const double *sh = sel->share + (size_t)ch * n;
                 c = fmax(c, sh[a] * pab * pab + sh[b] * pba * pba);
             }
@@ -179,28 +187,27 @@ static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int
             q++;
         }
     qsort(P, np, sizeof *P, pair_cmp);
-    const double lim = n > 1 ? sel->budget * sel->budget / (n - 1) : 0;
+    const double lim = sel->budget * sel->budget;
     size_t k = 0;
-    for (; k < np; k++) {
+    for (; k < np && isfinite(P[k].c); k++) {
         const int a = P[k].a, b = P[k].b;
-        const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
-                                                     gamma[(size_t)b * n + b]));
-        const double wa = mb->modes[modes[a]].omega, wb = mb->modes[modes[b]].omega;
-        const double pab = fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
-        const double pba = fmin(2.0, ge * sel->a2[a] * sel->tau[b] / (2.0 * wb));
-        int fits = isfinite(P[k].c);
-        for (int ch = 0; ch < sel->n_ch && fits; ch++) {
+        const double pa = Phi[a] + pair_phase(sel, mb, modes, gamma, n, a, b);
+        const double pb = Phi[b] + pair_phase(sel, mb, modes, gamma, n, b, a);
+        int fits = 1;
+        for (int ch = 0; ch < nch && fits; ch++) {
             const double *sh = sel->share + (size_t)ch * n;
-            fits = S[ch] + sh[a] * pab * pab + sh[b] * pba * pba <= lim;
+            fits = E[ch] + sh[a] * (pa * pa - Phi[a] * Phi[a]) +
+                       sh[b] * (pb * pb - Phi[b] * Phi[b]) <= lim;
         }
         if (!fits) break;
-        for (int ch = 0; ch < sel->n_ch; ch++) {
+        for (int ch = 0; ch < nch; ch++) {
             const double *sh = sel->share + (size_t)ch * n;
-            S[ch] += sh[a] * pab * pab + sh[b] * pba * pba;
+            E[ch] += sh[a] * (pa * pa - Phi[a] * Phi[a]) + sh[b] * (pb * pb - Phi[b] * Phi[b]);
         }
+        Phi[a] = pa, Phi[b] = pb;
         skip[(size_t)a * n + b] = 1;
     }
-    free(P), free(S);
+    free(P), free(E);
     return (int)(np - k);
 }
 
