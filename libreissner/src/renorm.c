@@ -22,7 +22,19 @@ typedef struct {
     double *g;                /* nf */
     int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
     int *act;                 /* nf: the modes the order-2 source reaches (work) */
+    double g3a[NT * NT], g3b[NT * NT]; /* per torus point: g3 of mode a, b (D20's parity) */
+    int parity;
 } hb_work;
+
+/* D20's parity: the model's sources are even in the velocities (time reversal of a conservative
+ * beam), so the torus point −θ (index (NT − p) mod NT, (P − q) mod P) has the sources of θ: the
+ * point of the smaller index is evaluated, the other copies it (3 of 5 points, 13 of 25).
+ * Returns the mirror's index when it was evaluated before r, else -1. */
+static int hb_mirror(const hb_work *w, int p, int q, int P)
+{
+    const int r = p * P + q, m = ((NT - p) % NT) * P + (P - q) % P;
+    return w->parity && m < r ? m : -1;
+}
 
 /* The order-2 modal response per harmonic (D20): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
  * quasi-static mode (as the runtime holds it), 0 for a dropped mode or ω = 0. */
@@ -47,6 +59,12 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
     /* order 1 on the grid and the order-2 source */
     for (int p = 0; p < NT; p++)
         for (int q = 0; q < P; q++) {
+            const int rm = hb_mirror(w, p, q, P);
+            if (rm >= 0) {
+                memcpy(w->g2 + (size_t)(p * P + q) * nf, w->g2 + (size_t)rm * nf,
+                       (size_t)nf * sizeof(double));
+                continue;
+            }
             memset(w->x, 0, 3 * (size_t)nf * sizeof(double));
             memset(w->xd, 0, 3 * (size_t)nf * sizeof(double));
             memset(w->xa, 0, 3 * (size_t)nf * sizeof(double));
@@ -90,6 +108,12 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
     double sa = 0, sb = 0;
     for (int p = 0; p < NT; p++)
         for (int q = 0; q < P; q++) {
+            const int rm = hb_mirror(w, p, q, P);
+            if (rm >= 0) {
+                sa += w->g3a[rm] * cos(p * dth);
+                if (ib >= 0) sb += w->g3b[rm] * cos(q * dth);
+                continue;
+            }
             memset(w->x + nf, 0, (size_t)nf * sizeof(double));
             memset(w->xd + nf, 0, (size_t)nf * sizeof(double));
             memset(w->xa + nf, 0, (size_t)nf * sizeof(double));
@@ -114,6 +138,8 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
                 }
             }
             rs_volterra_source_at(w->v, 3, w->x, w->xd, w->xa, 0.0, w->g);
+            w->g3a[p * P + q] = w->g[ia];
+            if (ib >= 0) w->g3b[p * P + q] = w->g[ib];
             sa += w->g[ia] * cos(ta);
             if (ib >= 0) sb += w->g[ib] * cos(tb);
         }
@@ -243,6 +269,7 @@ reissner_status rs_renorm_gamma_select(const reissner_scene *scene, const reissn
     w.mb = reissner_model_modal(m3);
     w.nf = w.mb->n;
     w.noqs = s3.no_quasistatic;
+    w.parity = 1;
     const size_t nf = (size_t)w.nf;
     w.x = calloc(3 * nf, sizeof(double));
     w.xd = calloc(3 * nf, sizeof(double));
