@@ -58,9 +58,10 @@ static double *full_gamma(const reissner_model *m)
 /* The restricted Γ's render against the full Γ's, at 1 and 3 N (lossless 0.3 s, where a phase
  * error grows without decay): every output within the skipped pairs' budget, synth.tolerance −
  * 6 dB (rs_gamma_budget_db: −66 dB at the default −60 dB).  The bound D26 enforces holds on its
- * estimate of Γ (RS_RENORM_GEST √|Γ_kk Γ_jj|, conservative by about 35 dB where Kirchhoff–Carrier
- * holds), so the render is measured, not the estimate: −104/−77 dB (x2, support.f2) at 3 N with
- * 64 modes.  The plan must skip pairs (else the test proves nothing) and keep the computed ones
+ * estimate of Γ (RS_RENORM_GEST R_kj √|Γ_kk Γ_jj|, 12 times Kirchhoff–Carrier's away from a
+ * resonance), so the render is measured, not the estimate (32 modes: about −150/−118 dB at 1 N,
+ * −140/−105 dB at 3 N on x2/support.f2; the margin is wide where the engine holds, and the test
+ * would catch an estimate or a budget that stopped bounding the render).  The plan must skip pairs (else the test proves nothing) and keep the computed ones
  * exactly (bit-identical to the full Γ's entries; the skipped ones are 0). */
 START_TEST(rnplan_render_budget)
 {

@@ -157,9 +157,9 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
     return -1;
 }
 
-/* D26: a pair (a, b) of the cost order (qsort) */
+/* D26: a pair (a, b) of the cost order (qsort), its estimated |Γ| (ge) */
 typedef struct {
-    double c;
+    double c, ge;
     int a, b;
 } rn_pair;
 
@@ -170,26 +170,41 @@ static int pair_cmp(const void *x, const void *y)
     return p->a != q->a ? p->a - q->a : p->b - q->b; /* a total order: the same set everywhere */
 }
 
-/* D26: φ_ab, the relative error of mode a's signal for Γ_ab left out (skip_pairs) */
-static double pair_phase(const rs_renorm_select *sel, const reissner_modal *mb, const int *modes,
-                         const double *gamma, int n, int a, int b)
+/* D26: the resonance factor of the order-2 response at Ω, max(1, max_m ω_m²/|ω_m² − Ω²|) over the
+ * resonators m of the families first reached at orders ≥ 2 in the order-3 plan w->mb (held at
+ * 1e6, as hb_response holds an exact resonance; quasi-static modes respond as ĝ/ω_m²: 1). */
+static double hb_resonance(const hb_work *w, double Om)
 {
-    const double ge = RS_RENORM_GEST * sqrt(fabs(gamma[(size_t)a * n + a] *
-                                                 gamma[(size_t)b * n + b]));
-    return fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * mb->modes[modes[a]].omega));
+    const reissner_modal *mb = w->mb;
+    double r = 1.0;
+    for (int m = 0; m < mb->n; m++) {
+        const reissner_mode *md = &mb->modes[m];
+        if (mb->set.first_order[md->family] < 2 || !md->dynamic || !(md->omega > 0)) continue;
+        const double w2 = md->omega * md->omega;
+        const double d = fmax(fabs(w2 - Om * Om), 1e-6 * w2);
+        r = fmax(r, w2 / d);
+    }
+    return r;
+}
+
+/* D26: φ_ab, the relative error of mode a's signal for Γ_ab (estimated ge) left out */
+static double pair_phase(const rs_renorm_select *sel, double ge, double wa, int a, int b)
+{
+    return fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
 }
 
 /* D26: mark in skip[a·n + b] (a < b) the pairs whose Γ need not be computed.  Leaving out Γ_ab
  * shifts mode a's Ω by δω_a = Γ_ab A_b²/(2ω_a), so its phase by δω_a t: the error of mode a's
- * signal, relative to it, is φ_ab = min(2, |Γ̂_ab| A_b² τ_a/(2ω_a)) with Γ̂ = RS_RENORM_GEST
- * √|Γ_aa Γ_bb| (2: a phase error never costs more than twice the signal); the phase errors of
- * one mode's skipped partners add (Φ_a = Σ_b φ_ab, the worst case: all of one sign), the modes'
- * errors add in power, so channel c's relative error power is E_c = Σ_a s_ca Φ_a².  The pairs are
- * taken cheapest first (by the largest over the channels of s_ca φ_ab² + s_cb φ_ba²), each while
- * every E_c, updated exactly, stays within budget²; the first that does not fit ends the list.
- * Returns the pairs to compute, or -1 out of memory. */
-static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int n,
-                      const int *modes, const double *gamma, unsigned char *skip)
+ * signal, relative to it, is φ_ab = min(2, |Γ̂_ab| A_b² τ_a/(2ω_a)) (2: a phase error never costs
+ * more than twice the signal), with the estimate |Γ̂_ab| = RS_RENORM_GEST R_ab √|Γ_aa Γ_bb|, R_ab
+ * the resonance factor of the pair's order-2 response at ω_a ± ω_b (hb_resonance); the phase
+ * errors of one mode's skipped partners add (Φ_a = Σ_b φ_ab, the worst case: all of one sign),
+ * the modes' errors add in power, so channel c's relative error power is E_c = Σ_a s_ca Φ_a².
+ * The pairs are taken cheapest first (by the largest over the channels of s_ca φ_ab² +
+ * s_cb φ_ba²), each while every E_c, updated exactly, stays within budget²; the first that does
+ * not fit ends the list.  om[a]: ω of mode a.  Returns the pairs to compute, -1 out of memory. */
+static int skip_pairs(const hb_work *w, const rs_renorm_select *sel, int n, const double *om,
+                      const double *gamma, unsigned char *skip)
 {
     const size_t np = (size_t)n * (size_t)(n - 1) / 2;
     const int nch = sel->n_ch;
@@ -202,14 +217,17 @@ static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int
     size_t q = 0;
     for (int a = 0; a < n; a++)
         for (int b = a + 1; b < n; b++) {
-            const double pab = pair_phase(sel, mb, modes, gamma, n, a, b);
-            const double pba = pair_phase(sel, mb, modes, gamma, n, b, a);
+            const double R = fmax(hb_resonance(w, om[a] + om[b]), hb_resonance(w, om[a] - om[b]));
+            const double ge = RS_RENORM_GEST * R *
+                              sqrt(fabs(gamma[(size_t)a * n + a] * gamma[(size_t)b * n + b]));
+            const double pab = pair_phase(sel, ge, om[a], a, b);
+            const double pba = pair_phase(sel, ge, om[b], b, a);
             double c = 0;
             for (int ch = 0; ch < nch; ch++) {
                 const double *sh = sel->share + (size_t)ch * n;
                 c = fmax(c, sh[a] * pab * pab + sh[b] * pba * pba);
             }
-            P[q].c = isfinite(c) ? c : INFINITY, P[q].a = a, P[q].b = b;
+            P[q].c = isfinite(c) ? c : INFINITY, P[q].ge = ge, P[q].a = a, P[q].b = b;
             q++;
         }
     qsort(P, np, sizeof *P, pair_cmp);
@@ -217,8 +235,8 @@ static int skip_pairs(const rs_renorm_select *sel, const reissner_modal *mb, int
     size_t k = 0;
     for (; k < np && isfinite(P[k].c); k++) {
         const int a = P[k].a, b = P[k].b;
-        const double pa = Phi[a] + pair_phase(sel, mb, modes, gamma, n, a, b);
-        const double pb = Phi[b] + pair_phase(sel, mb, modes, gamma, n, b, a);
+        const double pa = Phi[a] + pair_phase(sel, P[k].ge, om[a], a, b);
+        const double pb = Phi[b] + pair_phase(sel, P[k].ge, om[b], b, a);
         int fits = 1;
         for (int ch = 0; ch < nch && fits; ch++) {
             const double *sh = sel->share + (size_t)ch * n;
@@ -293,10 +311,15 @@ reissner_status rs_renorm_gamma_select(const reissner_scene *scene, const reissn
     int np = n * (n - 1) / 2;
     if (sel) {
         skip = calloc((size_t)n * (size_t)n, 1);
-        if (!skip || (np = skip_pairs(sel, mb, n, modes, gamma, skip)) < 0) {
+        double *om = malloc((size_t)n * sizeof *om);
+        if (om)
+            for (int a = 0; a < n; a++) om[a] = mb->modes[modes[a]].omega;
+        if (!skip || !om || (np = skip_pairs(&w, sel, n, om, gamma, skip)) < 0) {
+            free(om);
             st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
             goto done;
         }
+        free(om);
     }
     if (pairs) *pairs = np;
     for (int a = 0; a < n; a++)

@@ -26,11 +26,13 @@ typedef struct {
     double budget;
 } rs_renorm_select;
 
-/* The estimate of |Γ_kj| for a pair not computed (D26): RS_RENORM_GEST √|Γ_kk Γ_jj|.  The
- * Kirchhoff–Carrier Γ gives 2/3 (equal b2 coefficients); the largest ratio measured over the
- * full Γ of steel-e2 (64 modes), nylon-g3 and steel-bar (32, 16 modes) is 32.7 (nylon-g3, near an
- * internal resonance through an axial mode): twice that. */
-#define RS_RENORM_GEST 64.0
+/* The estimate of |Γ_kj| for a pair not computed (D26): RS_RENORM_GEST R_kj √|Γ_kk Γ_jj|, R_kj
+ * the resonance factor of the pair's order-2 response at ω_k ± ω_j, max(1, max_m ω_m²/|ω_m² −
+ * Ω²|) over the resonators of the families reached at orders ≥ 2.  The Kirchhoff–Carrier Γ gives
+ * 2/3 R⁰ (equal b2 coefficients); the largest |Γ_kj|/(R_kj √|Γ_kk Γ_jj|) measured over the full
+ * Γ of steel-e2 (64 modes), nylon-g3 (81) and steel-bar (16) is 2.54 (nylon-g3; without R_kj the
+ * ratio reaches 103 there, near internal resonances through an axial mode): three times that. */
+#define RS_RENORM_GEST 8.0
 
 /* rs_renorm_gamma with pairs skipped (D26): Γ_kk for every mode, then, for sel non-NULL, the pairs
  * whose estimated rendering error (RS_RENORM_GEST, sel's weights) fits sel->budget, cheapest first,
