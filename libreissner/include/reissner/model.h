@@ -60,7 +60,8 @@ REISSNER_API int reissner_model_source_interval(const reissner_model *m, double 
  * (0 for the truncated series or a NULL model); the model index of the a-th of them (-1 out of
  * range); and Γ_kj over model indices k, j, the shift of Ω_k² per squared amplitude of mode j
  * (1/(s²·η²), η the mass-normalised modal coordinate: Ω_k² = ω_k² + Σ_j Γ_kj A_j²), NaN unless
- * both modes glide. */
+ * both modes glide; 0 for a pair k ≠ j the plan left out (D26: it cannot matter to the scene's
+ * strike within synth.tolerance − 6 dB; synth.tolerance = 0 computes every pair). */
 REISSNER_API int reissner_model_renormalised(const reissner_model *m);
 REISSNER_API int reissner_model_renormalised_mode(const reissner_model *m, int a);
 REISSNER_API double reissner_model_gamma(const reissner_model *m, int k, int j);
