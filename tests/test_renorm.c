@@ -77,6 +77,7 @@ static int reference_run(const reissner_scene *s, size_t n, double *y)
 START_TEST(renorm_gamma_kirchhoff)
 {
     reissner_scene s = scene("renormalised", 0);
+    tu_set(&s, "synth.tolerance", "0"); /* every pair (D26 leaves out those of mode 7, at the node) */
     char err[REISSNER_ERRLEN];
     reissner_model *m;
     ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
