@@ -22,7 +22,19 @@ typedef struct {
     double *g;                /* nf */
     int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
     int *act;                 /* nf: the modes the order-2 source reaches (work) */
+    double g3a[NT * NT], g3b[NT * NT]; /* per torus point: g3 of mode a, b (D20's parity) */
+    int parity;
 } hb_work;
+
+/* D20's parity: the model's sources are even in the velocities (time reversal of a conservative
+ * beam), so the torus point −θ (index (NT − p) mod NT, (P − q) mod P) has the sources of θ: the
+ * point of the smaller index is evaluated, the other copies it (3 of 5 points, 13 of 25).
+ * Returns the mirror's index when it was evaluated before r, else -1. */
+static int hb_mirror(const hb_work *w, int p, int q, int P)
+{
+    const int r = p * P + q, m = ((NT - p) % NT) * P + (P - q) % P;
+    return w->parity && m < r ? m : -1;
+}
 
 /* The order-2 modal response per harmonic (D20): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
  * quasi-static mode (as the runtime holds it), 0 for a dropped mode or ω = 0. */
@@ -47,6 +59,12 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
     /* order 1 on the grid and the order-2 source */
     for (int p = 0; p < NT; p++)
         for (int q = 0; q < P; q++) {
+            const int rm = hb_mirror(w, p, q, P);
+            if (rm >= 0) {
+                memcpy(w->g2 + (size_t)(p * P + q) * nf, w->g2 + (size_t)rm * nf,
+                       (size_t)nf * sizeof(double));
+                continue;
+            }
             memset(w->x, 0, 3 * (size_t)nf * sizeof(double));
             memset(w->xd, 0, 3 * (size_t)nf * sizeof(double));
             memset(w->xa, 0, 3 * (size_t)nf * sizeof(double));
@@ -90,6 +108,12 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
     double sa = 0, sb = 0;
     for (int p = 0; p < NT; p++)
         for (int q = 0; q < P; q++) {
+            const int rm = hb_mirror(w, p, q, P);
+            if (rm >= 0) {
+                sa += w->g3a[rm] * cos(p * dth);
+                if (ib >= 0) sb += w->g3b[rm] * cos(q * dth);
+                continue;
+            }
             memset(w->x + nf, 0, (size_t)nf * sizeof(double));
             memset(w->xd + nf, 0, (size_t)nf * sizeof(double));
             memset(w->xa + nf, 0, (size_t)nf * sizeof(double));
@@ -114,6 +138,8 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
                 }
             }
             rs_volterra_source_at(w->v, 3, w->x, w->xd, w->xa, 0.0, w->g);
+            w->g3a[p * P + q] = w->g[ia];
+            if (ib >= 0) w->g3b[p * P + q] = w->g[ib];
             sa += w->g[ia] * cos(ta);
             if (ib >= 0) sb += w->g[ib] * cos(tb);
         }
@@ -131,10 +157,116 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
     return -1;
 }
 
-/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
- * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
+/* D26: a pair (a, b) of the cost order (qsort), its estimated |Γ| (ge) */
+typedef struct {
+    double c, ge;
+    int a, b;
+} rn_pair;
+
+static int pair_cmp(const void *x, const void *y)
+{
+    const rn_pair *p = x, *q = y;
+    if (p->c != q->c) return p->c < q->c ? -1 : 1;
+    return p->a != q->a ? p->a - q->a : p->b - q->b; /* a total order: the same set everywhere */
+}
+
+/* D26: the resonance factor of the order-2 response at Ω, max(1, max_m ω_m²/|ω_m² − Ω²|) over the
+ * resonators m of the families first reached at orders ≥ 2 in the order-3 plan w->mb (held at
+ * 1e6, as hb_response holds an exact resonance; quasi-static modes respond as ĝ/ω_m²: 1). */
+static double hb_resonance(const hb_work *w, double Om)
+{
+    const reissner_modal *mb = w->mb;
+    double r = 1.0;
+    for (int m = 0; m < mb->n; m++) {
+        const reissner_mode *md = &mb->modes[m];
+        if (mb->set.first_order[md->family] < 2 || !md->dynamic || !(md->omega > 0)) continue;
+        const double w2 = md->omega * md->omega;
+        const double d = fmax(fabs(w2 - Om * Om), 1e-6 * w2);
+        r = fmax(r, w2 / d);
+    }
+    return r;
+}
+
+/* D26: φ_ab, the relative error of mode a's signal for Γ_ab (estimated ge) left out */
+static double pair_phase(const rs_renorm_select *sel, double ge, double wa, int a, int b)
+{
+    return fmin(2.0, ge * sel->a2[b] * sel->tau[a] / (2.0 * wa));
+}
+
+/* D26: mark in skip[a·n + b] (a < b) the pairs whose Γ need not be computed.  Leaving out Γ_ab
+ * shifts mode a's Ω by δω_a = Γ_ab A_b²/(2ω_a), so its phase by δω_a t: the error of mode a's
+ * signal, relative to it, is φ_ab = min(2, |Γ̂_ab| A_b² τ_a/(2ω_a)) (2: a phase error never costs
+ * more than twice the signal), with the estimate |Γ̂_ab| = RS_RENORM_GEST R_ab √|Γ_aa Γ_bb|, R_ab
+ * the resonance factor of the pair's order-2 response at ω_a ± ω_b (hb_resonance); the phase
+ * errors of one mode's skipped partners add (Φ_a = Σ_b φ_ab, the worst case: all of one sign),
+ * the modes' errors add in power, so channel c's relative error power is E_c = Σ_a s_ca Φ_a².
+ * The pairs are taken cheapest first (by the largest over the channels of s_ca φ_ab² +
+ * s_cb φ_ba²), each while every E_c, updated exactly, stays within budget²; the first that does
+ * not fit ends the list.  om[a]: ω of mode a.  Returns the pairs to compute, -1 out of memory. */
+static int skip_pairs(const hb_work *w, const rs_renorm_select *sel, int n, const double *om,
+                      const double *gamma, unsigned char *skip)
+{
+    const size_t np = (size_t)n * (size_t)(n - 1) / 2;
+    const int nch = sel->n_ch;
+    rn_pair *P = malloc((np > 0 ? np : 1) * sizeof *P);
+    double *E = calloc((size_t)(nch > 0 ? nch : 1) + (size_t)n, sizeof *E), *Phi = E + nch;
+    if (!P || !E) {
+        free(P), free(E);
+        return -1;
+    }
+    size_t q = 0;
+    for (int a = 0; a < n; a++)
+        for (int b = a + 1; b < n; b++) {
+            const double R = fmax(hb_resonance(w, om[a] + om[b]), hb_resonance(w, om[a] - om[b]));
+            const double ge = RS_RENORM_GEST * R *
+                              sqrt(fabs(gamma[(size_t)a * n + a] * gamma[(size_t)b * n + b]));
+            const double pab = pair_phase(sel, ge, om[a], a, b);
+            const double pba = pair_phase(sel, ge, om[b], b, a);
+            double c = 0;
+            for (int ch = 0; ch < nch; ch++) {
+                const double *sh = sel->share + (size_t)ch * n;
+                c = fmax(c, sh[a] * pab * pab + sh[b] * pba * pba);
+            }
+            P[q].c = isfinite(c) ? c : INFINITY, P[q].ge = ge, P[q].a = a, P[q].b = b;
+            q++;
+        }
+    qsort(P, np, sizeof *P, pair_cmp);
+    const double lim = sel->budget * sel->budget;
+    size_t k = 0;
+    for (; k < np && isfinite(P[k].c); k++) {
+        const int a = P[k].a, b = P[k].b;
+        const double pa = Phi[a] + pair_phase(sel, P[k].ge, om[a], a, b);
+        const double pb = Phi[b] + pair_phase(sel, P[k].ge, om[b], b, a);
+        int fits = 1;
+        for (int ch = 0; ch < nch && fits; ch++) {
+            const double *sh = sel->share + (size_t)ch * n;
+            fits = E[ch] + sh[a] * (pa * pa - Phi[a] * Phi[a]) +
+                       sh[b] * (pb * pb - Phi[b] * Phi[b]) <= lim;
+        }
+        if (!fits) break;
+        for (int ch = 0; ch < nch; ch++) {
+            const double *sh = sel->share + (size_t)ch * n;
+            E[ch] += sh[a] * (pa * pa - Phi[a] * Phi[a]) + sh[b] * (pb * pb - Phi[b] * Phi[b]);
+        }
+        Phi[a] = pa, Phi[b] = pb;
+        skip[(size_t)a * n + b] = 1;
+    }
+    free(P), free(E);
+    return (int)(np - k);
+}
+
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
                                 const int *modes, double *gamma, char *err)
+{
+    return rs_renorm_gamma_select(scene, mb, n, modes, NULL, gamma, NULL, err);
+}
+
+/* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
+ * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes); D26: with sel, the
+ * pairs that cannot matter to the design strike's rendering are left at 0 (skip_pairs). */
+reissner_status rs_renorm_gamma_select(const reissner_scene *scene, const reissner_modal *mb,
+                                       int n, const int *modes, const rs_renorm_select *sel,
+                                       double *gamma, int *pairs, char *err)
 {
     reissner_status st;
     reissner_scene s3 = *scene;
@@ -146,13 +278,16 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     hb_work w;
     memset(&w, 0, sizeof w);
     int *idx = NULL;
+    unsigned char *skip = NULL;
     memset(gamma, 0, (size_t)n * (size_t)n * sizeof *gamma);
+    if (pairs) *pairs = 0;
     if (n <= 0) return REISSNER_OK;
     if ((st = rs_model_build(&s3, 0, 1, &m3, err))) return st;
     if ((st = rs_volterra_create(m3, &w.v, err))) goto done;
     w.mb = reissner_model_modal(m3);
     w.nf = w.mb->n;
     w.noqs = s3.no_quasistatic;
+    w.parity = 1;
     const size_t nf = (size_t)w.nf;
     w.x = calloc(3 * nf, sizeof(double));
     w.xd = calloc(3 * nf, sizeof(double));
@@ -173,9 +308,23 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
         hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, -1, 0, &c, NULL);
         gamma[(size_t)a * n + a] = -c;
     }
+    int np = n * (n - 1) / 2;
+    if (sel) {
+        skip = calloc((size_t)n * (size_t)n, 1);
+        double *om = malloc((size_t)n * sizeof *om);
+        if (om)
+            for (int a = 0; a < n; a++) om[a] = mb->modes[modes[a]].omega;
+        if (!skip || !om || (np = skip_pairs(&w, sel, n, om, gamma, skip)) < 0) {
+            free(om);
+            st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+            goto done;
+        }
+        free(om);
+    }
+    if (pairs) *pairs = np;
     for (int a = 0; a < n; a++)
         for (int b = a + 1; b < n; b++) {
-            if (idx[a] < 0 || idx[b] < 0) continue;
+            if (idx[a] < 0 || idx[b] < 0 || (skip && skip[(size_t)a * n + b])) continue;
             double ca, cb;
             hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, idx[b], w.mb->modes[idx[b]].omega,
                      &ca, &cb);
@@ -184,6 +333,7 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
         }
 done:
     free(idx);
+    free(skip);
     free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2), free(w.act);
     rs_volterra_free(w.v);
     reissner_model_free(m3);
