@@ -101,6 +101,7 @@ void reissner_model_free(reissner_model *m)
     free(m->kc_w);
     free(m->rn_mode);
     free(m->rn_gamma);
+    free(m->rn_e3);
     free(m);
 }
 
@@ -198,8 +199,9 @@ static reissner_status renorm_plan(reissner_model *m, char *err)
     }
     const size_t nn = (size_t)(m->rn_n > 0 ? m->rn_n : 1);
     m->rn_gamma = calloc(nn * nn, sizeof *m->rn_gamma);
-    if (!m->rn_gamma) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
-    return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, err);
+    m->rn_e3 = calloc(nn * nn, sizeof *m->rn_e3);
+    if (!m->rn_gamma || !m->rn_e3) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, m->rn_e3, err);
 }
 
 reissner_status rs_model_build(const reissner_scene *scene, int kfeed, int M,

@@ -30,6 +30,7 @@ struct reissner_model {
     int rn_n, rn_linear;
     int *rn_mode;
     double *rn_gamma;
+    double *rn_e3; /* rn_n × rn_n: the non-resonant order-3 energy's coefficients (D25) */
     int D;         /* internal steps between source evaluations (synth.source_interval, or auto) */
     double time_err_db; /* the measured error of (M, D) against M = N, D = 1 (plan.c), dB re the
                            output; -INF when not measured */

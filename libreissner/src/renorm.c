@@ -22,6 +22,9 @@ typedef struct {
     double *g;                /* nf */
     int noqs;                 /* synth.quasistatic = off: quasi-static modes dropped */
     int *act;                 /* nf: the modes the order-2 source reaches (work) */
+    double *g3;               /* NT² × nf: order-3 source on the torus (NULL: not kept, D25) */
+    double complex *cb;       /* 6 × nf: its harmonics (work, D25) */
+    double complex tab[NT];   /* e^{2πi k/NT} */
 } hb_work;
 
 /* The order-2 modal response per harmonic (D20): η̂ = ĝ/(ω² − Ω²) for a resonator, ĝ/ω² for a
@@ -114,11 +117,103 @@ static void hb_torus(hb_work *w, int ia, double wa, int ib, double wb, double *c
                 }
             }
             rs_volterra_source_at(w->v, 3, w->x, w->xd, w->xa, 0.0, w->g);
+            if (w->g3) memcpy(w->g3 + (size_t)(p * P + q) * nf, w->g, (size_t)nf * sizeof(double));
             sa += w->g[ia] * cos(ta);
             if (ib >= 0) sb += w->g[ib] * cos(tb);
         }
     *ca = 2.0 * sa / np;
     if (cb) *cb = ib >= 0 ? 2.0 * sb / np : 0.0;
+}
+
+/* D25: the harmonics n_i = (na[i], nb[i]), i < nb_, of every mode's order-3 source kept by the
+ * last hb_torus (w->g3, on its NT × P grid): out[i · nf + m] = ĝ3_m(n_i) = (1/np) Σ g3_m
+ * e^{−i(na θ_p + nb θ_q)}.  g3 is of degree 3, so its harmonics are (±1, 0), (0, ±1), (±3, 0),
+ * (0, ±3), (±2, ±1), (±1, ±2): (3, 0) and (0, 3) alias onto (−2, 0) and (0, −2), which g3 does not
+ * have, so every bin is exact.  Modes whose source is zero on the whole grid are skipped (w->act
+ * lists the others, na_act of them). */
+static void hb_g3_bins(hb_work *w, int P, int nbin, const int *na, const int *nb,
+                       double complex *out)
+{
+    const int nf = w->nf, np = NT * P;
+    int n_act = 0;
+    for (int m = 0; m < nf; m++) {
+        int nz = 0;
+        for (int p = 0; p < np && !nz; p++) nz = w->g3[(size_t)p * nf + m] != 0.0;
+        if (nz) w->act[n_act++] = m;
+    }
+    memset(out, 0, (size_t)nbin * (size_t)nf * sizeof *out);
+    for (int p = 0; p < NT; p++)
+        for (int q = 0; q < P; q++) {
+            const double *g = w->g3 + (size_t)(p * P + q) * nf;
+            for (int i = 0; i < nbin; i++) {
+                const double complex ph = w->tab[((-(na[i] * p + nb[i] * q)) % NT + NT) % NT] / np;
+                double complex *o = out + (size_t)i * nf;
+                for (int t = 0; t < n_act; t++) o[w->act[t]] += g[w->act[t]] * ph;
+            }
+        }
+}
+
+/* D25: the time-mean energy norm, 2(ω_m² + Ω²)|η̂|², of the pair of harmonics ±n of mode m's
+ * steady non-resonant response η̂ = ĝ/(ω_m² − Ω²) (hb_response: quasi-static ĝ/ω_m²). */
+static double hb_energy(const hb_work *w, int m, double complex gh, double Om)
+{
+    const double wm = w->mb->modes[m].omega;
+    const double complex e = hb_response(w, m, gh, Om);
+    return 2.0 * (wm * wm + Om * Om) * creal(e * conj(e));
+}
+
+/* D25, the torus of mode a alone (after hb_torus(w, ia, ..., -1, ...)): the coefficient of A_a⁶
+ * in the energy norm of the non-resonant order-3 response, e_aa = Σ_m E_m(3 θ_a) +
+ * Σ_{m ≠ a} E_m(θ_a); c1[m] receives ĝ3_m(1), mode m's harmonic θ_a (the pairs' cross terms). */
+static double hb_e3_self(hb_work *w, int ia, double wa, double complex *c1)
+{
+    static const int na[2] = {3, 1}, nb[2] = {0, 0};
+    const int nf = w->nf;
+    hb_g3_bins(w, 1, 2, na, nb, w->cb);
+    double e = 0;
+    for (int m = 0; m < nf; m++) {
+        e += hb_energy(w, m, w->cb[m], 3.0 * wa);
+        c1[m] = w->cb[nf + m];
+        if (m != ia) e += hb_energy(w, m, c1[m], wa);
+    }
+    return e;
+}
+
+/* D25, the torus of the pair a, b (after hb_torus(w, ia, .., ib, ..)): the coefficients e_ab of
+ * A_a⁴A_b² and e_ba of A_a²A_b⁴ in the energy norm of the non-resonant order-3 response: the
+ * mixed harmonics (2, ±1) and (1, ±2) of every mode, and the pair's part of the harmonics θ_a of
+ * the modes m ≠ a (ĝ = ĝ_aa A_a³ + ĝ_ab A_a A_b², ĝ_aa = c1a[m] from a's own torus; |η̂|²
+ * gives 2 Re(η̂_aa η̂_ab*) to e_ab and |η̂_ab|² to e_ba), likewise θ_b for m ≠ b. */
+static void hb_e3_pair(hb_work *w, int ia, double wa, int ib, double wb,
+                       const double complex *c1a, const double complex *c1b, double *eab,
+                       double *eba)
+{
+    static const int na[6] = {2, 2, 1, -1, 1, 0}, nb[6] = {1, -1, 2, 2, 0, 1};
+    const int nf = w->nf;
+    hb_g3_bins(w, NT, 6, na, nb, w->cb);
+    double ea = 0, eb = 0;
+    for (int m = 0; m < nf; m++) {
+        const double complex *c = w->cb + m;
+        ea += hb_energy(w, m, c[0], 2.0 * wa + wb) + hb_energy(w, m, c[(size_t)nf], 2.0 * wa - wb);
+        eb += hb_energy(w, m, c[2 * (size_t)nf], wa + 2.0 * wb) +
+              hb_energy(w, m, c[3 * (size_t)nf], 2.0 * wb - wa);
+        const double wm2 = w->mb->modes[m].omega * w->mb->modes[m].omega;
+        if (m != ia) {
+            const double complex ra = hb_response(w, m, c1a[m], wa),
+                                 rx = hb_response(w, m, c[4 * (size_t)nf] - c1a[m], wa);
+            const double W = 2.0 * (wm2 + wa * wa);
+            ea += W * 2.0 * creal(ra * conj(rx));
+            eb += W * creal(rx * conj(rx));
+        }
+        if (m != ib) {
+            const double complex rb = hb_response(w, m, c1b[m], wb),
+                                 rx = hb_response(w, m, c[5 * (size_t)nf] - c1b[m], wb);
+            const double W = 2.0 * (wm2 + wb * wb);
+            eb += W * 2.0 * creal(rb * conj(rx));
+            ea += W * creal(rx * conj(rx));
+        }
+    }
+    *eab = ea, *eba = eb;
 }
 
 /* The index in mb of the mode of (family, branch, k), -1 if absent. */
@@ -134,7 +229,7 @@ static int find_mode(const reissner_modal *mb, const reissner_mode *md)
 /* D20: Γ_aa from the torus of mode a alone (the Duffing self-term), Γ_ab from that of a and b
  * (the cos θ_a coefficient of g3_a is −(Γ_aa + Γ_ab) at unit amplitudes). */
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
-                                const int *modes, double *gamma, char *err)
+                                const int *modes, double *gamma, double *e3, char *err)
 {
     reissner_status st;
     reissner_scene s3 = *scene;
@@ -146,7 +241,9 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     hb_work w;
     memset(&w, 0, sizeof w);
     int *idx = NULL;
+    double complex *c1 = NULL; /* n × nf: each mode's own torus, harmonic θ_a of every mode (D25) */
     memset(gamma, 0, (size_t)n * (size_t)n * sizeof *gamma);
+    if (e3) memset(e3, 0, (size_t)n * (size_t)n * sizeof *e3);
     if (n <= 0) return REISSNER_OK;
     if ((st = rs_model_build(&s3, 0, 1, &m3, err))) return st;
     if ((st = rs_volterra_create(m3, &w.v, err))) goto done;
@@ -162,7 +259,14 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     w.e2 = calloc(NT * NT * nf, sizeof(double complex));
     idx = calloc((size_t)n, sizeof *idx);
     w.act = calloc(nf, sizeof *w.act);
-    if (!w.act || !w.xd || !w.xa || !w.g || !w.g2 || !w.e2 || !idx) {
+    if (e3) {
+        w.g3 = calloc(NT * NT * nf, sizeof(double));
+        w.cb = calloc(6 * nf, sizeof(double complex));
+        c1 = calloc((size_t)n * nf, sizeof *c1);
+    }
+    for (int k = 0; k < NT; k++) w.tab[k] = cexp(I * (2.0 * RS_PI / NT) * k);
+    if (!w.act || !w.xd || !w.xa || !w.g || !w.g2 || !w.e2 || !idx ||
+        (e3 && (!w.g3 || !w.cb || !c1))) {
         st = rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
         goto done;
     }
@@ -170,8 +274,10 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
     for (int a = 0; a < n; a++) {
         if (idx[a] < 0) continue;
         double c;
-        hb_torus(&w, idx[a], w.mb->modes[idx[a]].omega, -1, 0, &c, NULL);
+        const double wa = w.mb->modes[idx[a]].omega;
+        hb_torus(&w, idx[a], wa, -1, 0, &c, NULL);
         gamma[(size_t)a * n + a] = -c;
+        if (e3) e3[(size_t)a * n + a] = hb_e3_self(&w, idx[a], wa, c1 + (size_t)a * nf);
     }
     for (int a = 0; a < n; a++)
         for (int b = a + 1; b < n; b++) {
@@ -181,9 +287,13 @@ reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_moda
                      &ca, &cb);
             gamma[(size_t)a * n + b] = -ca - gamma[(size_t)a * n + a];
             gamma[(size_t)b * n + a] = -cb - gamma[(size_t)b * n + b];
+            if (e3)
+                hb_e3_pair(&w, idx[a], w.mb->modes[idx[a]].omega, idx[b],
+                           w.mb->modes[idx[b]].omega, c1 + (size_t)a * nf, c1 + (size_t)b * nf,
+                           &e3[(size_t)a * n + b], &e3[(size_t)b * n + a]);
         }
 done:
-    free(idx);
+    free(idx), free(c1), free(w.g3), free(w.cb);
     free(w.x), free(w.xd), free(w.xa), free(w.g), free(w.g2), free(w.e2), free(w.act);
     rs_volterra_free(w.v);
     reissner_model_free(m3);
@@ -214,6 +324,10 @@ struct rs_renorm {
     unsigned long clamps;
     unsigned long updates; /* ticks that rewrote the coefficients */
     double cents;
+    const double *E3;   /* n × n: the non-resonant order-3 energy's coefficients (D25) */
+    double *u;          /* per mode: A² from the state while the input is active (work) */
+    int icount;         /* while the input is active: samples to the next indicator */
+    double rho;         /* ρ_rn at the last evaluation (D25) */
 };
 
 void rs_renorm_free(rs_renorm *r)
@@ -227,6 +341,30 @@ unsigned long rs_renorm_clamps(const rs_renorm *r) { return r ? r->clamps : 0; }
 double rs_renorm_cents(const rs_renorm *r) { return r ? r->cents : 0.0; }
 const double *rs_renorm_omega2(const rs_renorm *r) { return r->om2; }
 unsigned long rs_renorm_updates(const rs_renorm *r) { return r->updates; }
+double rs_renorm_rho(const rs_renorm *r) { return r ? r->rho : 0.0; }
+
+/* D25: ρ_rn = √(E3/E1), E3 = Σ_a u_a² Σ_b e_ab u_b (the non-resonant order-3 response's energy
+ * norm, by the plan's harmonic balance), E1 = Σ_a ω_a² u_a, u_a = A_a² (0 at rest; E3 < 0, which
+ * only the pairs' truncated cross terms can give, counts as 0).  O(n²), no allocation. */
+static double rn_rho(const rs_renorm *r, const double *u)
+{
+    const int n = r->n;
+    double e1 = 0, e3 = 0;
+    for (int a = 0; a < n; a++) {
+        if (u[a] == 0.0) continue;
+        const double *e = r->E3 + (size_t)a * n;
+        double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+        int c = 0;
+        for (; c + 3 < n; c += 4) {
+            d0 += e[c] * u[c], d1 += e[c + 1] * u[c + 1];
+            d2 += e[c + 2] * u[c + 2], d3 += e[c + 3] * u[c + 3];
+        }
+        for (; c < n; c++) d0 += e[c] * u[c];
+        e3 += u[a] * u[a] * ((d0 + d1) + (d2 + d3));
+        e1 += r->w02[a] * u[a];
+    }
+    return e1 > 0 && e3 > 0 ? sqrt(e3 / e1) : 0.0;
+}
 
 /* The exact coefficients of mode a at Ω² (D21): Φ from r = e^{−σh}, ω_d = √(Ω² − σ²),
  * c = cos ω_d h, S = sin(ω_d h)/ω_d; the hold weights (inputs = 1) when `inputs`. */
@@ -301,7 +439,9 @@ void rs_renorm_reset(rs_renorm *r)
     }
     r->updates++;
     r->acount = 0;
+    r->icount = 0;
     r->cents = 0;
+    r->rho = 0;
 }
 
 int rs_renorm_tick(rs_renorm *r, double f0, double f1)
@@ -330,6 +470,18 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
             const double y = v + r->sg[a] * x;
             w[a] = (x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a])) * r->rmid[a];
         }
+    }
+    /* the indicator (D25): on the amplitudes of this update after the input; while it is
+     * active, every `interval` samples on the state's amplitude estimate (a continuous input
+     * gets one at the free rate; a strike shorter than that is held until its end) */
+    if (!active) r->rho = rn_rho(r, w);
+    else if ((r->icount -= r->ainterval) <= 0) {
+        r->icount = r->interval;
+        for (int a = 0; a < n; a++) {
+            const double x = b->x[r->bi[a]], y = b->v[r->bi[a]] + r->sg[a] * x;
+            r->u[a] = x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a]);
+        }
+        r->rho = rn_rho(r, r->u);
     }
     const double *G = active ? r->K : r->G;
     double rmax = 1.0, rmin = 1.0;
@@ -369,12 +521,13 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->b = *b;
     r->n = n;
     r->G = m->rn_gamma;
+    r->E3 = m->rn_e3;
     r->h = 1.0 / m->fs;
     r->foh = m->scene.excite_hold == REISSNER_HOLD_FOH;
     r->bi = calloc(nn, sizeof *r->bi);
     r->mj = calloc(nn, sizeof *r->mj);
     r->K = calloc(nn * nn, sizeof *r->K);
-    r->w02 = calloc(8 * nn, sizeof *r->w02);
+    r->w02 = calloc(9 * nn, sizeof *r->w02);
     r->th_e = calloc(4 * nn, sizeof *r->th_e);
     r->ih = m->fs;
     r->interval = RS_RENORM_INTERVAL;
@@ -386,7 +539,7 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
         return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
     }
     r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
-    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
+    r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn, r->u = r->hi2 + nn;
     r->c_e = r->th_e + nn, r->s_e = r->c_e + nn, r->rmid = r->s_e + nn;
     for (int a = 0; a < n; a++) r->th_e[a] = -1.0; /* no exact pair yet */
     for (int a = 0; a < n; a++) {

@@ -11,9 +11,15 @@
  * by family, branch and wavenumber): gamma[a * n + b] = Γ_{modes[a], modes[b]}, in 1/(s²·η²)
  * (η the mass-normalised modal coordinate).  A mode that cannot be found in the order-3 plan, or
  * whose harmonic balance is singular, gets a zero row and column.  Plans and frees its own
- * order-3 model (FFTW plans, rule): O(n² · 50) source evaluations. */
+ * order-3 model (FFTW plans, rule): O(n² · 50) source evaluations.
+ *
+ * e3 (n × n, or NULL: not computed), in the same harmonic balance (D25): the energy norm of the
+ * steady non-resonant order-3 response of every mode of the plan, E3 = Σ_a A_a⁴ Σ_b e3[a·n + b]
+ * A_b² (e3[a·n + a] the coefficient of A_a⁶, e3[a·n + b] that of A_a⁴A_b²), in 1/(s²·η⁴): the
+ * renormalised engine's own indicator of its remaining error, ρ_rn = √(E3/E1), E1 = Σ ω_a² A_a².
+ * A pair (a, b) left out (zero Γ_ab, Γ_ba) leaves e3[a·n + b] = e3[b·n + a] = 0. */
 reissner_status rs_renorm_gamma(const reissner_scene *scene, const reissner_modal *mb, int n,
-                                const int *modes, double *gamma, char *err);
+                                const int *modes, double *gamma, double *e3, char *err);
 #endif
 
 /* The runtime of the renormalised order-1 bank (D21, D22): it rewrites the Ω-dependent
@@ -54,6 +60,12 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1);
  * |shift| in cents, max_k 1200 log2(Ω_k/ω_k), at the last update. */
 unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
+/* The renormalised engine's own indicator of its remaining error (D25), ρ_rn = √(E3/E1): the
+ * energy norm of the fast, non-resonant order-3 response it leaves out against that of its
+ * motion, at the last evaluation (every update after the input, on the amplitudes of D21; every
+ * RS_RENORM_INTERVAL samples while the input is active, on the state's amplitude estimate);
+ * 0 at rest. */
+double rs_renorm_rho(const rs_renorm *r);
 /* Ω² in force per renormalised mode a (the model's mode m->rn_mode[a]), and how many updates
  * (ticks that rewrote the coefficients) since creation: a caller polls it to follow Ω². */
 const double *rs_renorm_omega2(const rs_renorm *r);

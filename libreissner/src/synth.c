@@ -249,6 +249,7 @@ void reissner_synth_reset(reissner_synth *s)
     s->status.spin = s->status.spin_max = 0;
     s->status.feed_share = s->status.feed_share_max = 0;
     s->status.renorm_cents = s->status.renorm_cents_max = 0;
+    s->status.renorm_rho = s->status.renorm_rho_max = 0;
     bank_rest(s);
     if (s->rn) rs_renorm_reset(s->rn);
     s->rn_skip = 0;
@@ -483,7 +484,7 @@ static void update_kc(reissner_synth *s)
     if (s->status.kc_ratio > s->status.kc_ratio_max) s->status.kc_ratio_max = s->status.kc_ratio;
     s->status.rho31 = s->vol ? rs_volterra_rho31(s->vol) : 0.0;
     if (s->status.rho31 > s->status.rho31_max) s->status.rho31_max = s->status.rho31;
-    if (s->status.kc_ratio > 1.0) s->status.kc_warnings++;
+    if (s->status.kc_ratio > 1.0 && !s->rn) s->status.kc_warnings++; /* the truncated series' */
     if (s->status.rho31 > REISSNER_RHO31_LIMIT) s->status.rho31_warnings++;
     if (s->vol) { /* the share of the order-1 slope energy outside the feeding set */
         double all = 0, out = 0;
@@ -688,6 +689,11 @@ static reissner_status process_block(reissner_synth *s, const double *in, double
         s->status.renorm_cents = rs_renorm_cents(s->rn);
         if (s->status.renorm_cents > s->status.renorm_cents_max)
             s->status.renorm_cents_max = s->status.renorm_cents;
+        s->status.renorm_rho = rs_renorm_rho(s->rn);
+        if (s->status.renorm_rho > s->status.renorm_rho_max)
+            s->status.renorm_rho_max = s->status.renorm_rho;
+        if (n > 0 && s->status.renorm_rho > REISSNER_RENORM_RHO_LIMIT)
+            s->status.renorm_rho_warnings++;
     }
     return bad_input || vst != REISSNER_OK ? REISSNER_ENUM : REISSNER_OK;
 }

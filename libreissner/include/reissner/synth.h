@@ -55,7 +55,9 @@ typedef struct {
      * its domain (pitch glide no longer small over the decay time). */
     double kc_ratio;          /* at the end of the last block */
     double kc_ratio_max;      /* largest since creation or reset */
-    unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 */
+    unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 (the truncated series only:
+                                 the renormalised series holds the glide in its resonators, so
+                                 kc_ratio is not its domain; see renorm_rho) */
     /* Same-parity ratio (N ≥ 3): ρ31 = √(⟨E3⟩/⟨E1⟩), E_n = Σ_j ω_j² η_nj² + η̇_nj² the modal energy
      * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Threshold
      * REISSNER_RHO31_LIMIT, calibrated against the reference (reissner-bench --domain, default
@@ -88,6 +90,19 @@ typedef struct {
     double renorm_cents;
     double renorm_cents_max;
     unsigned long renorm_clamps;
+    /* synth.series = renormalised: the engine's own indicator of its remaining error (MATH §10,
+     * D25), ρ_rn = √(E3/E1): the energy norm E3 of the fast, non-resonant order-3 response the
+     * renormalised order 1 (and 2) leave out — every mode's steady response to the harmonics of
+     * the cubic coupling other than the resonant ones, whose coefficients the plan's harmonic
+     * balance computes beside Γ — against E1 = Σ_a ω_a² A_a², the energy of the gliding motion.
+     * Evaluated with the amplitudes of every coefficient update after the input, and every 256
+     * samples while it is active (on the state's amplitude estimate, so that a continuous input
+     * has one; a strike is held until its end).  It scales as A² (F² for a strike).  Calibrated
+     * against the exact reference (reissner-bench --domain, the playing-dynamics table):
+     * REISSNER_RENORM_RHO_LIMIT below.  All 0 for the truncated series. */
+    double renorm_rho;            /* at the end of the last block */
+    double renorm_rho_max;        /* largest since creation or reset */
+    unsigned long renorm_rho_warnings; /* blocks that ended with renorm_rho > the limit */
 } reissner_synth_status;
 
 /* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */
@@ -96,6 +111,9 @@ typedef struct {
  * (secular terms); reissner-render treats a run that reaches it as diverged (an error, exit
  * status 3, unless --keep-diverged). */
 #define REISSNER_RHO31_DIVERGED 10.0
+/* Above this ρ_rn the renormalised series' error against the exact reference exceeds ... (see
+ * the status above; calibration in docs/ACCURACY.md). */
+#define REISSNER_RENORM_RHO_LIMIT 1e-3
 REISSNER_API void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
