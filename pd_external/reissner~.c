@@ -95,11 +95,12 @@ typedef struct {
     unsigned long last_faults, faults_total, faults_reported;
     long fault_hold;          /* samples before the next fault report (at most one a second) */
     int kc_over;
+    int rn_over;              /* the renormalised series' indicator is above its limit */
     int feed_over;            /* the feeding share is above the plan's budget */
 
     /* events for the clock callback */
     t_clock *clk;
-    int ev_swap, ev_fault, ev_kc, ev_load, ev_feed, load_warned;
+    int ev_swap, ev_fault, ev_kc, ev_rn, ev_load, ev_feed, load_warned;
     int sync;                 /* -sync: plans on the message thread (submit) */
     double load;              /* perform time / block duration, smoothed over ~1 s */
     double load_last;
@@ -109,6 +110,7 @@ typedef struct {
     reissner_transfer_info tinfo;
     int tinfo_valid;
     double ev_kc_ratio;
+    double ev_rn_rho;         /* renorm_rho when it crossed above REISSNER_RENORM_RHO_LIMIT */
     double ev_feed_share, ev_feed_budget;
 
     /* shared with the worker */
@@ -329,6 +331,7 @@ static void take_ready(t_reissner *x)
     x->win_t = x->win_n = 0;
     x->last_faults = 0;
     x->kc_over = 0;
+    x->rn_over = 0;
     x->ev_swap = 1;
     clock_delay(x->clk, 0);
 }
@@ -407,6 +410,14 @@ static t_int *reissner_perform(t_int *w)
             clock_delay(x->clk, 0);
         }
         x->kc_over = over;
+        /* its own indicator of its remaining error (MATH D25) */
+        int rover = st.renorm_rho > REISSNER_RENORM_RHO_LIMIT;
+        if (rover && !x->rn_over) {
+            x->ev_rn = 1;
+            x->ev_rn_rho = st.renorm_rho;
+            clock_delay(x->clk, 0);
+        }
+        x->rn_over = rover;
         int fover = st.feed_share > st.feed_budget;
         if (fover && !x->feed_over) {
             x->ev_feed = 1;
@@ -553,6 +564,18 @@ static void reissner_tick(t_reissner *x)
         double v[2] = {x->ev_kc_ratio, (double)st.kc_warnings};
         out_status(x, "convergence", 2, v);
     }
+    if (x->ev_rn) {
+        x->ev_rn = 0;
+        post("reissner~: warning: renormalised series: its remaining-error indicator rho_rn %g "
+             "> %g, " REISSNER_RENORM_RHO_MEANING "; strike softer (rho_rn grows as the force "
+             "squared: amplitude x %.2g brings it to the limit), or render synth.engine "
+             "reference for the exact sound",
+             x->ev_rn_rho, REISSNER_RENORM_RHO_LIMIT, sqrt(REISSNER_RENORM_RHO_LIMIT / x->ev_rn_rho));
+        reissner_synth_status st;
+        reissner_synth_get_status(x->cur->synth, &st);
+        double v[2] = {x->ev_rn_rho, (double)st.renorm_rho_warnings};
+        out_status(x, "renormalised", 2, v);
+    }
 }
 
 /* ------------------------------------------------------------------------------------------ */
@@ -583,6 +606,13 @@ static void print_info(t_reissner *x)
          "Kirchhoff-Carrier ratio %g (max %g, %lu blocks above 1), rho31 %g",
          x->nouts, x->cur->latency, x->cur->plan_ms, x->faults_total, st.kc_ratio,
          st.kc_ratio_max, st.kc_warnings, st.rho31);
+    if (reissner_model_scene(x->cur->model)->series == REISSNER_SERIES_RENORMALISED)
+        post("reissner~: renormalised series: largest frequency shift %g cents (max %g), %lu "
+             "clamps; remaining-error indicator rho_rn %g (max %g, %lu blocks above %g, "
+             REISSNER_RENORM_RHO_MEANING "); the Kirchhoff-Carrier ratio is the truncated "
+             "series' domain, not this one's",
+             st.renorm_cents, st.renorm_cents_max, st.renorm_clamps, st.renorm_rho,
+             st.renorm_rho_max, st.renorm_rho_warnings, REISSNER_RENORM_RHO_LIMIT);
     if (reissner_model_scene(x->cur->model)->order > 1)
         post("reissner~: feeding: %.1f dB of the order-1 slope energy outside the feeding modes "
              "(max %.1f, budget %.1f dB, %lu blocks above)",
@@ -598,6 +628,10 @@ static void print_info(t_reissner *x)
     out_modes(x);
     double v[3] = {st.kc_ratio, (double)st.kc_warnings, (double)x->faults_total};
     out_status(x, "convergence", 2, v);
+    if (reissner_model_scene(x->cur->model)->series == REISSNER_SERIES_RENORMALISED) {
+        double r[2] = {st.renorm_rho, (double)st.renorm_rho_warnings};
+        out_status(x, "renormalised", 2, r);
+    }
     out_status(x, "fault", 1, v + 2);
     double p[3] = {(double)atomic_load(&x->n_planned), (double)atomic_load(&x->n_coalesced),
                    (double)atomic_load(&x->live)};

@@ -37,6 +37,7 @@ typedef struct {
     int order, modes, M, foh, fft;
     int hold, D; /* 0 zoh, 1 foh, 2 cubic; synth.source_interval */
     double ns, rt, err, err1, err2, kc, rho, cents;
+    double rho_rn; /* the renormalised engine's indicator, its largest (MATH D25) */
     unsigned long clamps;
 } ab_row;
 
@@ -206,6 +207,7 @@ static int ab_run_out(const reissner_scene *s, int ns, const double *r0, const d
     row->kc = st.kc_ratio_max;
     row->rho = st.rho31_max;
     row->cents = st.renorm_cents_max;
+    row->rho_rn = st.renorm_rho_max;
     row->clamps = st.renorm_clamps;
     reissner_synth_free(sy);
     reissner_model_free(m);
@@ -689,6 +691,7 @@ typedef struct {
     double ex[AB_NENG], ea[AB_NENG]; /* error [dB]: transverse x2 at 0.3, axial support.f1 */
     double glide[AB_NENG + 1];       /* partial 1 against the linear f1 [cents]; [AB_NENG]: ref */
     double cents;                    /* the renormalised engine's largest shift */
+    double rho_rn;                   /* its indicator's largest (MATH D25) */
     unsigned long clamps;
     double ref_secs;                 /* the reference's compute (0: from the cache) */
 } ab_dyn;
@@ -912,10 +915,11 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                  : "partial 1 fitted over [0.05, 0.3] s against the truncated order 1's");
     printf("%6s", "force");
     for (int k = 0; k < AB_NENG; k++) printf(" %15s", ab_eng_name[k]);
-    printf(" %8s %8s %8s %8s %7s\n", "glide:ref", "renorm", "trunc 3", "shift[c]", "clamps");
+    printf(" %8s %8s %8s %8s %7s %9s\n", "glide:ref", "renorm", "trunc 3", "shift[c]", "clamps",
+           "rho_rn");
     if (csv)
         fprintf(csv, "\nlossy,seconds,force,engine,order,error_x2_db,error_f1_db,glide_cents,"
-                     "reference_glide_cents,renorm_cents,renorm_clamps\n");
+                     "reference_glide_cents,renorm_cents,renorm_clamps,renorm_rho\n");
     int nd = 0;
     for (int ia = 0; ia < nf; ia++) {
         ab_dyn *q = &d[nd];
@@ -965,7 +969,7 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                                  : ab_partial1(yy, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
                 q->glide[rf ? AB_NENG : k] = 1200 * log2(g);
             }
-            if (k == 3) q->cents = row.cents, q->clamps = row.clamps;
+            if (k == 3) q->cents = row.cents, q->clamps = row.clamps, q->rho_rn = row.rho_rn;
         }
         printf("%6g", q->amp);
         for (int k = 0; k < AB_NENG; k++) {
@@ -974,14 +978,15 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
             else snprintf(b, sizeof b, "%.1f / %.1f", q->ex[k], q->ea[k]);
             printf(" %15s", b);
         }
-        printf(" %8.2f %8.2f %8.2f %8.3g %7lu\n", q->glide[AB_NENG], q->glide[3], q->glide[2],
-               q->cents, q->clamps);
+        printf(" %8.2f %8.2f %8.2f %8.3g %7lu %9.3g\n", q->glide[AB_NENG], q->glide[3],
+               q->glide[2], q->cents, q->clamps, q->rho_rn);
         if (csv)
             for (int k = 0; k < AB_NENG; k++)
-                fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu\n", lossy, T, q->amp,
-                        k == 3 ? "renormalised" : "truncated", k == 3 ? 1 : k + 1, q->ex[k],
-                        k == 0 || k == 3 ? 0.0 : q->ea[k], q->glide[k], q->glide[AB_NENG],
-                        k == 3 ? q->cents : 0.0, k == 3 ? q->clamps : 0ul);
+                fprintf(csv, "%d,%g,%g,%s,%d,%.4f,%.4f,%.4f,%.4f,%.6g,%lu,%.6g\n", lossy, T,
+                        q->amp, k == 3 ? "renormalised" : "truncated", k == 3 ? 1 : k + 1,
+                        q->ex[k], k == 0 || k == 3 ? 0.0 : q->ea[k], q->glide[k],
+                        q->glide[AB_NENG], k == 3 ? q->cents : 0.0, k == 3 ? q->clamps : 0ul,
+                        k == 3 ? q->rho_rn : 0.0);
         fflush(stdout);
         nd++;
     }
@@ -996,6 +1001,31 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
         ab_edge_str(ab_edge(F, e, nd, -20), F[nd - 1], a20, sizeof a20);
         printf("  %-15s within -40 dB up to %-12s within -20 dB up to %s\n", ab_eng_name[k], a40,
                a20);
+    }
+    /* the indicator's calibration (MATH D25): its value where the renormalised order 1's error
+     * crosses -40 and -20 dB and where it reaches the truncated order 3's -20 dB level (rho_rn
+     * ∝ F², interpolated in log F), and the error against 20 log10 rho_rn per force */
+    {
+        double er[AB_NDYN], lr[AB_NDYN];
+        for (int i = 0; i < nd; i++) er[i] = d[i].ex[3], lr[i] = log(fmax(d[i].rho_rn, 1e-300));
+        printf("renormalised order 1's indicator rho_rn (largest over the run) against its error:\n"
+               "  error - 20 log10(rho_rn) [dB]:");
+        for (int i = 0; i < nd; i++)
+            printf(" %g N %+.1f;", d[i].amp, d[i].ex[3] - 20 * log10(fmax(d[i].rho_rn, 1e-300)));
+        printf("\n");
+        const double lev[2] = {-40, -20};
+        for (int l = 0; l < 2; l++) {
+            const double f = ab_edge(F, er, nd, lev[l]);
+            if (!(f > 0) || isinf(f)) {
+                printf("  at the %g dB edge: not crossed in range\n", lev[l]);
+                continue;
+            }
+            int i = 1;
+            while (i < nd - 1 && F[i] < f) i++;
+            const double u = log(f / F[i - 1]) / log(F[i] / F[i - 1]);
+            printf("  at the %g dB edge (%.3g N): rho_rn = %.3g\n", lev[l], f,
+                   exp(lr[i - 1] + u * (lr[i] - lr[i - 1])));
+        }
     }
     printf("glide of partial 1, renormalised against the reference:");
     for (int i = 0; i < nd; i++)

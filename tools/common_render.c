@@ -181,6 +181,16 @@ void rt_warn_status(const reissner_synth *syn, const reissner_scene *sc, double 
                 "reference\n",
                 prog, ss.kc_ratio_max, isinf(ss.kc_ratio_max) ? " (an undamped mode)" : "");
     }
+    if (ss.renorm_rho_max > REISSNER_RENORM_RHO_LIMIT && sc->series == REISSNER_SERIES_RENORMALISED)
+        fprintf(stderr,
+                "%s: warning: the renormalised series' remaining-error indicator rho_rn reached "
+                "%.3g (> %g, " REISSNER_RENORM_RHO_MEANING "): the fast, non-resonant part of "
+                "the cubic coupling that the gliding resonators leave out is no longer small; "
+                "strike softer (rho_rn grows as the force squared: excite.amplitude x %.2g "
+                "brings it to the limit), or for the exact sound use synth.engine = reference "
+                "(slow)\n",
+                prog, ss.renorm_rho_max, REISSNER_RENORM_RHO_LIMIT,
+                sqrt(REISSNER_RENORM_RHO_LIMIT / ss.renorm_rho_max));
     if (ss.renorm_clamps)
         fprintf(stderr,
                 "%s: warning: the renormalised series clamped %lu frequency "

@@ -348,9 +348,11 @@ int main(int argc, char **argv)
             reissner_synth_get_status(syn, &ss);
             if (sc->series == REISSNER_SERIES_RENORMALISED)
                 printf("convergence: renormalised series, largest frequency shift %.3g cents, %lu "
-                       "clamps; Kirchhoff-Carrier pitch-glide ratio max %.3g (the truncated "
-                       "series' domain, not this one's)",
-                       ss.renorm_cents_max, ss.renorm_clamps, ss.kc_ratio_max);
+                       "clamps; remaining-error indicator rho_rn max %.3g (limit %g, "
+                       REISSNER_RENORM_RHO_MEANING "); Kirchhoff-Carrier pitch-glide ratio max "
+                       "%.3g (the truncated series' domain, not this one's)",
+                       ss.renorm_cents_max, ss.renorm_clamps, ss.renorm_rho_max,
+                       REISSNER_RENORM_RHO_LIMIT, ss.kc_ratio_max);
             else
                 printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' "
                        "domain ends near 1)",

@@ -1075,7 +1075,9 @@ static void write_record(FILE *f, int r, const base_t *b, const row_result *res)
         jkey(f, "spin_max"), jnum(f, ss.spin_max), fputc(',', f);
         jkey(f, "spin_warnings"), fprintf(f, "%lu,", ss.spin_warnings);
         jkey(f, "renorm_cents_max"), jnum(f, ss.renorm_cents_max), fputc(',', f);
-        jkey(f, "renorm_clamps"), fprintf(f, "%lu},", ss.renorm_clamps);
+        jkey(f, "renorm_clamps"), fprintf(f, "%lu,", ss.renorm_clamps);
+        jkey(f, "renorm_rho_max"), jnum(f, ss.renorm_rho_max), fputc(',', f);
+        jkey(f, "renorm_rho_warnings"), fprintf(f, "%lu},", ss.renorm_rho_warnings);
         jkey(f, "faults"), fprintf(f, "%lu", ss.faults);
     }
     if (res->rendered && G.ref) {

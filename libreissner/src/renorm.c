@@ -327,6 +327,7 @@ struct rs_renorm {
     const double *E3;   /* n × n: the non-resonant order-3 energy's coefficients (D25) */
     double *u;          /* per mode: A² from the state while the input is active (work) */
     int icount;         /* while the input is active: samples to the next indicator */
+    int rcount;         /* after it: updates to the next indicator (0: at the next) */
     double rho;         /* ρ_rn at the last evaluation (D25) */
 };
 
@@ -440,6 +441,7 @@ void rs_renorm_reset(rs_renorm *r)
     r->updates++;
     r->acount = 0;
     r->icount = 0;
+    r->rcount = 0;
     r->cents = 0;
     r->rho = 0;
 }
@@ -474,14 +476,18 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
     /* the indicator (D25): on the amplitudes of this update after the input; while it is
      * active, every `interval` samples on the state's amplitude estimate (a continuous input
      * gets one at the free rate; a strike shorter than that is held until its end) */
-    if (!active) r->rho = rn_rho(r, w);
-    else if ((r->icount -= r->ainterval) <= 0) {
-        r->icount = r->interval;
-        for (int a = 0; a < n; a++) {
-            const double x = b->x[r->bi[a]], y = b->v[r->bi[a]] + r->sg[a] * x;
-            r->u[a] = x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a]);
+    if (!active) {
+        if (--r->rcount <= 0) r->rho = rn_rho(r, w), r->rcount = RS_RENORM_RHO_EVERY;
+    } else {
+        r->rcount = 0;
+        if ((r->icount -= r->ainterval) <= 0) {
+            r->icount = r->interval * RS_RENORM_RHO_EVERY;
+            for (int a = 0; a < n; a++) {
+                const double x = b->x[r->bi[a]], y = b->v[r->bi[a]] + r->sg[a] * x;
+                r->u[a] = x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a]);
+            }
+            r->rho = rn_rho(r, r->u);
         }
-        r->rho = rn_rho(r, r->u);
     }
     const double *G = active ? r->K : r->G;
     double rmax = 1.0, rmin = 1.0;
@@ -570,6 +576,7 @@ void rs_renorm_configure(rs_renorm *r, int interval, int ainterval, int cheap)
     r->ainterval = ainterval > 0 ? ainterval : 1;
     r->hmid = 0.5 * r->h * r->ainterval;
     r->acount = 0;
+    r->icount = r->rcount = 0;
     r->cheap = cheap != 0;
     for (int a = 0; a < r->n; a++) r->rmid[a] = exp(-r->sg[a] * r->h * r->interval);
 }

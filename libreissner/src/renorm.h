@@ -62,9 +62,9 @@ unsigned long rs_renorm_clamps(const rs_renorm *r);
 double rs_renorm_cents(const rs_renorm *r);
 /* The renormalised engine's own indicator of its remaining error (D25), ρ_rn = √(E3/E1): the
  * energy norm of the fast, non-resonant order-3 response it leaves out against that of its
- * motion, at the last evaluation (every update after the input, on the amplitudes of D21; every
- * RS_RENORM_INTERVAL samples while the input is active, on the state's amplitude estimate);
- * 0 at rest. */
+ * motion, at the last evaluation (after the input on the amplitudes of D21, see
+ * RS_RENORM_RHO_EVERY; while the input is active on the state's amplitude estimate); 0 at
+ * rest. */
 double rs_renorm_rho(const rs_renorm *r);
 /* Ω² in force per renormalised mode a (the model's mode m->rn_mode[a]), and how many updates
  * (ticks that rewrote the coefficients) since creation: a caller polls it to follow Ω². */
@@ -75,6 +75,10 @@ unsigned long rs_renorm_updates(const rs_renorm *r);
 #define RS_RENORM_INTERVAL 256
 #define RS_RENORM_AINTERVAL 8
 #define RS_RENORM_DTH 0.05
+/* The indicator ρ_rn (D25, O(n²)) is evaluated at the first update after the input and then at
+ * every RS_RENORM_RHO_EVERY-th (every 1024 samples, 21 ms at 48 kHz; while the input is active,
+ * every RS_RENORM_INTERVAL · RS_RENORM_RHO_EVERY samples). */
+#define RS_RENORM_RHO_EVERY 4
 /* For measurements (tests, bench): updates every `interval` samples after the input and every
  * `ainterval` samples while it is active, and the cheap (1) or exact (0) coefficients; the
  * defaults are RS_RENORM_INTERVAL, RS_RENORM_AINTERVAL and cheap. */

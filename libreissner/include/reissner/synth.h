@@ -111,9 +111,17 @@ typedef struct {
  * (secular terms); reissner-render treats a run that reaches it as diverged (an error, exit
  * status 3, unless --keep-diverged). */
 #define REISSNER_RHO31_DIVERGED 10.0
-/* Above this ρ_rn the renormalised series' error against the exact reference exceeds ... (see
- * the status above; calibration in docs/ACCURACY.md). */
-#define REISSNER_RENORM_RHO_LIMIT 1e-3
+/* Above this ρ_rn the renormalised series' error against the exact reference exceeds about
+ * −20 dB: calibrated on the playing-dynamics tables of reissner-bench --domain (8 modes, twist
+ * fixed, x2 at 0.3; docs/ACCURACY.md): the −20 dB edge lies at ρ_rn = 0.012 on steel-e2 with its
+ * loss over 2 s (0.026 lossless over 0.3 s) and near 0.01 on nylon-g3 (lossless 0.3 s,
+ * extrapolated from 3 N).  Below about 1e-3 the error is ρ_rn itself within −2 dB (steel-e2) to
+ * +5 dB (nylon-g3, whose in-band axial modes ring after the strike, which ρ_rn does not hold).
+ * REISSNER_RENORM_RHO_MEANING is what the tools print about it. */
+#define REISSNER_RENORM_RHO_LIMIT 0.01
+#define REISSNER_RENORM_RHO_MEANING                                                            \
+    "where its error against the exact reference reaches about -20 dB: steel-e2 over 2 s, "    \
+    "nylon-g3 over 0.3 s, reissner-bench --domain"
 REISSNER_API void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
