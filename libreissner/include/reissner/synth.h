@@ -95,11 +95,12 @@ typedef struct {
      * renormalised order 1 (and 2) leave out — every mode's steady response to the harmonics of
      * the cubic coupling other than the resonant ones, whose coefficients the plan's harmonic
      * balance computes beside Γ — against E1 = Σ_a ω_a² A_a², the energy of the gliding motion.
-     * Evaluated with the amplitudes of every coefficient update after the input, and every 256
-     * samples while it is active (on the state's amplitude estimate, so that a continuous input
-     * has one; a strike is held until its end).  It scales as A² (F² for a strike).  Calibrated
-     * against the exact reference (reissner-bench --domain, the playing-dynamics table):
-     * REISSNER_RENORM_RHO_LIMIT below.  All 0 for the truncated series. */
+     * Evaluated every 1024 samples with the amplitudes of the coefficient update (D21) and at
+     * the first update after the input; while the input is active every 1024 samples on the
+     * state's amplitude estimate (so that a continuous input has one; a strike is held from its
+     * first sample, 0, until its end).  It scales as A² (F² for a strike); for a single mode it
+     * is (√5/12) δω/ω.  At small strikes it is the error itself (see the limit below).  All 0 for
+     * the truncated series, which has kc_ratio and rho31 instead. */
     double renorm_rho;            /* at the end of the last block */
     double renorm_rho_max;        /* largest since creation or reset */
     unsigned long renorm_rho_warnings; /* blocks that ended with renorm_rho > the limit */
@@ -115,8 +116,10 @@ typedef struct {
  * −20 dB: calibrated on the playing-dynamics tables of reissner-bench --domain (8 modes, twist
  * fixed, x2 at 0.3; docs/ACCURACY.md): the −20 dB edge lies at ρ_rn = 0.012 on steel-e2 with its
  * loss over 2 s (0.026 lossless over 0.3 s) and near 0.01 on nylon-g3 (lossless 0.3 s,
- * extrapolated from 3 N).  Below about 1e-3 the error is ρ_rn itself within −2 dB (steel-e2) to
- * +5 dB (nylon-g3, whose in-band axial modes ring after the strike, which ρ_rn does not hold).
+ * extrapolated from 3 N).  Below about 1e-3 the relative L2 error on x2 is ρ_rn itself, within
+ * −2 dB (steel-e2) to +5 dB (nylon-g3: the strike sets its first axial mode ringing, and that
+ * ring's difference tones with the transverse modes, which ρ_rn does not hold, add to it);
+ * above, the remaining frequency error's phase takes over and the error grows faster than ρ_rn.
  * REISSNER_RENORM_RHO_MEANING is what the tools print about it. */
 #define REISSNER_RENORM_RHO_LIMIT 0.01
 #define REISSNER_RENORM_RHO_MEANING                                                            \
