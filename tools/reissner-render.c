@@ -363,7 +363,8 @@ int main(int argc, char **argv)
             if (sc->order >= 3 && ss.rho31_max > REISSNER_RHO31_LIMIT)
                 fprintf(stderr, "reissner-render: warning: rho31 reached %.3g (> %g): order 3 no "
                                 "longer improves on order 1 here (measured: reissner-bench "
-                                "--domain); lower excite.amplitude or add loss\n",
+                                "--domain); use synth.series = renormalised (orders 1 and 2: the "
+                                "resonators glide), lower excite.amplitude or add loss\n",
                         ss.rho31_max, REISSNER_RHO31_LIMIT);
             printf("faults: %lu\n", ss.faults);
         }
@@ -407,8 +408,9 @@ int main(int argc, char **argv)
             !keep_diverged) {
             fprintf(stderr,
                     "reissner-render: error: the series diverged: rho31 reached %.3g (> %g; its "
-                    "domain ends near %g), so %s is not the string's motion: lower "
-                    "excite.amplitude, add loss, use synth.order = 1 or synth.engine = reference "
+                    "domain ends near %g), so %s is not the string's motion: use "
+                    "synth.series = renormalised (orders 1 and 2: the resonators glide), lower "
+                    "excite.amplitude, add loss, or synth.engine = reference "
                     "(--keep-diverged keeps it with exit status 0)\n",
                     ss.rho31_max, REISSNER_RHO31_DIVERGED, REISSNER_RHO31_LIMIT, outpath);
             if (rc == 0) rc = 3;

@@ -1258,8 +1258,9 @@ static int run_row(int r, const base_t *b, row_result *res, char *errbuf)
         }
         if (s->order >= 3 && ss.rho31_max > REISSNER_RHO31_DIVERGED) {
             bprintf(e2, sizeof e2, "the series diverged: rho31 reached %.3g (> %g; its domain "
-                     "ends near %g): lower excite.amplitude, add loss, use synth.order = 1 or "
-                     "synth.engine = reference", ss.rho31_max, REISSNER_RHO31_DIVERGED,
+                     "ends near %g): use synth.series = renormalised (orders 1 and 2: the "
+                     "resonators glide), lower excite.amplitude, add loss, or synth.engine = "
+                     "reference", ss.rho31_max, REISSNER_RHO31_DIVERGED,
                      REISSNER_RHO31_LIMIT);
             goto failed;
         }
