@@ -12,6 +12,7 @@
 #include <time.h>
 #include <unistd.h>
 #include "testutil.h"
+#include "reissner/synth.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 #define PD_SANITIZED 1
@@ -500,6 +501,34 @@ START_TEST(pd_sync_deterministic)
 }
 END_TEST
 
+/* The renormalised series in Pd (MATH §10, D25; docs/PD.md): a 10 N strike of steel-e2 (8 modes)
+ * puts its own indicator ρ_rn near 0.06, above REISSNER_RENORM_RHO_LIMIT: the warning names it and
+ * what helps, the status outlet sends `renormalised RHO WARNINGS` (on the crossing and on `info`),
+ * and the Kirchhoff–Carrier ratio (far above 1 here: the truncated series' domain) neither warns
+ * nor counts. */
+START_TEST(pd_renormalised_indicator)
+{
+    if (pd_skip("pd_renormalised_indicator")) return;
+    static const char *const files[] = {"renorm.pd", "renorm.ini", NULL};
+    pdrun r;
+    pd_setup(&r, files);
+    pd_run(&r, "renorm.pd", 1, NULL);
+    char *log = slurp(r.log);
+    const char *w = strstr(log, "remaining-error indicator rho_rn ");
+    ck_assert_msg(w && strstr(log, "strike softer"), "no indicator warning:\n%s", log);
+    double rho = 0, kc = 0, kcw = -1;
+    const char *st = strstr(log, "status: renormalised ");
+    ck_assert_msg(st && sscanf(st, "status: renormalised %lf", &rho) == 1, "no status:\n%s", log);
+    ck_assert_msg(rho > REISSNER_RENORM_RHO_LIMIT, "rho_rn %g", rho);
+    ck_assert_msg(strstr(st + 1, "status: renormalised "), "no status on info:\n%s", log);
+    ck_assert_ptr_null(strstr(log, "warning: convergence: Kirchhoff"));
+    const char *c = strstr(log, "status: convergence ");
+    ck_assert_msg(c && sscanf(c, "status: convergence %lf %lf", &kc, &kcw) == 2, "%s", log);
+    ck_assert_msg(kc > 1 && kcw == 0, "kc %g, %g warnings", kc, kcw);
+    free(log);
+}
+END_TEST
+
 Suite *pd_suite(void)
 {
     Suite *s = suite_create("pd");
@@ -513,6 +542,7 @@ Suite *pd_suite(void)
     tcase_add_test(tc, pd_polyphony);
     tcase_add_test(tc, pd_load_warning);
     tcase_add_test(tc, pd_sync_deterministic);
+    tcase_add_test(tc, pd_renormalised_indicator);
     suite_add_tcase(s, tc);
     return s;
 }
