@@ -50,8 +50,8 @@ static double *full_gamma(const reissner_model *m)
     char err[REISSNER_ERRLEN];
     const size_t nn = (size_t)m->rn_n * (size_t)m->rn_n;
     double *G = malloc(nn * sizeof *G);
-    ck_assert_msg(rs_renorm_gamma(&m->scene, &m->modal, m->rn_n, m->rn_mode, G, err) == 0, "%s",
-                  err);
+    ck_assert_msg(rs_renorm_gamma(&m->scene, &m->modal, m->rn_n, m->rn_mode, G, NULL, err) == 0,
+                  "%s", err);
     return G;
 }
 

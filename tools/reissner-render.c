@@ -348,9 +348,11 @@ int main(int argc, char **argv)
             reissner_synth_get_status(syn, &ss);
             if (sc->series == REISSNER_SERIES_RENORMALISED)
                 printf("convergence: renormalised series, largest frequency shift %.3g cents, %lu "
-                       "clamps; Kirchhoff-Carrier pitch-glide ratio max %.3g (the truncated "
-                       "series' domain, not this one's)",
-                       ss.renorm_cents_max, ss.renorm_clamps, ss.kc_ratio_max);
+                       "clamps; remaining-error indicator rho_rn max %.3g (limit %g, "
+                       REISSNER_RENORM_RHO_MEANING "); Kirchhoff-Carrier pitch-glide ratio max "
+                       "%.3g (the truncated series' domain, not this one's)",
+                       ss.renorm_cents_max, ss.renorm_clamps, ss.renorm_rho_max,
+                       REISSNER_RENORM_RHO_LIMIT, ss.kc_ratio_max);
             else
                 printf("convergence: Kirchhoff-Carrier pitch-glide ratio max %.3g (the series' "
                        "domain ends near 1)",
@@ -358,10 +360,20 @@ int main(int argc, char **argv)
             if (sc->order >= 3) printf("; rho31 = |u3|/|u1| max %.3g", ss.rho31_max);
             if (ss.spin_max > 0) printf("; rigid spin max %.3g rad", ss.spin_max);
             printf("\n");
-            if (sc->order >= 3 && ss.rho31_max > REISSNER_RHO31_LIMIT)
+            if (sc->order >= 3 && sc->series == REISSNER_SERIES_RENORMALISED &&
+                ss.rho31_max > REISSNER_RHO31_RENORM_LIMIT)
+                fprintf(stderr, "reissner-render: warning: rho31 reached %.3g (> %g): the "
+                                "renormalised order 3's correction is no longer small and no "
+                                "longer improves on its order 1 here (measured: reissner-bench "
+                                "--domain); use synth.order = 1 or 2 (renormalised), lower "
+                                "excite.amplitude or add loss\n",
+                        ss.rho31_max, REISSNER_RHO31_RENORM_LIMIT);
+            else if (sc->order >= 3 && sc->series != REISSNER_SERIES_RENORMALISED &&
+                     ss.rho31_max > REISSNER_RHO31_LIMIT)
                 fprintf(stderr, "reissner-render: warning: rho31 reached %.3g (> %g): order 3 no "
                                 "longer improves on order 1 here (measured: reissner-bench "
-                                "--domain); lower excite.amplitude or add loss\n",
+                                "--domain); use synth.series = renormalised (the resonators "
+                                "glide), lower excite.amplitude or add loss\n",
                         ss.rho31_max, REISSNER_RHO31_LIMIT);
             printf("faults: %lu\n", ss.faults);
         }
@@ -403,12 +415,17 @@ int main(int argc, char **argv)
         reissner_synth_get_status(syn, &ss);
         if (reissner_model_scene(model)->order >= 3 && ss.rho31_max > REISSNER_RHO31_DIVERGED &&
             !keep_diverged) {
+            const int rn = reissner_model_scene(model)->series == REISSNER_SERIES_RENORMALISED;
             fprintf(stderr,
                     "reissner-render: error: the series diverged: rho31 reached %.3g (> %g; its "
-                    "domain ends near %g), so %s is not the string's motion: lower "
-                    "excite.amplitude, add loss, use synth.order = 1 or synth.engine = reference "
+                    "domain ends near %g), so %s is not the string's motion: use %s, lower "
+                    "excite.amplitude, add loss, or synth.engine = reference "
                     "(--keep-diverged keeps it with exit status 0)\n",
-                    ss.rho31_max, REISSNER_RHO31_DIVERGED, REISSNER_RHO31_LIMIT, outpath);
+                    ss.rho31_max, REISSNER_RHO31_DIVERGED,
+                    rn ? REISSNER_RHO31_RENORM_LIMIT : REISSNER_RHO31_LIMIT, outpath,
+                    rn ? "synth.order = 1 or 2 (renormalised: the order-3 correction is what "
+                         "diverged)"
+                       : "synth.series = renormalised (the resonators glide)");
             if (rc == 0) rc = 3;
         }
     }

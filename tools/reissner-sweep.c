@@ -1075,7 +1075,9 @@ static void write_record(FILE *f, int r, const base_t *b, const row_result *res)
         jkey(f, "spin_max"), jnum(f, ss.spin_max), fputc(',', f);
         jkey(f, "spin_warnings"), fprintf(f, "%lu,", ss.spin_warnings);
         jkey(f, "renorm_cents_max"), jnum(f, ss.renorm_cents_max), fputc(',', f);
-        jkey(f, "renorm_clamps"), fprintf(f, "%lu},", ss.renorm_clamps);
+        jkey(f, "renorm_clamps"), fprintf(f, "%lu,", ss.renorm_clamps);
+        jkey(f, "renorm_rho_max"), jnum(f, ss.renorm_rho_max), fputc(',', f);
+        jkey(f, "renorm_rho_warnings"), fprintf(f, "%lu},", ss.renorm_rho_warnings);
         jkey(f, "faults"), fprintf(f, "%lu", ss.faults);
     }
     if (res->rendered && G.ref) {
@@ -1255,10 +1257,13 @@ static int run_row(int r, const base_t *b, row_result *res, char *errbuf)
             goto failed;
         }
         if (s->order >= 3 && ss.rho31_max > REISSNER_RHO31_DIVERGED) {
+            const int rn = s->series == REISSNER_SERIES_RENORMALISED;
             bprintf(e2, sizeof e2, "the series diverged: rho31 reached %.3g (> %g; its domain "
-                     "ends near %g): lower excite.amplitude, add loss, use synth.order = 1 or "
-                     "synth.engine = reference", ss.rho31_max, REISSNER_RHO31_DIVERGED,
-                     REISSNER_RHO31_LIMIT);
+                     "ends near %g): use %s, lower excite.amplitude, add loss, or synth.engine = "
+                     "reference", ss.rho31_max, REISSNER_RHO31_DIVERGED,
+                     rn ? REISSNER_RHO31_RENORM_LIMIT : REISSNER_RHO31_LIMIT,
+                     rn ? "synth.order = 1 or 2 (renormalised)"
+                        : "synth.series = renormalised (the resonators glide)");
             goto failed;
         }
     } else {

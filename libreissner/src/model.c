@@ -109,6 +109,7 @@ void reissner_model_free(reissner_model *m)
     free(m->kc_w);
     free(m->rn_mode);
     free(m->rn_gamma);
+    free(m->rn_e3);
     free(m);
 }
 
@@ -239,6 +240,8 @@ static int renorm_take(reissner_model *m, const reissner_model *prev)
         if (p->family != q->family || p->branch != q->branch || p->k != q->k) return 0;
     }
     memcpy(m->rn_gamma, prev->rn_gamma, (size_t)m->rn_n * (size_t)m->rn_n * sizeof *m->rn_gamma);
+    if (prev->rn_e3)
+        memcpy(m->rn_e3, prev->rn_e3, (size_t)m->rn_n * (size_t)m->rn_n * sizeof *m->rn_e3);
     m->rn_pairs = prev->rn_pairs;
     m->rn_budget_db = prev->rn_budget_db;
     return 1;
@@ -261,7 +264,8 @@ static reissner_status renorm_plan(reissner_model *m, const reissner_model *prev
     }
     const size_t nn = (size_t)(m->rn_n > 0 ? m->rn_n : 1);
     m->rn_gamma = calloc(nn * nn, sizeof *m->rn_gamma);
-    if (!m->rn_gamma) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
+    m->rn_e3 = calloc(nn * nn, sizeof *m->rn_e3);
+    if (!m->rn_gamma || !m->rn_e3) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
     m->rn_pairs = m->rn_n * (m->rn_n - 1) / 2;
     m->rn_budget_db = -INFINITY;
     if (renorm_take(m, prev)) return REISSNER_OK;
@@ -269,14 +273,14 @@ static reissner_status renorm_plan(reissner_model *m, const reissner_model *prev
      * synth.tolerance = 0 and for a continuous input (excite.kind = signal: no design strike,
      * any mode may be driven at resonance) */
     if (s->tolerance == 0 || s->excite_kind != REISSNER_EXCITE_STRIKE)
-        return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, err);
+        return rs_renorm_gamma(s, mb, m->rn_n, m->rn_mode, m->rn_gamma, m->rn_e3, err);
     double *w = malloc((3 + (size_t)m->n_out) * nn * sizeof *w);
     if (!w) return rs_error(err, REISSNER_ENOMEM, "model: out of memory");
     rs_renorm_select sel;
     renorm_weights(m, w, &sel);
     m->rn_budget_db = rs_gamma_budget_db(s->tolerance);
     reissner_status st = rs_renorm_gamma_select(s, mb, m->rn_n, m->rn_mode, &sel, m->rn_gamma,
-                                                &m->rn_pairs, err);
+                                                m->rn_e3, &m->rn_pairs, err);
     free(w);
     return st;
 }

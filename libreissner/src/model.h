@@ -32,6 +32,7 @@ struct reissner_model {
     double *rn_gamma;
     int rn_pairs;       /* pairs j < k whose Γ_kj, Γ_jk were computed (D26), of rn_n(rn_n − 1)/2 */
     double rn_budget_db; /* the skipped pairs' budget (D26), dB re the output; -INF: every pair */
+    double *rn_e3; /* rn_n × rn_n: the non-resonant order-3 energy's coefficients (D25) */
     int D;         /* internal steps between source evaluations (synth.source_interval, or auto) */
     double time_err_db; /* the measured error of (M, D) against M = N, D = 1 (plan.c), dB re the
                            output; -INF when not measured */

@@ -55,7 +55,9 @@ typedef struct {
      * its domain (pitch glide no longer small over the decay time). */
     double kc_ratio;          /* at the end of the last block */
     double kc_ratio_max;      /* largest since creation or reset */
-    unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 */
+    unsigned long kc_warnings;/* blocks that ended with kc_ratio > 1 (the truncated series only:
+                                 the renormalised series holds the glide in its resonators, so
+                                 kc_ratio is not its domain; see renorm_rho) */
     /* Same-parity ratio (N ≥ 3): ρ31 = √(⟨E3⟩/⟨E1⟩), E_n = Σ_j ω_j² η_nj² + η̇_nj² the modal energy
      * norm of order n, ⟨·⟩ a 50 ms leaky average; 0 below order 3.  Threshold
      * REISSNER_RHO31_LIMIT, calibrated against the reference (reissner-bench --domain, default
@@ -63,7 +65,8 @@ typedef struct {
      * ρ31 = 1 is reached at 4.25 N, 0.8 of that edge (MATH §5's prototype: 0.5–0.55). */
     double rho31;             /* at the end of the last block */
     double rho31_max;
-    unsigned long rho31_warnings; /* blocks that ended with rho31 > REISSNER_RHO31_LIMIT */
+    unsigned long rho31_warnings; /* blocks that ended with rho31 > REISSNER_RHO31_LIMIT (the
+                                     renormalised series: > REISSNER_RHO31_RENORM_LIMIT) */
     /* The feeding set (orders ≥ 2, MATH §6): the share of the order-1 slope energy
      * Σ q_j² c_j² (η_j² + η̇_j²/ω_j²) that lies in the modes that do not feed the products, at the
      * end of the last block (0 at order 1 or when every mode feeds).  Above feed_budget (the
@@ -88,6 +91,20 @@ typedef struct {
     double renorm_cents;
     double renorm_cents_max;
     unsigned long renorm_clamps;
+    /* synth.series = renormalised: the engine's own indicator of its remaining error (MATH §10,
+     * D25), ρ_rn = √(E3/E1): the energy norm E3 of the fast, non-resonant order-3 response the
+     * renormalised order 1 (and 2) leave out — every mode's steady response to the harmonics of
+     * the cubic coupling other than the resonant ones, whose coefficients the plan's harmonic
+     * balance computes beside Γ — against E1 = Σ_a ω_a² A_a², the energy of the gliding motion.
+     * Evaluated every 1024 samples with the amplitudes of the coefficient update (D21) and at
+     * the first update after the input; while the input is active every 1024 samples on the
+     * state's amplitude estimate (so that a continuous input has one; a strike is held from its
+     * first sample, 0, until its end).  It scales as A² (F² for a strike); for a single mode it
+     * is (√5/12) δω/ω.  At small strikes it is the error itself (see the limit below).  All 0 for
+     * the truncated series, which has kc_ratio and rho31 instead. */
+    double renorm_rho;            /* at the end of the last block */
+    double renorm_rho_max;        /* largest since creation or reset */
+    unsigned long renorm_rho_warnings; /* blocks that ended with renorm_rho > the limit */
 } reissner_synth_status;
 
 /* Above this ρ31 the order-3 series is at the edge of its domain (see the status above). */
@@ -96,6 +113,27 @@ typedef struct {
  * (secular terms); reissner-render treats a run that reaches it as diverged (an error, exit
  * status 3, unless --keep-diverged). */
 #define REISSNER_RHO31_DIVERGED 10.0
+/* The renormalised order 3 (MATH §10, D27): its ρ31 measures the fast, non-resonant correction
+ * itself (no secular term).  Above this limit the correction is no longer small and order 3 is
+ * worse than the renormalised order 1: calibrated on reissner-bench --domain (steel-e2, 8 modes,
+ * x2 at 0.3): at 10 N ρ31 = 0.065–0.068 and order 3 equals order 1 (−8.6 against −8.7 dB
+ * lossless over 0.3 s, +2.0 both lossy over 2 s); at 30 N ρ31 = 2.3–14 and it is worse (+19.3
+ * against −1.3 dB, +5.2 against +2.9 dB).  Above REISSNER_RHO31_DIVERGED a renormalised order-3
+ * run is treated as diverged too (30 N lossless: 14). */
+#define REISSNER_RHO31_RENORM_LIMIT 0.3
+/* Above this ρ_rn the renormalised series' error against the exact reference exceeds about
+ * −20 dB: calibrated on the playing-dynamics tables of reissner-bench --domain (8 modes, twist
+ * fixed, x2 at 0.3; docs/ACCURACY.md): the −20 dB edge lies at ρ_rn = 0.012 on steel-e2 with its
+ * loss over 2 s (0.026 lossless over 0.3 s) and near 0.01 on nylon-g3 (lossless 0.3 s,
+ * extrapolated from 3 N).  Below about 1e-3 the relative L2 error on x2 is ρ_rn itself, within
+ * −2 dB (steel-e2) to +5 dB (nylon-g3: the strike sets its first axial mode ringing, and that
+ * ring's difference tones with the transverse modes, which ρ_rn does not hold, add to it);
+ * above, the remaining frequency error's phase takes over and the error grows faster than ρ_rn.
+ * REISSNER_RENORM_RHO_MEANING is what the tools print about it. */
+#define REISSNER_RENORM_RHO_LIMIT 0.01
+#define REISSNER_RENORM_RHO_MEANING                                                            \
+    "where its error against the exact reference reaches about -20 dB: steel-e2 over 2 s, "    \
+    "nylon-g3 over 0.3 s, reissner-bench --domain"
 REISSNER_API void reissner_synth_get_status(const reissner_synth *s, reissner_synth_status *st);
 
 /* Modal state of order `order` (1..synth.order): η_nj, η̇_nj of the dynamic modes in model order
