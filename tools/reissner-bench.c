@@ -604,6 +604,7 @@ static void usage(FILE *f)
             "                      [--cache DIR] [--truth 8|full]\n"
             "       reissner-bench --domain [--preset NAME] [--quick] [--csv FILE]\n"
             "                      [--plot PREFIX] [--cache DIR]\n"
+            "       reissner-bench --polar [--preset NAME] [--quick] [--csv FILE] [--cache DIR]\n"
             "       reissner-bench --reference [--quick] [--csv FILE]\n"
             "  Order-1 synth cost (ns per output sample) against the number of modes, beside a\n"
             "  bare two-pole resonator bank of the same size (the floor), interleaved, medians;\n"
@@ -627,6 +628,11 @@ static void usage(FILE *f)
             "                lossy 2 s, x2 and support.f1, the glide of partial 1, the -40/-20 dB\n"
             "                edges (CSV: a second block);\n"
             "                --plot PREFIX draws PREFIX-dynamics.png\n"
+            "  --polar       non-planar strikes (strike turned 0, 20, 45 deg about the axis;\n"
+            "                8 modes per family): truncated orders 1, 3 and the renormalised\n"
+            "                order 1 (its degenerate pairs turned, MATH D28) against the\n"
+            "                reference, 0.3-10 N, lossless 0.3 s and (not --quick) lossy 2 s:\n"
+            "                x2 and x3 errors, glide of partial 1, out-of-plane leak\n"
             "  --reference   the exact reference solver: CPU and wall seconds of compute per\n"
             "                second of sound of both integrators (default and 8-mode scenes,\n"
             "                0.001-10 N), unconverged steps, and the stiff integrator's error\n"
@@ -642,12 +648,13 @@ int abench_accuracy(const char *preset, int quick, FILE *csv, const char *plot_p
 int abench_domain(const char *preset, int quick, FILE *csv, const char *plot_prefix,
                   const char *cache_dir);
 int rbench_reference(int quick, FILE *csv); /* common_rbench.c */
+int pbench_polar(const char *preset, int quick, FILE *csv, const char *cache_dir); /* pbench */
 void abench_set_truth_full(int on);         /* common_abench.c */
 
 int main(int argc, char **argv)
 {
     const char *csv = NULL, *plot = NULL, *preset = "steel-e2", *cache = "reissner-ref-cache";
-    int quick = 0, orders = 0, accuracy = 0, domain = 0, reference = 0;
+    int quick = 0, orders = 0, accuracy = 0, domain = 0, reference = 0, polar = 0;
     double decay = 0;
     char err[REISSNER_ERRLEN], msg[REISSNER_ERRLEN + 64];
     for (int i = 1; i < argc; i++) {
@@ -661,6 +668,8 @@ int main(int argc, char **argv)
             orders = 1;
         } else if (!strcmp(a, "--accuracy")) {
             accuracy = 1;
+        } else if (!strcmp(a, "--polar")) {
+            polar = 1;
         } else if (!strcmp(a, "--domain")) {
             domain = 1;
         } else if (!strcmp(a, "--reference")) {
@@ -714,6 +723,16 @@ int main(int argc, char **argv)
             return fail(msg);
         }
         int rc = rbench_reference(quick, cf) ? 1 : 0;
+        if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
+        return rc;
+    }
+    if (polar) {
+        FILE *cf = NULL;
+        if (csv && !(cf = fopen(csv, "w"))) {
+            snprintf(msg, sizeof msg, "--csv '%s': cannot open for writing", csv);
+            return fail(msg);
+        }
+        int rc = pbench_polar(preset, quick, cf, cache) ? 1 : 0;
         if (cf && fclose(cf) != 0) rc = fail("--csv: write failed");
         return rc;
     }

@@ -214,12 +214,23 @@ struct rs_renorm {
     unsigned long clamps;
     unsigned long updates; /* ticks that rewrote the coefficients */
     double cents;
+    /* degenerate polarisations (D28) */
+    double *pj;         /* per mode: its input projection in the current (turned) frame */
+    double *oc;         /* n_out × n: its output coefficients in the current frame */
+    int *od;            /* n_out: the derivative an output reads (0 for the support) */
+    int npair, polar;   /* pairs; 1: turned into their principal axes at every update */
+    int *pa;            /* 2 × npair: the pair's modes (b2's, b3's) */
+    double *pc, *ps;    /* per pair: cos, sin of the frame's angle (slot a holds u, b holds v) */
+    double *pl;         /* per mode: the principal squared amplitude of its slot */
+    double *Gp;         /* n × n: Γ with the pair's cross-term of the principal frame */
+    double *om2m;       /* per mode: Ω² in the model's frame (the pair's mean), for D24 */
 };
 
 void rs_renorm_free(rs_renorm *r)
 {
     if (!r) return;
     free(r->bi), free(r->mj), free(r->K), free(r->w02), free(r->th_e);
+    free(r->pj), free(r->od), free(r->pa), free(r->pc), free(r->Gp);
     free(r);
 }
 
@@ -233,7 +244,7 @@ unsigned long rs_renorm_updates(const rs_renorm *r) { return r->updates; }
 static void coefs(rs_renorm *r, int a, double W2, int inputs)
 {
     const rs_bank_view *b = &r->b;
-    const int i = r->bi[a], j = r->mj[a];
+    const int i = r->bi[a];
     const double sg = r->sg[a], rr = r->r[a], h = r->h;
     const double wd = sqrt(W2 - sg * sg), th = wd * h;
     double c, sn;
@@ -259,7 +270,7 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
     if (inputs) {
         /* ZOH: γ = A⁻¹(Φ − I)e2 = ((1 − Φ00)/Ω², Φ01); FOH: γ1 = A⁻¹(γ/h − e2), γ0 = γ − γ1.
          * 1 − Φ00 loses (Ω h)² of relative precision (1e-4 at 82 Hz: 1e-12 relative). */
-        const double p = b->proj[j];
+        const double p = r->pj[a];
         const double gx = (1.0 - f00) * iW2, gv = f01;
         if (r->foh) {
             const double y0 = gx * r->ih, y1 = gv * r->ih - 1.0;
@@ -271,11 +282,191 @@ static void coefs(rs_renorm *r, int a, double W2, int inputs)
         }
     }
     for (int o = 0; o < b->n_out; o++)
-        if (b->acc[o]) b->cx[(size_t)o * b->nd + i] = -W2 * b->outc[(size_t)o * b->n_model + j];
+        if (b->acc[o]) b->cx[(size_t)o * b->nd + i] = -W2 * r->oc[(size_t)o * r->n + a];
 }
+
+
+/* ---- degenerate polarisations (D28) ----------------------------------------------------------
+ * A pair (a, b) of modes of one frequency (b2 and b3 of one wavenumber of a round section) is
+ * carried in a turned frame: slot a holds the coordinate u along cos α φ_a + sin α φ_b, slot b the
+ * coordinate v along −sin α φ_a + cos α φ_b.  At every update the frame turns into the principal
+ * axes of the pair's amplitude tensor P = Re(Z Z^H) (Z the complex amplitudes), where the resonant
+ * cubic term of the pair, Γ_c (Z^H Z) Z + (Γ_s − Γ_c)(Z^T Z) Z̄, is diagonal. */
+
+/* The input projection and output coefficients of every mode in its current frame, and the bank's
+ * output weights on x (value outputs) and v (rate and acceleration outputs) of the pairs' slots
+ * (an acceleration output's weight on x, −Ω² c, is coefs'). */
+static void polar_weights(rs_renorm *r)
+{
+    const rs_bank_view *b = &r->b;
+    const int n = r->n;
+    for (int a = 0; a < n; a++) {
+        r->pj[a] = b->proj[r->mj[a]];
+        for (int o = 0; o < b->n_out; o++)
+            r->oc[(size_t)o * n + a] = b->outc[(size_t)o * b->n_model + r->mj[a]];
+    }
+    for (int q = 0; q < r->npair; q++) {
+        const int a = r->pa[2 * q], c = r->pa[2 * q + 1];
+        const double co = r->pc[q], si = r->ps[q];
+        const double pa = r->pj[a], pb = r->pj[c];
+        r->pj[a] = co * pa + si * pb, r->pj[c] = -si * pa + co * pb;
+        for (int o = 0; o < b->n_out; o++) {
+            double *ca = &r->oc[(size_t)o * n + a], *cb = &r->oc[(size_t)o * n + c];
+            const double u = co * *ca + si * *cb, v = -si * *ca + co * *cb;
+            *ca = u, *cb = v;
+            for (int t = 0; t < 2; t++) {
+                const int m = t ? c : a, i = r->bi[m];
+                const double w = t ? v : u;
+                const size_t k = (size_t)o * b->nd + (size_t)i;
+                if (r->od[o] == 0) b->cx[k] = w;
+                else if (r->od[o] == 1) b->cv[k] = w;
+                else b->cv[k] = -2.0 * r->sg[m] * w;
+            }
+        }
+    }
+}
+
+/* Turn every pair into the principal axes of P (D28): from the slots' states, with the squared
+ * amplitudes of D21 (x² + ((ẋ + σx)/ω_d)² per slot, ω_d the slot's current one) generalised to
+ * the tensor P = X X^T + Y Y^T, X = (x_a, x_b), Y = ((ẋ + σx)/ω_d)_{a,b}; the turn δ with
+ * tan 2δ = 2 P_ab/(P_aa − P_bb) (u the major axis), applied to the states and the frame; the
+ * principal values to r->pl.  No turn when P is isotropic to 1e-12 (any frame is principal). */
+static void polar_align(rs_renorm *r)
+{
+    rs_bank_view *b = &r->b;
+    int turned = 0;
+    for (int q = 0; q < r->npair; q++) {
+        const int a = r->pa[2 * q], c = r->pa[2 * q + 1], ia = r->bi[a], ic = r->bi[c];
+        const double sg = r->sg[a];
+        const double xa = b->x[ia], xc = b->x[ic];
+        const double ya = (b->v[ia] + sg * xa) / sqrt(r->om2[a] - sg * sg),
+                     yc = (b->v[ic] + sg * xc) / sqrt(r->om2[c] - sg * sg);
+        const double paa = xa * xa + ya * ya, pcc = xc * xc + yc * yc, pac = xa * xc + ya * yc;
+        const double dd = paa - pcc, hh = sqrt(dd * dd + 4.0 * pac * pac), tr = paa + pcc;
+        r->pl[a] = 0.5 * (tr + hh), r->pl[c] = 0.5 * (tr - hh);
+        if (!(hh > 1e-12 * tr) || pac == 0.0) {
+            r->pl[a] = paa, r->pl[c] = pcc; /* isotropic, or principal already */
+            continue;
+        }
+        /* cos δ, sin δ from cos 2δ = dd/hh, sin 2δ = 2 pac/hh (|δ| ≤ π/2) */
+        const double c2 = dd / hh;
+        const double cd = sqrt(0.5 * (1.0 + c2)), sd = (pac < 0 ? -1.0 : 1.0) * sqrt(0.5 * (1.0 - c2));
+        const double va = b->v[ia], vc = b->v[ic];
+        b->x[ia] = cd * xa + sd * xc, b->x[ic] = -sd * xa + cd * xc;
+        b->v[ia] = cd * va + sd * vc, b->v[ic] = -sd * va + cd * vc;
+        /* the frame's angle α + δ, renormalised (no drift of |(cos, sin)|) */
+        double co = r->pc[q] * cd - r->ps[q] * sd, si = r->ps[q] * cd + r->pc[q] * sd;
+        const double k = 1.0 / sqrt(co * co + si * si);
+        r->pc[q] = co * k, r->ps[q] = si * k;
+        turned = 1;
+    }
+    if (turned) polar_weights(r);
+}
+
+/* After the input: the pairs' squared amplitudes of D21 are their principal values (at the middle
+ * of the coming interval, as D21's). */
+static void polar_amplitudes(const rs_renorm *r, double *w)
+{
+    for (int q = 0; q < r->npair; q++)
+        for (int t = 0; t < 2; t++) {
+            const int a = r->pa[2 * q + t];
+            w[a] = r->pl[a] * r->rmid[a];
+        }
+}
+
+/* Ω² in the model's frame: a pair's mean over its principal squared amplitudes (D24's runtime
+ * carries the pair unturned: exact for a linearly polarised pair, whose minor amplitude is 0). */
+static void polar_model_omega(rs_renorm *r)
+{
+    memcpy(r->om2m, r->om2, (size_t)r->n * sizeof *r->om2m);
+    for (int q = 0; q < r->npair; q++) {
+        const int a = r->pa[2 * q], c = r->pa[2 * q + 1];
+        const double s = r->pl[a] + r->pl[c];
+        const double m = s > 0 ? (r->pl[a] * r->om2[a] + r->pl[c] * r->om2[c]) / s
+                               : 0.5 * (r->om2[a] + r->om2[c]);
+        r->om2m[a] = r->om2m[c] = m;
+    }
+}
+
+/* Back to the model's own frame (reset, or the turn switched off): the states turned back. */
+static void polar_unturn(rs_renorm *r)
+{
+    rs_bank_view *b = &r->b;
+    for (int q = 0; q < r->npair; q++) {
+        const int ia = r->bi[r->pa[2 * q]], ic = r->bi[r->pa[2 * q + 1]];
+        const double co = r->pc[q], si = r->ps[q];
+        const double xa = b->x[ia], xc = b->x[ic], va = b->v[ia], vc = b->v[ic];
+        b->x[ia] = co * xa - si * xc, b->x[ic] = si * xa + co * xc;
+        b->v[ia] = co * va - si * vc, b->v[ic] = si * va + co * vc;
+        r->pc[q] = 1.0, r->ps[q] = 0.0;
+        r->pl[r->pa[2 * q]] = r->pl[r->pa[2 * q + 1]] = 0.0;
+    }
+    polar_weights(r);
+}
+
+/* The degenerate pairs of the renormalised modes (D28): modes of the two bending families, same
+ * branch and wavenumber, ω equal within 1e-9 and σ alike, with Γ symmetric under the exchange
+ * (Γ_aa = Γ_bb, Γ_ab = Γ_ba and every other mode's row and column alike, within 1e-6 of the
+ * row's largest: the section's symmetry).  Allocates r->pa (may be empty). */
+static int polar_find(rs_renorm *r, const reissner_model *m)
+{
+    const int n = r->n;
+    const double *G = m->rn_gamma;
+    r->pa = calloc((size_t)(n > 0 ? n : 1), sizeof *r->pa);
+    if (!r->pa) return -1;
+    int *used = calloc((size_t)(n > 0 ? n : 1), sizeof *used);
+    if (!used) return -1;
+    for (int a = 0; a < n; a++) {
+        const reissner_mode *ma = &m->modal.modes[r->mj[a]];
+        if (ma->family != REISSNER_FAM_PLANE2 || used[a]) continue;
+        for (int c = 0; c < n; c++) {
+            const reissner_mode *mc = &m->modal.modes[r->mj[c]];
+            if (mc->family != REISSNER_FAM_PLANE3 || used[c] || mc->branch != ma->branch ||
+                mc->k != ma->k || !(fabs(mc->omega - ma->omega) <= 1e-9 * ma->omega) ||
+                !(fabs(r->sg[a] - r->sg[c]) <= 1e-9 * (r->sg[a] + ma->omega)))
+                continue;
+            double big = 0;
+            for (int e = 0; e < n; e++)
+                big = fmax(big, fmax(fabs(G[(size_t)a * n + e]), fabs(G[(size_t)c * n + e])));
+            int sym = big > 0;
+            const double tol = 1e-6 * big;
+            sym = sym && fabs(G[(size_t)a * n + a] - G[(size_t)c * n + c]) <= tol &&
+                  fabs(G[(size_t)a * n + c] - G[(size_t)c * n + a]) <= tol;
+            for (int e = 0; e < n && sym; e++) {
+                if (e == a || e == c) continue;
+                /* a mode of another family sees a and b alike and they see it alike (the
+                 * bending modes' rows are the other pairs': alike by the same symmetry) */
+                const int fe = m->modal.modes[r->mj[e]].family;
+                if (fe == REISSNER_FAM_PLANE2 || fe == REISSNER_FAM_PLANE3) continue;
+                sym = fabs(G[(size_t)a * n + e] - G[(size_t)c * n + e]) <= tol &&
+                      fabs(G[(size_t)e * n + a] - G[(size_t)e * n + c]) <= tol;
+            }
+            if (!sym) continue;
+            r->pa[2 * r->npair] = a, r->pa[2 * r->npair + 1] = c;
+            r->npair++;
+            used[a] = used[c] = 1;
+            break;
+        }
+    }
+    free(used);
+    return 0;
+}
+
+int rs_renorm_pairs(const rs_renorm *r) { return r ? r->npair : 0; }
+
+void rs_renorm_set_polar(rs_renorm *r, int on)
+{
+    if (!r) return;
+    if (!on && r->polar) polar_unturn(r);
+    r->polar = on != 0;
+    for (int a = 0; a < r->n; a++) coefs(r, a, r->om2[a], 1);
+}
+
+const double *rs_renorm_omega2_model(const rs_renorm *r) { return r->npair ? r->om2m : r->om2; }
 
 void rs_renorm_rebase(rs_renorm *r)
 {
+    polar_weights(r); /* the view's p_j and output coefficients, in the pairs' frames */
     const rs_bank_view *b = &r->b;
     for (int a = 0; a < r->n; a++) {
         const double sg = b->sig[r->mj[a]], w02 = r->w02[a];
@@ -295,6 +486,7 @@ void rs_renorm_rebase(rs_renorm *r)
 
 void rs_renorm_reset(rs_renorm *r)
 {
+    if (r->npair) polar_unturn(r); /* (the caller zeroes the states) */
     for (int a = 0; a < r->n; a++) {
         r->om2[a] = r->w02[a];
         coefs(r, a, r->w02[a], 1);
@@ -316,6 +508,7 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
     const rs_bank_view *b = &r->b;
     const int n = r->n;
     double *w = r->w;
+    if (r->npair && r->polar) polar_align(r); /* degenerate pairs: principal axes (D28) */
     /* the weights of the coupling: q_j² (instantaneous, D22) or A_j² (D21) */
     for (int a = 0; a < n; a++) {
         const double x = b->x[r->bi[a]], v = b->v[r->bi[a]];
@@ -331,7 +524,8 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
             w[a] = (x * x + y * y / (r->om2[a] - r->sg[a] * r->sg[a])) * r->rmid[a];
         }
     }
-    const double *G = active ? r->K : r->G;
+    if (r->npair && r->polar && !active) polar_amplitudes(r, w);
+    const double *G = active ? r->K : r->npair && r->polar ? r->Gp : r->G;
     double rmax = 1.0, rmin = 1.0;
     for (int a = 0; a < n; a++) {
         const double *g = G + (size_t)a * n;
@@ -354,6 +548,7 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
         if (q < rmin) rmin = q;
     }
     r->cents = 600.0 * fmax(log2(rmax), -log2(rmin));
+    if (r->npair) polar_model_omega(r);
     r->updates++;
     return active ? 0 : r->interval - 1;
 }
@@ -388,6 +583,21 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
     r->sg = r->w02 + nn, r->r = r->sg + nn, r->om2 = r->r + nn, r->w = r->om2 + nn;
     r->lo2 = r->w + nn, r->hi2 = r->lo2 + nn;
     r->c_e = r->th_e + nn, r->s_e = r->c_e + nn, r->rmid = r->s_e + nn;
+    /* D28: the frames (identity), the current weights, the outputs' derivatives */
+    const size_t no = (size_t)(b->n_out > 0 ? b->n_out : 1);
+    r->pj = calloc(nn * (3 + no), sizeof *r->pj);
+    r->od = calloc(no, sizeof *r->od);
+    r->Gp = calloc(nn * nn, sizeof *r->Gp);
+    if (!r->pj || !r->od || !r->Gp) {
+        rs_renorm_free(r);
+        return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+    }
+    r->pl = r->pj + nn, r->om2m = r->pl + nn, r->oc = r->om2m + nn;
+    for (int o = 0; o < b->n_out; o++) {
+        const reissner_output *ou = &m->scene.outputs[o];
+        r->od[o] = ou->kind == REISSNER_OUT_SUPPORT ? 0 : ou->deriv;
+    }
+    r->polar = 1;
     for (int a = 0; a < n; a++) r->th_e[a] = -1.0; /* no exact pair yet */
     for (int a = 0; a < n; a++) {
         const int j = m->rn_mode[a];
@@ -403,6 +613,25 @@ reissner_status rs_renorm_create(const reissner_model *m, const rs_bank_view *b,
         r->om2[a] = r->w02[a];
         for (int c = 0; c < n; c++)
             r->K[(size_t)a * n + c] = (a == c ? 4.0 / 3.0 : 2.0) * m->rn_gamma[(size_t)a * n + c];
+        r->sg[a] = b->sig[j];
+    }
+    memcpy(r->Gp, m->rn_gamma, nn * nn * sizeof *r->Gp);
+    if (polar_find(r, m)) {
+        rs_renorm_free(r);
+        return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+    }
+    r->pc = calloc(2 * (size_t)(r->npair > 0 ? r->npair : 1), sizeof *r->pc);
+    if (!r->pc) {
+        rs_renorm_free(r);
+        return rs_error(err, REISSNER_ENOMEM, "renormalised series: out of memory (%d modes)", n);
+    }
+    r->ps = r->pc + (r->npair > 0 ? r->npair : 1);
+    for (int q = 0; q < r->npair; q++) {
+        /* the pair's cross-term in its principal frame, 2Γ_c − Γ_s (D28) */
+        const int a = r->pa[2 * q], c = r->pa[2 * q + 1];
+        r->pc[q] = 1.0;
+        r->Gp[(size_t)a * n + c] = 2.0 * m->rn_gamma[(size_t)a * n + c] - m->rn_gamma[(size_t)a * n + a];
+        r->Gp[(size_t)c * n + a] = 2.0 * m->rn_gamma[(size_t)c * n + a] - m->rn_gamma[(size_t)c * n + c];
     }
     rs_renorm_rebase(r);
     r->clamps = 0;

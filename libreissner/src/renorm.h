@@ -24,12 +24,13 @@ typedef struct {
     const int *idx;                      /* model index of bank mode i */
     double *p00, *p01, *p10, *p11;       /* Φ */
     double *a0x, *a0v, *a1x, *a1v;       /* γ0 p_j, γ1 p_j */
-    const double *x, *v;                 /* state */
+    double *x, *v;                       /* state (a degenerate pair's is turned, D28) */
     double *cx;                          /* n_out × nd output weights on x */
     int n_out, n_model;                  /* output channels, the model's modes */
     const unsigned char *acc;            /* n_out: 1 if channel o reads η̈ (its cx holds −Ω² c) */
     const double *outc;                  /* n_out × (model modes) linear output coefficients */
     const double *proj, *sig;            /* per model mode: p_j, σ_j (the light settings) */
+    double *cv;                          /* n_out × nd output weights on v */
 } rs_bank_view;
 
 typedef struct rs_renorm rs_renorm;
@@ -67,6 +68,15 @@ unsigned long rs_renorm_updates(const rs_renorm *r);
  * `ainterval` samples while it is active, and the cheap (1) or exact (0) coefficients; the
  * defaults are RS_RENORM_INTERVAL, RS_RENORM_AINTERVAL and cheap. */
 void rs_renorm_configure(rs_renorm *r, int interval, int ainterval, int cheap);
+/* Degenerate polarisations (D28): the pairs found (b2 and b3 of one wavenumber, one frequency,
+ * symmetric Γ), and for measurements the turn into the principal axes switched off (0: the
+ * pair's two modes held as independent modes, D21/D22 alone) or on (1, the default). */
+int rs_renorm_pairs(const rs_renorm *r);
+void rs_renorm_set_polar(rs_renorm *r, int on);
+/* Ω² per renormalised mode a in the model's own (unturned) frame, for the runtime of orders
+ * ≥ 2 (D24): rs_renorm_omega2's, except that both modes of a turned pair get its mean weighted
+ * by the principal squared amplitudes (exact for a linearly polarised pair, D28). */
+const double *rs_renorm_omega2_model(const rs_renorm *r);
 /* The renormalised runtime of a synth (NULL for the truncated series), for measurements; synth.c */
 struct reissner_synth;
 rs_renorm *rs_synth_renorm(struct reissner_synth *s);

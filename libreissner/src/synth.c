@@ -209,7 +209,7 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
                         m->scene.outputs[o].deriv == 2;
         const rs_bank_view bv = {s->nd, s->idx, s->p00, s->p01, s->p10, s->p11, s->a0x, s->a0v,
                                  s->a1x, s->a1v, s->x, s->v, s->cx, s->n_out, m->modal.n, s->acc,
-                                 s->outc, s->proj, s->sig};
+                                 s->outc, s->proj, s->sig, s->cv};
         reissner_status st = rs_renorm_create(m, &bv, &s->rn, err);
         if (st) {
             reissner_synth_free(s);
@@ -586,7 +586,7 @@ static void delay_outputs(reissner_synth *s, double *const *out, size_t n)
 /* The schedule's Ω² to the runtime of orders ≥ 2 (applied at its next chunk's start). */
 static void rn_push(reissner_synth *s)
 {
-    const double *w2 = rs_renorm_omega2(s->rn);
+    const double *w2 = rs_renorm_omega2_model(s->rn);
     const reissner_model *m = s->m;
     for (int a = 0; a < m->rn_n; a++) s->rn_om2[m->rn_mode[a]] = w2[a];
     rs_volterra_set_omega1(s->vol, s->rn_om2);
