@@ -454,6 +454,28 @@ static int polar_find(rs_renorm *r, const reissner_model *m)
 
 int rs_renorm_pairs(const rs_renorm *r) { return r ? r->npair : 0; }
 
+void rs_renorm_state_to_model(const rs_renorm *r, double *eta, double *etadot)
+{
+    for (int q = 0; q < r->npair; q++) {
+        const int ja = r->mj[r->pa[2 * q]], jc = r->mj[r->pa[2 * q + 1]];
+        const double co = r->pc[q], si = r->ps[q];
+        double *z[2] = {eta, etadot};
+        for (int t = 0; t < 2; t++) {
+            if (!z[t]) continue;
+            const double u = z[t][ja], v = z[t][jc];
+            z[t][ja] = co * u - si * v, z[t][jc] = si * u + co * v;
+        }
+    }
+}
+
+void rs_renorm_state_set(rs_renorm *r)
+{
+    if (!r->npair) return;
+    for (int q = 0; q < r->npair; q++) r->pc[q] = 1.0, r->ps[q] = 0.0;
+    polar_weights(r);
+    for (int a = 0; a < r->n; a++) coefs(r, a, r->om2[a], 1);
+}
+
 void rs_renorm_set_polar(rs_renorm *r, int on)
 {
     if (!r) return;

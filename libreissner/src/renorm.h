@@ -72,6 +72,11 @@ void rs_renorm_configure(rs_renorm *r, int interval, int ainterval, int cheap);
  * symmetric Γ), and for measurements the turn into the principal axes switched off (0: the
  * pair's two modes held as independent modes, D21/D22 alone) or on (1, the default). */
 int rs_renorm_pairs(const rs_renorm *r);
+/* The bank's order-1 state (eta, etadot over the model's modes, either NULL) as read in the
+ * pairs' turned frames, turned back into the model's frame; and, after the caller set the bank's
+ * state in the model's frame, the frames back to it (weights rewritten).  No allocation. */
+void rs_renorm_state_to_model(const rs_renorm *r, double *eta, double *etadot);
+void rs_renorm_state_set(rs_renorm *r);
 void rs_renorm_set_polar(rs_renorm *r, int on);
 /* Ω² per renormalised mode a in the model's own (unturned) frame, for the runtime of orders
  * ≥ 2 (D24): rs_renorm_omega2's, except that both modes of a turned pair get its mean weighted

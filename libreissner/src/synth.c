@@ -274,6 +274,7 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
         if (eta) eta[s->idx[i]] = s->x[i];
         if (etadot) etadot[s->idx[i]] = s->v[i];
     }
+    if (s->rn) rs_renorm_state_to_model(s->rn, eta, etadot); /* turned pairs (MATH D28) */
     return REISSNER_OK;
 }
 
@@ -381,6 +382,7 @@ reissner_status reissner_synth_set_state(reissner_synth *s, int order, const dou
         s->x[i] = eta[s->idx[i]];
         s->v[i] = etadot[s->idx[i]];
     }
+    if (s->rn) rs_renorm_state_set(s->rn); /* the pairs' frames back to the model's (D28) */
     return REISSNER_OK;
 }
 
