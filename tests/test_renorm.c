@@ -151,7 +151,7 @@ START_TEST(renorm_coefficients_exact)
         const rs_bank_view bv = {nd,      idx,     arr[0], arr[1], arr[2], arr[3],
                                  arr[4],  arr[5],  arr[6], arr[7], arr[8], arr[9],
                                  arr[10], 1,       mb->n,  acc,    outc,   proj,
-                                 sig};
+                                 sig,     arr[11]};
         rs_renorm *r;
         ck_assert_msg(rs_renorm_create(m, &bv, &r, err) == 0, "%s", err);
         for (int cheap = 0; cheap <= 1; cheap++) {

@@ -335,6 +335,105 @@ START_TEST(rnpolar_state_frame)
 }
 END_TEST
 
+/* The frequency of x over NS samples at fs from its zero crossings (first to last, linear
+ * interpolation), in rad/s */
+static double crossing_omega(const double *x, int ns, double fs)
+{
+    double first = -1, last = -1;
+    int nz = 0;
+    for (int t = 1; t < ns; t++)
+        if ((x[t - 1] > 0) != (x[t] > 0)) {
+            const double tc = (t - 1 + x[t - 1] / (x[t - 1] - x[t])) / fs;
+            if (first < 0) first = tc;
+            last = tc, nz++;
+        }
+    ck_assert_int_ge(nz, 6);
+    return RS_PI * (nz - 1) / (last - first);
+}
+
+/* A circular whirl (D28's elliptical part, which no planar strike tests): mode 1 of both
+ * polarisations a quarter period apart, η_b2 = A, η̇_b3 = ω A (steel-e2, 2 modes per family,
+ * twist fixed, lossless, free for 0.1 s = 8 periods).  By the pair's resonant form its frequency
+ * is Ω² = ω² + 2Γ_c A² (Kirchhoff–Carrier: κ|q|², constant on a circle), where D21 alone gives
+ * ω² + (Γ_s + Γ_c) A² (25 % more shift for Γ_c = 2/3 Γ_s).  Asserted, with A for a shift of
+ * about 1 % (Γ_s A² = 0.02 ω²): the reference's shift (zero crossings of η_b2) within 2 % of
+ * 2Γ_c A² (D20's harmonic balance is first order in A²: the bar backbone's 1 %, and the whirl
+ * hands some energy to the axial and torsion modes), the engine's within 2 % of the reference's,
+ * and without the turn more than 15 % off.  Measured: reference 6.788 rad/s, 2Γ_c A² 6.835
+ * (0.7 %), engine 6.790 (0.03 % of the reference's), without the turn 8.424 (+24 %). */
+START_TEST(rnpolar_whirl)
+{
+    reissner_scene s = scene("renormalised", 45, 1);
+    tu_set(&s, "synth.modes", "2");
+    char err[REISSNER_ERRLEN];
+    reissner_model *m;
+    ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+    const reissner_modal *mb = reissner_model_modal(m);
+    int j2 = -1, j3 = -1;
+    for (int j = 0; j < mb->n; j++)
+        if (mb->modes[j].k == 1 && mb->modes[j].branch == REISSNER_BRANCH_MAIN) {
+            if (mb->modes[j].family == REISSNER_FAM_PLANE2) j2 = j;
+            if (mb->modes[j].family == REISSNER_FAM_PLANE3) j3 = j;
+        }
+    ck_assert(j2 >= 0 && j3 >= 0);
+    const double w = mb->modes[j2].omega, Gs = reissner_model_gamma(m, j2, j2),
+                 Gc = reissner_model_gamma(m, j2, j3);
+    const double A = sqrt(0.02 * w * w / Gs);
+    enum { NS = 4800 };
+    static double xr[NS], xe[NS], xo[NS];
+    /* the reference */
+    reissner_reference *r;
+    ck_assert_msg(reissner_reference_create(&s, &r, err) == 0, "%s", err);
+    const reissner_modal *rb = reissner_reference_modal(r);
+    int r2 = -1, r3 = -1;
+    for (int j = 0; j < rb->n; j++)
+        if (rb->modes[j].k == 1 && rb->modes[j].branch == REISSNER_BRANCH_MAIN) {
+            if (rb->modes[j].family == REISSNER_FAM_PLANE2) r2 = j;
+            if (rb->modes[j].family == REISSNER_FAM_PLANE3) r3 = j;
+        }
+    ck_assert(r2 >= 0 && r3 >= 0);
+    double *eta = calloc((size_t)rb->n, sizeof *eta), *etad = calloc((size_t)rb->n, sizeof *etad);
+    eta[r2] = A, etad[r3] = w * A;
+    reissner_reference_set_state(r, eta, etad);
+    double y[REISSNER_MAX_OUTPUTS], *op[REISSNER_MAX_OUTPUTS], zero[1] = {0.0};
+    for (int o = 0; o < REISSNER_MAX_OUTPUTS; o++) op[o] = &y[o];
+    for (int t = 0; t < NS; t++) {
+        ck_assert_int_eq(reissner_reference_process(r, zero, op, 1), REISSNER_OK);
+        reissner_reference_get_state(r, eta, etad);
+        xr[t] = eta[r2];
+    }
+    reissner_reference_free(r);
+    free(eta), free(etad);
+    /* the engine, with and without the turn */
+    eta = calloc((size_t)mb->n, sizeof *eta), etad = calloc((size_t)mb->n, sizeof *etad);
+    for (int pass = 0; pass < 2; pass++) {
+        reissner_synth *sy;
+        ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+        if (pass) rs_renorm_set_polar(rs_synth_renorm(sy), 0);
+        memset(eta, 0, (size_t)mb->n * sizeof *eta), memset(etad, 0, (size_t)mb->n * sizeof *etad);
+        eta[j2] = A, etad[j3] = w * A;
+        ck_assert_int_eq(reissner_synth_set_state(sy, 1, eta, etad), REISSNER_OK);
+        double b2[1], b3[1], *ob[2] = {b2, b3};
+        for (int t = 0; t < NS; t++) {
+            ck_assert_int_eq(reissner_synth_process(sy, NULL, ob, 1), REISSNER_OK);
+            ck_assert_int_eq(reissner_synth_get_state(sy, 1, eta, etad), REISSNER_OK);
+            (pass ? xo : xe)[t] = eta[j2];
+        }
+        reissner_synth_free(sy);
+    }
+    free(eta), free(etad);
+    const double fs = s.sample_rate;
+    const double sr = crossing_omega(xr, NS, fs) - w, se = crossing_omega(xe, NS, fs) - w,
+                 so = crossing_omega(xo, NS, fs) - w, pred = sqrt(w * w + 2 * Gc * A * A) - w;
+    TU_REPORT("whirl: shift reference %.4f, 2Gc A^2 %.4f, engine %.4f, without the turn %.4f "
+              "rad/s (Gc/Gs %.4f)\n", sr, pred, se, so, Gc / Gs);
+    ck_assert_msg(fabs(sr / pred - 1) < 0.02, "reference %.4g against 2Gc A^2 %.4g", sr, pred);
+    ck_assert_msg(fabs(se / sr - 1) < 0.02, "engine %.4g against the reference %.4g", se, sr);
+    ck_assert_msg(fabs(so / sr - 1) > 0.15, "without the turn %.4g", so);
+    reissner_model_free(m);
+}
+END_TEST
+
 Suite *rnpolar_suite(void)
 {
     Suite *s = suite_create("rnpolar");
@@ -344,6 +443,7 @@ Suite *rnpolar_suite(void)
     tcase_add_loop_test(tc, rnpolar_reference_45, 0, 2);
     tcase_add_loop_test(tc, rnpolar_symmetry_engine, 0, 2);
     tcase_add_test(tc, rnpolar_state_frame);
+    tcase_add_test(tc, rnpolar_whirl);
     suite_add_tcase(s, tc);
     return s;
 }

@@ -328,8 +328,89 @@ done:
     return rc;
 }
 
+/* The CPU seconds (thread clock) of rendering len samples of s's strike from rest, blocks of 256 */
+static double pb_cpu(reissner_synth *sy, const reissner_scene *s, size_t len, double *sink)
+{
+    enum { B = 256 };
+    double in[B], b0[B], b1[B], *out[2] = {b0, b1};
+    reissner_synth_reset(sy);
+    const double c0 = bu_cpu_now();
+    for (size_t pos = 0; pos < len; pos += B) {
+        const size_t n = len - pos < B ? len - pos : B;
+        reissner_scene_excitation(s, s->sample_rate, pos, n, in);
+        reissner_synth_process(sy, in, out, n);
+        *sink += b0[n - 1];
+    }
+    return bu_cpu_now() - c0;
+}
+
+/* The cost of the turned pairs: the preset (its loss) struck at 45°, 8 / 16 / 32 modes per
+ * family, the bank (truncated order 1) and the renormalised order 1 rendered interleaved over the
+ * strike and 50 ms (the window of --orders) and over 1 s; CPU medians of 7 (3 quick). */
+static int pb_cost(const char *preset, int quick, FILE *csv)
+{
+    char err[REISSNER_ERRLEN];
+    static const int caps[] = {8, 16, 32};
+    const int reps = quick ? 3 : 7;
+    printf("\nCost of the turned pairs (MATH D28): %s, the preset's loss, struck at 45 deg, x2 and x3 "
+           "at 0.3;\nns per output sample (thread CPU, medians of %d, interleaved): the bank "
+           "(truncated order 1)\nagainst the renormalised order 1, over the strike and 50 ms and "
+           "over 1 s\n\n%14s %9s %9s %7s %9s %9s %7s\n",
+           preset, reps, "modes/family", "bank", "renorm", "ratio", "bank 1s", "renorm 1s",
+           "ratio");
+    if (csv) fprintf(csv, "\nmodes_per_family,seconds,bank_ns,renorm_ns,ratio\n");
+    for (int ci = 0; ci < 3; ci++) {
+        reissner_scene s;
+        char cv[16];
+        snprintf(cv, sizeof cv, "%d", caps[ci]);
+        if (reissner_scene_preset(&s, preset, err) || pb_set(&s, "synth.modes", cv, err) ||
+            pb_set(&s, "excite.direction", "0 1 1", err) ||
+            pb_set(&s, "listen.quantity", "x2, x3", err) ||
+            pb_set(&s, "listen.position", "0.3, 0.3", err)) {
+            fprintf(stderr, "reissner-bench: %s\n", err);
+            return 1;
+        }
+        reissner_model *m[2] = {NULL, NULL};
+        reissner_synth *sy[2] = {NULL, NULL};
+        int rc = 0;
+        for (int k = 0; k < 2 && !rc; k++) {
+            reissner_scene v = s;
+            if (pb_set(&v, "synth.series", k ? "renormalised" : "truncated", err) ||
+                reissner_model_create(&v, &m[k], err) || reissner_synth_create(m[k], &sy[k], err))
+                rc = 1;
+        }
+        double res[2][2] = {{0, 0}, {0, 0}}, sink = 0;
+        for (int w = 0; w < 2 && !rc; w++) {
+            const size_t len = (size_t)((w ? 1.0 : 0.05) * s.sample_rate);
+            double t[2][7];
+            for (int r = 0; r < reps; r++)
+                for (int k = 0; k < 2; k++) t[k][r] = pb_cpu(sy[k], &s, len, &sink);
+            for (int k = 0; k < 2; k++) {
+                qsort(t[k], (size_t)reps, sizeof t[k][0], bu_cmp_double);
+                res[w][k] = 1e9 * t[k][reps / 2] / (double)len;
+            }
+        }
+        for (int k = 0; k < 2; k++) {
+            reissner_synth_free(sy[k]);
+            reissner_model_free(m[k]);
+        }
+        if (rc) {
+            fprintf(stderr, "reissner-bench: %s\n", err);
+            return 1;
+        }
+        printf("%14d %9.1f %9.1f %7.2f %9.1f %9.1f %7.2f\n", caps[ci], res[0][0], res[0][1],
+               res[0][1] / res[0][0], res[1][0], res[1][1], res[1][1] / res[1][0]);
+        if (csv)
+            for (int w = 0; w < 2; w++)
+                fprintf(csv, "%d,%g,%.3f,%.3f,%.4f\n", caps[ci], w ? 1.0 : 0.05, res[w][0],
+                        res[w][1], res[w][1] / res[w][0]);
+    }
+    return 0;
+}
+
 int pbench_polar(const char *preset, int quick, FILE *csv, const char *cache_dir)
 {
+    if (pb_cost(preset, quick, csv)) return 1;
     if (pb_table(preset, quick, 0, csv, cache_dir)) return 1;
     return quick ? 0 : pb_table(preset, quick, 1, csv, cache_dir);
 }
