@@ -346,25 +346,29 @@ static double pb_cpu(reissner_synth *sy, const reissner_scene *s, size_t len, do
 
 /* The cost of the turned pairs: the preset (its loss) struck at 45°, 8 / 16 / 32 modes per
  * family, the bank (truncated order 1) and the renormalised order 1 rendered interleaved over the
- * strike and 50 ms (the window of --orders) and over 1 s; CPU medians of 7 (3 quick). */
+ * strike and 50 ms (the window of --orders) and over 1 s; then the planar strike with 16 / 32 / 64
+ * modes (banks of the same size without pairs: the turn's own share); CPU medians of 7 (3
+ * quick). */
 static int pb_cost(const char *preset, int quick, FILE *csv)
 {
     char err[REISSNER_ERRLEN];
-    static const int caps[] = {8, 16, 32};
+    /* 45° with 8/16/32 per family, then planar with 16/32/64 (the same bank sizes, no pair) */
+    static const int caps[] = {8, 16, 32, 16, 32, 64};
     const int reps = quick ? 3 : 7;
     printf("\nCost of the turned pairs (MATH D28): %s, the preset's loss, struck at 45 deg, x2 and x3 "
            "at 0.3;\nns per output sample (thread CPU, medians of %d, interleaved): the bank "
            "(truncated order 1)\nagainst the renormalised order 1, over the strike and 50 ms and "
-           "over 1 s\n\n%14s %9s %9s %7s %9s %9s %7s\n",
-           preset, reps, "modes/family", "bank", "renorm", "ratio", "bank 1s", "renorm 1s",
-           "ratio");
-    if (csv) fprintf(csv, "\nmodes_per_family,seconds,bank_ns,renorm_ns,ratio\n");
-    for (int ci = 0; ci < 3; ci++) {
+           "over 1 s;\nbelow, the planar strike on banks of the same size (no pair)\n\n"
+           "%6s %12s %9s %9s %7s %9s %9s %7s\n",
+           preset, reps, "strike", "modes/family", "bank", "renorm", "ratio", "bank 1s",
+           "renorm 1s", "ratio");
+    if (csv) fprintf(csv, "\nangle_deg,modes_per_family,seconds,bank_ns,renorm_ns,ratio\n");
+    for (int ci = 0; ci < 6; ci++) {
         reissner_scene s;
         char cv[16];
         snprintf(cv, sizeof cv, "%d", caps[ci]);
         if (reissner_scene_preset(&s, preset, err) || pb_set(&s, "synth.modes", cv, err) ||
-            pb_set(&s, "excite.direction", "0 1 1", err) ||
+            pb_set(&s, "excite.direction", ci < 3 ? "0 1 1" : "0 1 0", err) ||
             pb_set(&s, "listen.quantity", "x2, x3", err) ||
             pb_set(&s, "listen.position", "0.3, 0.3", err)) {
             fprintf(stderr, "reissner-bench: %s\n", err);
@@ -398,12 +402,13 @@ static int pb_cost(const char *preset, int quick, FILE *csv)
             fprintf(stderr, "reissner-bench: %s\n", err);
             return 1;
         }
-        printf("%14d %9.1f %9.1f %7.2f %9.1f %9.1f %7.2f\n", caps[ci], res[0][0], res[0][1],
-               res[0][1] / res[0][0], res[1][0], res[1][1], res[1][1] / res[1][0]);
+        printf("%6s %12d %9.1f %9.1f %7.2f %9.1f %9.1f %7.2f\n", ci < 3 ? "45" : "0",
+               caps[ci], res[0][0], res[0][1], res[0][1] / res[0][0], res[1][0], res[1][1],
+               res[1][1] / res[1][0]);
         if (csv)
             for (int w = 0; w < 2; w++)
-                fprintf(csv, "%d,%g,%.3f,%.3f,%.4f\n", caps[ci], w ? 1.0 : 0.05, res[w][0],
-                        res[w][1], res[w][1] / res[w][0]);
+                fprintf(csv, "%d,%d,%g,%.3f,%.3f,%.4f\n", ci < 3 ? 45 : 0, caps[ci],
+                        w ? 1.0 : 0.05, res[w][0], res[w][1], res[w][1] / res[w][0]);
     }
     return 0;
 }

@@ -330,7 +330,9 @@ static void polar_weights(rs_renorm *r)
  * amplitudes of D21 (x² + ((ẋ + σx)/ω_d)² per slot, ω_d the slot's current one) generalised to
  * the tensor P = X X^T + Y Y^T, X = (x_a, x_b), Y = ((ẋ + σx)/ω_d)_{a,b}; the turn δ with
  * tan 2δ = 2 P_ab/(P_aa − P_bb) (u the major axis), applied to the states and the frame; the
- * principal values to r->pl.  No turn when P is isotropic to 1e-12 (any frame is principal). */
+ * principal values to r->pl.  No turn when P is isotropic to 1e-12 (any frame is principal) or
+ * |δ| ≤ 5e-9 rad (principal to that; the weights are not rewritten: a leak out of the
+ * principal plane below −160 dB). */
 static void polar_align(rs_renorm *r)
 {
     rs_bank_view *b = &r->b;
@@ -350,6 +352,7 @@ static void polar_align(rs_renorm *r)
         }
         /* cos δ, sin δ from cos 2δ = dd/hh, sin 2δ = 2 pac/hh (|δ| ≤ π/2) */
         const double c2 = dd / hh;
+        if (dd > 0 && fabs(pac) <= 0.5e-8 * hh) continue; /* |δ| ≤ 5e-9: principal already */
         const double cd = sqrt(0.5 * (1.0 + c2)), sd = (pac < 0 ? -1.0 : 1.0) * sqrt(0.5 * (1.0 - c2));
         const double va = b->v[ia], vc = b->v[ic];
         b->x[ia] = cd * xa + sd * xc, b->x[ic] = -sd * xa + cd * xc;
