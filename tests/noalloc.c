@@ -100,6 +100,8 @@ END_TEST
 static const char *interval = "0";
 /* synth.series of the runs */
 static const char *series = "truncated";
+/* excite.direction of the runs (NULL: the preset's) */
+static const char *direction = NULL;
 
 /* Heap calls of reissner_synth_process over `blocks` blocks of the scene's strike (and the
  * ring-out after it), for one preset, order, strategy and mode cap; -1 if the scene is refused
@@ -117,10 +119,12 @@ static long process_heap_calls(const char *preset, int order, const char *strate
     ck_assert_int_eq(reissner_scene_set(&s, "synth.strategy", strategy, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.source_interval", interval, err), 0);
     ck_assert_int_eq(reissner_scene_set(&s, "synth.series", series, err), 0);
+    if (direction) ck_assert_int_eq(reissner_scene_set(&s, "excite.direction", direction, err), 0);
     reissner_model *m;
     reissner_synth *sy;
-    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s series %s", preset,
-             order, strategy, modes, interval, series);
+    snprintf(what, nwhat, "%s order %d strategy %s modes %d source_interval %s series %s%s%s",
+             preset, order, strategy, modes, interval, series, direction ? " direction " : "",
+             direction ? direction : "");
     if (reissner_model_create(&s, &m, err) != REISSNER_OK) return -1;
     ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s: %s", what, err);
     const int no = reissner_model_n_outputs(m);
@@ -180,6 +184,18 @@ START_TEST(process_never_allocates)
                 fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
             }
         }
+    /* a strike out of the principal plane: the b2/b3 pairs turn at every update (MATH D28) */
+    direction = "0 1 1";
+    for (int order = 1; order <= 2; order++) {
+        long c = process_heap_calls(presets[0], order, "auto", 8, 24, what, sizeof what);
+        ck_assert_msg(c >= 0, "%s: refused", what);
+        runs++;
+        if (c > 0) {
+            failures++;
+            fprintf(stderr, "noalloc: %s: %ld heap calls in process\n", what, c);
+        }
+    }
+    direction = NULL;
     series = "truncated";
     fprintf(stderr, "noalloc: %d configurations, %d with heap calls in process\n", runs,
             failures);
