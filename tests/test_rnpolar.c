@@ -434,6 +434,49 @@ START_TEST(rnpolar_whirl)
 }
 END_TEST
 
+/* Order 2 on the renormalised state (D24) with turned pairs: the runtime of orders ≥ 2 carries
+ * the pairs unturned, both modes at the pair's mean Ω² (D28), exact for the linear polarisation
+ * of a planar strike in any direction.  A 45° strike at 3 N (lossless, 0.1 s): x2, x3 at 0.3 are
+ * the planar x2 times cos/sin 45°, and support.f1 (the axial phantoms, even in the turn) the planar
+ * one, within −120 dB (measured −283.6 and −264.8 dB; before D28, by reissner-render over 0.3 s,
+ * −15.3 and −14.0 dB). */
+START_TEST(rnpolar_order2_symmetry)
+{
+    enum { NS = 4800 };
+    static double a[3][NS], p[3][NS], in[NS];
+    for (int pass = 0; pass < 2; pass++) {
+        reissner_scene s = scene("renormalised", pass ? 0 : 45, 3);
+        tu_set(&s, "synth.order", "2");
+        tu_set(&s, "listen.quantity", "x2, x3, support.f1");
+        tu_set(&s, "listen.position", "0.3, 0.3, 0");
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        reissner_synth *sy;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+        ck_assert_int_eq(rs_renorm_pairs(rs_synth_renorm(sy)), pass ? 0 : 8);
+        reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+        double (*y)[NS] = pass ? p : a;
+        double *out[3] = {y[0], y[1], y[2]};
+        ck_assert_int_eq(reissner_synth_process(sy, in, out, NS), REISSNER_OK);
+        reissner_synth_free(sy);
+        reissner_model_free(m);
+    }
+    const double c45 = sqrt(0.5);
+    double e = 0, n = 0, ef = 0, nf = 0;
+    for (int i = 0; i < NS; i++) {
+        e += (a[0][i] - c45 * p[0][i]) * (a[0][i] - c45 * p[0][i]) +
+             (a[1][i] - c45 * p[0][i]) * (a[1][i] - c45 * p[0][i]);
+        n += p[0][i] * p[0][i];
+        ef += (a[2][i] - p[2][i]) * (a[2][i] - p[2][i]), nf += p[2][i] * p[2][i];
+    }
+    const double dx = 10 * log10(e / n + 1e-300), df = 10 * log10(ef / nf + 1e-300);
+    TU_REPORT("order 2, 45 deg, 3 N, 100 ms: x2, x3 against the planar turned %.1f dB, support.f1 "
+              "%.1f dB\n", dx, df);
+    ck_assert_msg(dx < -120 && df < -120, "x2, x3 %.1f dB, support.f1 %.1f dB", dx, df);
+}
+END_TEST
+
 Suite *rnpolar_suite(void)
 {
     Suite *s = suite_create("rnpolar");
@@ -444,6 +487,7 @@ Suite *rnpolar_suite(void)
     tcase_add_loop_test(tc, rnpolar_symmetry_engine, 0, 2);
     tcase_add_test(tc, rnpolar_state_frame);
     tcase_add_test(tc, rnpolar_whirl);
+    tcase_add_test(tc, rnpolar_order2_symmetry);
     suite_add_tcase(s, tc);
     return s;
 }
