@@ -477,6 +477,42 @@ START_TEST(rnpolar_order2_symmetry)
 }
 END_TEST
 
+/* A light retune while the turned pairs ring (the loss, 50 ms after a 45° strike at 3 N): the
+ * bank's weights are rewritten in the model's frame and D28 turns the pairs' back (rs_renorm_rebase);
+ * the render stays the planar strike's (retuned alike) turned, within −150 dB over 0.1 s
+ * (measured −284.5 dB; with the pairs' weights left in the model's frame after the retune, as a
+ * mutation of rs_renorm_rebase: −5.8 dB). */
+START_TEST(rnpolar_retune_turned)
+{
+    enum { NS = 4800, NR = 2400 };
+    static double a[2][NS], p[2][NS], in[NS];
+    for (int pass = 0; pass < 2; pass++) {
+        reissner_scene s = scene("renormalised", pass ? 0 : 45, 3), t;
+        t = s;
+        tu_set(&t, "loss.sigma0", "3");
+        char err[REISSNER_ERRLEN];
+        reissner_model *m;
+        reissner_synth *sy;
+        ck_assert_msg(reissner_model_create(&s, &m, err) == 0, "%s", err);
+        ck_assert_msg(reissner_synth_create(m, &sy, err) == 0, "%s", err);
+        reissner_scene_excitation(&s, s.sample_rate, 0, NS, in);
+        double (*y)[NS] = pass ? p : a;
+        double *o1[2] = {y[0], y[1]}, *o2[2] = {y[0] + NR, y[1] + NR};
+        ck_assert_int_eq(reissner_synth_process(sy, in, o1, NR), REISSNER_OK);
+        ck_assert_msg(reissner_synth_retune(sy, &t, err) == 0, "%s", err);
+        ck_assert_int_eq(reissner_synth_process(sy, in + NR, o2, NS - NR), REISSNER_OK);
+        reissner_synth_free(sy);
+        reissner_model_free(m);
+    }
+    const double c45 = sqrt(0.5);
+    double t2[NS], t3[NS];
+    for (int i = 0; i < NS; i++) t2[i] = c45 * p[0][i], t3[i] = c45 * p[0][i];
+    const double e = err_db(a[0], a[1], t2, t3, NS);
+    TU_REPORT("retune while turned: 45 deg against the planar turned %.1f dB\n", e);
+    ck_assert_msg(e < -150, "%.1f dB", e);
+}
+END_TEST
+
 Suite *rnpolar_suite(void)
 {
     Suite *s = suite_create("rnpolar");
@@ -488,6 +524,7 @@ Suite *rnpolar_suite(void)
     tcase_add_test(tc, rnpolar_state_frame);
     tcase_add_test(tc, rnpolar_whirl);
     tcase_add_test(tc, rnpolar_order2_symmetry);
+    tcase_add_test(tc, rnpolar_retune_turned);
     suite_add_tcase(s, tc);
     return s;
 }
