@@ -210,7 +210,7 @@ reissner_status reissner_synth_create(const reissner_model *m, reissner_synth **
                         m->scene.outputs[o].deriv == 2;
         const rs_bank_view bv = {s->nd, s->idx, s->p00, s->p01, s->p10, s->p11, s->a0x, s->a0v,
                                  s->a1x, s->a1v, s->x, s->v, s->cx, s->n_out, m->modal.n, s->acc,
-                                 s->outc, s->proj, s->sig};
+                                 s->outc, s->proj, s->sig, s->cv};
         reissner_status st = rs_renorm_create(m, &bv, &s->rn, err);
         if (st) {
             reissner_synth_free(s);
@@ -277,6 +277,7 @@ reissner_status reissner_synth_get_state(const reissner_synth *s, int order, dou
         if (eta) eta[s->idx[i]] = s->x[i];
         if (etadot) etadot[s->idx[i]] = s->v[i];
     }
+    if (s->rn) rs_renorm_state_to_model(s->rn, eta, etadot); /* turned pairs (MATH D28) */
     return REISSNER_OK;
 }
 
@@ -384,6 +385,7 @@ reissner_status reissner_synth_set_state(reissner_synth *s, int order, const dou
         s->x[i] = eta[s->idx[i]];
         s->v[i] = etadot[s->idx[i]];
     }
+    if (s->rn) rs_renorm_state_set(s->rn); /* the pairs' frames back to the model's (D28) */
     return REISSNER_OK;
 }
 
@@ -590,7 +592,7 @@ static void delay_outputs(reissner_synth *s, double *const *out, size_t n)
 /* The schedule's Ω² to the runtime of orders ≥ 2 (applied at its next chunk's start). */
 static void rn_push(reissner_synth *s)
 {
-    const double *w2 = rs_renorm_omega2(s->rn), *w2f = rs_renorm_omega2_feeding(s->rn);
+    const double *w2 = rs_renorm_omega2_model(s->rn), *w2f = rs_renorm_omega2_feeding(s->rn);
     const reissner_model *m = s->m;
     const int nm = m->modal.n;
     for (int a = 0; a < m->rn_n; a++)
