@@ -2,6 +2,7 @@
 #ifndef REISSNER_TOOLS_BENCH_UTIL_H
 #define REISSNER_TOOLS_BENCH_UTIL_H
 #include <time.h>
+#include "reissner/scene.h"
 
 /* Monotonic wall time in seconds (needs _POSIX_C_SOURCE >= 199309L in the including file). */
 static inline double bu_now(void)
@@ -26,4 +27,11 @@ static inline int bu_cmp_double(const void *a, const void *b)
     double x = *(const double *)a, y = *(const double *)b;
     return (x > y) - (x < y);
 }
+
+/* The exact reference of scene s (its excitation; two output channels) at the output rate, ns
+ * samples into r0, r1: from the cache dir (keyed by the scene's text, M, ns and the library's
+ * version) or computed at M·fs through the synth's decimator and cached; *secs its compute
+ * (0 from the cache).  0, or -1 with err (e.g. the reference did not converge).  common_abench.c */
+int bench_reference_cached(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
+                           double *r1, double *secs, char *err);
 #endif

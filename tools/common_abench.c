@@ -93,10 +93,15 @@ void abench_set_truth_full(int on) { ab_truth_full = on; }
 static int ab_reference(const reissner_scene *s0, int M, int ns, const char *dir, double *r0,
                         double *r1, double *secs, char *err)
 {
-    char path[1024];
     reissner_scene sfull = *s0;
     if (ab_truth_full && reissner_scene_set(&sfull, "synth.modes", "0", err)) return -1;
-    const reissner_scene *s = &sfull; /* the cache key is this scene's text */
+    return bench_reference_cached(&sfull, M, ns, dir, r0, r1, secs, err);
+}
+
+int bench_reference_cached(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
+                           double *r1, double *secs, char *err)
+{
+    char path[1024]; /* the cache key is this scene's text */
     snprintf(path, sizeof path, "%s/ref-%016llx.bin", dir,
              (unsigned long long)ab_key(s, M, ns));
     FILE *f = fopen(path, "rb");

@@ -38,70 +38,6 @@ static int pb_setd(reissner_scene *s, const char *k, double v, char *err)
     return pb_set(s, k, b, err);
 }
 
-/* FNV-1a of the scene as written, plus M and the length (the key of --domain's cache) */
-static uint64_t pb_key(const reissner_scene *s, int M, int ns)
-{
-    uint64_t h = 1469598103934665603ull;
-    FILE *f = tmpfile();
-    if (f) {
-        reissner_scene_write(s, f);
-        fprintf(f, "M=%d ns=%d lib=%s\n", M, ns, reissner_version());
-        rewind(f);
-        int c;
-        while ((c = fgetc(f)) != EOF) h = (h ^ (uint64_t)(unsigned char)c) * 1099511628211ull;
-        fclose(f);
-    }
-    return h;
-}
-
-/* The reference's two channels (ns samples at the output rate), from the cache or computed at
- * M·fs through the synth's decimator; *secs its compute (0 from the cache). */
-static int pb_reference(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
-                        double *r1, double *secs, char *err)
-{
-    char path[1024];
-    snprintf(path, sizeof path, "%s/ref-%016llx.bin", dir, (unsigned long long)pb_key(s, M, ns));
-    FILE *f = fopen(path, "rb");
-    *secs = 0;
-    if (f) {
-        size_t a = fread(r0, sizeof(double), (size_t)ns, f),
-               b = fread(r1, sizeof(double), (size_t)ns, f);
-        fclose(f);
-        if (a == (size_t)ns && b == (size_t)ns) return 0;
-    }
-    double t0 = bu_now();
-    reissner_reference *ref;
-    reissner_scene sm = *s;
-    if (pb_setd(&sm, "synth.oversample", M, err) || reissner_reference_create(&sm, &ref, err))
-        return -1;
-    double *in = calloc((size_t)ns + 1, sizeof *in);
-    if (!in) {
-        reissner_reference_free(ref);
-        snprintf(err, REISSNER_ERRLEN, "bench: out of memory");
-        return -1;
-    }
-    reissner_scene_excitation(s, s->sample_rate, 0, (size_t)ns + 1, in);
-    int rc = 0;
-    for (int t = 0; t < ns && !rc; t++) {
-        double *zo[2] = {&r0[t], &r1[t]};
-        if (reissner_reference_process(ref, &in[t], zo, 1) != REISSNER_OK) {
-            snprintf(err, REISSNER_ERRLEN, "reference did not converge at sample %d", t);
-            rc = -1;
-        }
-    }
-    free(in);
-    reissner_reference_free(ref);
-    if (rc) return -1;
-    *secs = bu_now() - t0;
-    mkdir(dir, 0777);
-    if ((f = fopen(path, "wb"))) {
-        fwrite(r0, sizeof(double), (size_t)ns, f);
-        fwrite(r1, sizeof(double), (size_t)ns, f);
-        fclose(f);
-    }
-    return 0;
-}
-
 /* One synth run of s over ns samples into y0, y1, aligned with the reference (the synth's
  * latency beyond the reference's decimator removed, the tail zero). */
 static int pb_run(const reissner_scene *s, int ns, double *y0, double *y1, char *err)
@@ -265,7 +201,7 @@ static int pb_table(const char *preset, int quick, int lossy, FILE *csv, const c
                 goto done;
             }
             double secs;
-            if (pb_reference(&s, 3, ns, cache_dir, r0, r1, &secs, err)) {
+            if (bench_reference_cached(&s, 3, ns, cache_dir, r0, r1, &secs, err)) {
                 printf("%4g %6g  (the reference does not converge: %s)\n", angles[ia],
                        forces[iff], err);
                 continue;
