@@ -132,7 +132,8 @@ $(BUILD)/tests/suites.inc: $(TEST_SRC)
 	@printf '%s\n' $(foreach s,$(SUITES),"SUITE($(s))") > $@.tmp
 	@cmp -s $@.tmp $@ || mv $@.tmp $@; rm -f $@.tmp
 
-$(BUILD)/tests/%.o: tests/%.c $(HEADERS) tests/testutil.h
+# (the tests include the library's internal headers too: a change there rebuilds them)
+$(BUILD)/tests/%.o: tests/%.c $(HEADERS) $(wildcard libreissner/src/*.h) tests/testutil.h
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(PRIVATE_CFLAGS) $(ANA_CFLAGS) $(CHECK_CFLAGS) $(TOOL_PKG_CFLAGS) -c $< -o $@
 
