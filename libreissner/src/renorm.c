@@ -515,6 +515,20 @@ const double *rs_renorm_omega2_feeding(const rs_renorm *r) { return r->om2f; }
 unsigned long rs_renorm_updates(const rs_renorm *r) { return r->updates; }
 double rs_renorm_rho(const rs_renorm *r) { return r ? r->rho : 0.0; }
 
+/* Σ_c g[c] w[c] in four partial sums, so that the row product vectorises (Γ's rows, D21; the
+ * indicator's, D25). */
+static double row_dot(const double *restrict g, const double *restrict w, int n)
+{
+    double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
+    int c = 0;
+    for (; c + 3 < n; c += 4) {
+        d0 += g[c] * w[c], d1 += g[c + 1] * w[c + 1];
+        d2 += g[c + 2] * w[c + 2], d3 += g[c + 3] * w[c + 3];
+    }
+    for (; c < n; c++) d0 += g[c] * w[c];
+    return (d0 + d1) + (d2 + d3);
+}
+
 /* D25: ρ_rn = √(E3/E1), E3 = Σ_a u_a² Σ_b e_ab u_b (the non-resonant order-3 response's energy
  * norm, by the plan's harmonic balance), E1 = Σ_a ω_a² u_a, u_a = A_a² (0 at rest; E3 < 0, which
  * only the pairs' truncated cross terms can give, counts as 0).  O(n²), no allocation. */
@@ -524,15 +538,7 @@ static double rn_rho(const rs_renorm *r, const double *u)
     double e1 = 0, e3 = 0;
     for (int a = 0; a < n; a++) {
         if (u[a] == 0.0) continue;
-        const double *e = r->E3 + (size_t)a * n;
-        double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
-        int c = 0;
-        for (; c + 3 < n; c += 4) {
-            d0 += e[c] * u[c], d1 += e[c + 1] * u[c + 1];
-            d2 += e[c + 2] * u[c + 2], d3 += e[c + 3] * u[c + 3];
-        }
-        for (; c < n; c++) d0 += e[c] * u[c];
-        e3 += u[a] * u[a] * ((d0 + d1) + (d2 + d3));
+        e3 += u[a] * u[a] * row_dot(r->E3 + (size_t)a * n, u, n);
         e1 += r->w02[a] * u[a];
     }
     return e1 > 0 && e3 > 0 ? sqrt(e3 / e1) : 0.0;
@@ -877,15 +883,7 @@ int rs_renorm_tick(rs_renorm *r, double f0, double f1)
     double rmax = 1.0, rmin = 1.0;
     for (int a = 0; a < n; a++) {
         const double *g = G + (size_t)a * n;
-        /* four partial sums, so that the row product vectorises */
-        double d0 = 0, d1 = 0, d2 = 0, d3 = 0;
-        int c = 0;
-        for (; c + 3 < n; c += 4) {
-            d0 += g[c] * w[c], d1 += g[c + 1] * w[c + 1];
-            d2 += g[c + 2] * w[c + 2], d3 += g[c + 3] * w[c + 3];
-        }
-        for (; c < n; c++) d0 += g[c] * w[c];
-        const double d = (d0 + d1) + (d2 + d3);
+        const double d = row_dot(g, w, n);
         double W2 = r->w02[a] + d;
         if (!(W2 >= r->lo2[a])) W2 = r->lo2[a], r->clamps++; /* NaN lands here too */
         else if (W2 > r->hi2[a]) W2 = r->hi2[a], r->clamps++;
