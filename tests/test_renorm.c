@@ -906,7 +906,7 @@ END_TEST
  * order 1 at 0.3 and 1 N and 5 dB at 3 N (the output's own cubic term). */
 START_TEST(renorm3_against_reference)
 {
-    const size_t NS = 14400;
+    const size_t NS = tu_quick() ? 4800 : 14400;
     static const double Fs[3] = {0.3, 1.0, 3.0}, lim[3] = {-105, -68, -36};
     const double F = Fs[_i];
     double *ref = malloc(2 * NS * sizeof *ref), *y1 = malloc(2 * NS * sizeof *y1),
@@ -947,10 +947,11 @@ END_TEST
  * truncated order 3 grows 10⁵-fold at 100 N). */
 START_TEST(renorm3_bounded)
 {
-    const size_t NS = 96000;
+    /* quick (valgrind): 1 s, two forces */
+    const size_t NS = tu_quick() ? 48000 : 96000;
     double *y = malloc(2 * NS * sizeof *y);
     const double forces[] = {1, 10, 100, 1000};
-    for (int f = 0; f < 4; f++) {
+    for (int f = tu_quick() ? 1 : 0; f < 4; f += tu_quick() ? 2 : 1) {
         reissner_scene s = scene3("renormalised", 0);
         reissner_synth_status st;
         render_all(&s, forces[f], NS, y, &st, NULL);
