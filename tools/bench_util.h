@@ -1,6 +1,7 @@
 /* Small helpers shared by the benchmark parts of the tools (header only). */
 #ifndef REISSNER_TOOLS_BENCH_UTIL_H
 #define REISSNER_TOOLS_BENCH_UTIL_H
+#include <stddef.h>
 #include <time.h>
 #include "reissner/scene.h"
 
@@ -34,4 +35,8 @@ static inline int bu_cmp_double(const void *a, const void *b)
  * (0 from the cache).  0, or -1 with err (e.g. the reference did not converge).  common_abench.c */
 int bench_reference_cached(const reissner_scene *s, int M, int ns, const char *dir, double *r0,
                            double *r1, double *secs, char *err);
+/* The frequency of partial 1 of y fitted over y[start .. start + len): the lowest refined
+ * partial above 0.6 f_lin within 30 dB of the strongest; NAN when y is not finite there or the
+ * window is shorter than 4096 samples.  common_abench.c */
+double bench_partial1(const double *y, size_t start, size_t len, double fs, double f_lin);
 #endif

@@ -711,7 +711,7 @@ typedef struct {
  * partials above 0.6 f_lin within 30 dB of the strongest of them (least squares over the whole
  * window, reissner_partials; partial 1 glides up, by 19 % at 10 N on steel-e2, and nothing of
  * the transverse motion lies between 0.6 f1 and f1); NAN when y is not finite there. */
-static double ab_partial1(const double *y, size_t start, size_t len, double fs, double f_lin)
+double bench_partial1(const double *y, size_t start, size_t len, double fs, double f_lin)
 {
     for (size_t i = start; i < start + len; i++)
         if (!isfinite(y[i])) return NAN;
@@ -971,14 +971,14 @@ static int ab_dynamics(const char *preset, int quick, int lossy, FILE *csv,
                 for (int j = 0; j < mb->n; j++)
                     if (mb->modes[j].omega > 0 && mb->modes[j].omega < w) w = mb->modes[j].omega;
                 reissner_model_free(m);
-                f_lin = ab_partial1(y0, n0, (size_t)ns - n0, s.sample_rate,
+                f_lin = bench_partial1(y0, n0, (size_t)ns - n0, s.sample_rate,
                                     w / (2 * 3.14159265358979323846));
             }
             for (int rf = k == 0; rf >= 0; rf--) { /* the reference's (with k = 0), the engine's */
                 const double *yy = rf ? r0 : y0, fs = s.sample_rate;
-                double g = lossy ? ab_partial1(yy, 0, nw, fs, f_lin) /
-                                       ab_partial1(yy, (size_t)ns - nw, nw, fs, f_lin)
-                                 : ab_partial1(yy, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
+                double g = lossy ? bench_partial1(yy, 0, nw, fs, f_lin) /
+                                       bench_partial1(yy, (size_t)ns - nw, nw, fs, f_lin)
+                                 : bench_partial1(yy, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
                 q->glide[rf ? AB_NENG : k] = 1200 * log2(g);
             }
             if (k == AB_RN1) q->cents = row.cents, q->clamps = row.clamps, q->rho_rn = row.rho_rn;

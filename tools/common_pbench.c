@@ -85,34 +85,6 @@ done:
     return rc;
 }
 
-/* Partial 1 of y over [start, start + len): the lowest refined partial above 0.6 f_lin within
- * 30 dB of the strongest (as --domain's ab_partial1); NAN if y is not finite there. */
-static double pb_partial1(const double *y, size_t start, size_t len, double fs, double f_lin)
-{
-    for (size_t i = start; i < start + len; i++)
-        if (!isfinite(y[i])) return NAN;
-    if (len < 4096) return NAN;
-    reissner_partials_config c;
-    reissner_partials_config_default(&c, fs);
-    c.window = 4096;
-    while (c.window * 2 <= len) c.window *= 2;
-    c.fit_length = len;
-    c.max_partials = 16;
-    c.threshold_db = 30;
-    c.fmin = 0.6 * f_lin;
-    c.fmax = fmin(6 * f_lin, 0.45 * fs);
-    char err[REISSNER_ERRLEN];
-    reissner_analyzer *a;
-    if (reissner_analyzer_create(&c, &a, err)) return NAN;
-    reissner_partial p[16];
-    int np = 0;
-    double f = NAN;
-    if (!reissner_partials_estimate(a, y, start + len, start, p, 16, &np, err) && np > 0)
-        f = p[0].freq;
-    reissner_analyzer_free(a);
-    return f;
-}
-
 enum { PB_NENG = 3 };
 static const char *const pb_name[PB_NENG] = {"truncated 1", "truncated 3", "renormalised 1"};
 
@@ -139,9 +111,9 @@ static void pb_measure(const double *y0, const double *y1, const double *r0, con
     q->e = 10 * log10((a2 + a3) / (n2 + n3));
     q->leak = eout > 0 ? 10 * log10(eout / ein) : -INFINITY;
     const size_t n0 = (size_t)(0.05 * fs), nw = (size_t)(0.2 * fs);
-    const double g = lossy ? pb_partial1(w, 0, nw, fs, f_lin) /
-                                 pb_partial1(w, (size_t)ns - nw, nw, fs, f_lin)
-                           : pb_partial1(w, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
+    const double g = lossy ? bench_partial1(w, 0, nw, fs, f_lin) /
+                                 bench_partial1(w, (size_t)ns - nw, nw, fs, f_lin)
+                           : bench_partial1(w, n0, (size_t)ns - n0, fs, f_lin) / f_lin;
     q->glide = 1200 * log2(g);
 }
 
@@ -237,7 +209,7 @@ static int pb_table(const char *preset, int quick, int lossy, FILE *csv, const c
                     reissner_model_free(m);
                     const size_t n0 = (size_t)(0.05 * fs);
                     for (int i = 0; i < ns; i++) w[i] = ca * y0[i] + sa * y1[i];
-                    f_lin = pb_partial1(w, n0, (size_t)ns - n0, fs,
+                    f_lin = bench_partial1(w, n0, (size_t)ns - n0, fs,
                                         om / (2 * 3.14159265358979323846));
                 }
                 pb_measure(y0, y1, r0, r1, ns, ca, sa, fs, f_lin, lossy, w, &q[k]);
